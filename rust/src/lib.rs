@@ -1,0 +1,20 @@
+//! Skeg: skeleton animation by inverse kinematics, with a body of metaballs.
+//!
+//! The core modules are plain Rust (no wasm-bindgen), testable with `cargo test`:
+//! - [`skeleton`]: named joints and rigid bones, validation, re-rooting, forward pass;
+//! - [`ik`]: goals and the damped least-squares solver (`step`, `solve`);
+//! - [`field`]: metaball sources, kernels and blend groups;
+//! - [`mesh`]: sparse marching cubes into reusable buffers;
+//! - [`swing`]: a small procedural chain used by the foundation demo and boundary tests.
+//!
+//! [`wasm`] is the only module that touches wasm-bindgen: it wraps the core types for
+//! JavaScript (types prefixed `Raw`), exposing pointer + length of reused buffers.
+//!
+//! Units: model space, metres, radians, seconds.
+
+pub mod field;
+pub mod ik;
+pub mod mesh;
+pub mod skeleton;
+pub mod swing;
+pub mod wasm;

@@ -48,7 +48,7 @@ describe('Swing through WASM', () => {
     expect(first.length).toBe(0); // the stale view is now empty
 
     const again = swing.positions();
-    expect(again).not.toBe(first);
+    expect(again === first).toBe(false); // (not .toBe: printing a detached view throws)
     expect(swing.viewRebuilds).toBe(2);
     expect(Array.from(again)).toEqual(before);
     expect(swing.positions()).toBe(again);

@@ -1,0 +1,659 @@
+//! The sparse brick mesher (see the module comment in mesh/mod.rs).
+
+use super::lanes::F4;
+use super::tables::{case_table, EDGES};
+use super::{MeshBuffers, MeshSettings, MeshStats, Resolution, MAX_CELLS_PER_AXIS};
+use crate::field::{Field, Kernel, Profile, Shape, MAX_GROUPS};
+use glam::Vec3;
+
+/// Cells per brick side.
+const B: usize = 7;
+/// Points per brick side.
+const P: usize = 8;
+/// Points per brick.
+const PTS: usize = P * P * P;
+/// Index offset of corner c from a cell's lower corner in a brick's point array.
+const CORNER: [usize; 8] = [0, 1, P, P + 1, P * P, P * P + 1, P * P + P, P * P + P + 1];
+/// Index step along each axis.
+const STEP: [usize; 3] = [1, P, P * P];
+/// Most bricks in a grid.
+const MAX_BRICKS: usize = 1 << 21;
+/// Interpolation parameters are kept this far from the corners so no triangle collapses.
+const T_MARGIN: f32 = 1e-4;
+
+/// The lattice of one polygonisation.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    origin: Vec3,
+    h: f32,
+    cells: [u32; 3],
+    bricks: [usize; 3],
+}
+
+impl Grid {
+    fn point(&self, g: [usize; 3]) -> Vec3 {
+        // The same expression everywhere a point's coordinate is needed (bit-identical values
+        // in neighbouring bricks).
+        Vec3::new(self.coord(0, g[0]), self.coord(1, g[1]), self.coord(2, g[2]))
+    }
+
+    #[inline(always)]
+    fn coord(&self, axis: usize, g: usize) -> f32 {
+        self.origin[axis] + g as f32 * self.h
+    }
+}
+
+/// Stamped open-addressing map from a global edge id to a vertex index; "clearing" is a
+/// stamp increment.
+#[derive(Debug, Default)]
+struct EdgeHash {
+    slots: Vec<u64>,
+    values: Vec<u32>,
+    stamp: u32,
+}
+
+impl EdgeHash {
+    fn begin(&mut self, max_vertices: usize) {
+        let want = (2 * max_vertices).next_power_of_two().max(1024);
+        if self.slots.len() < want {
+            self.slots = vec![0; want];
+            self.values = vec![0; want];
+            self.stamp = 0;
+        }
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.slots.fill(0);
+            self.stamp = 1;
+        }
+    }
+
+    #[inline]
+    fn slot(&self, key: u32) -> usize {
+        (key.wrapping_mul(0x9E37_79B1) as usize ^ (key as usize >> 15)) & (self.slots.len() - 1)
+    }
+
+    #[inline]
+    fn get(&self, key: u32) -> Option<u32> {
+        let mask = self.slots.len() - 1;
+        let mut i = self.slot(key);
+        loop {
+            let s = self.slots[i];
+            if (s >> 32) as u32 != self.stamp {
+                return None;
+            }
+            if s as u32 == key {
+                return Some(self.values[i]);
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    /// Inserts a key known to be absent. The table holds at most half its size (one entry per
+    /// vertex, at most `max_vertices`), so probing ends.
+    #[inline]
+    fn insert(&mut self, key: u32, value: u32) {
+        let mask = self.slots.len() - 1;
+        let mut i = self.slot(key);
+        while (self.slots[i] >> 32) as u32 == self.stamp {
+            i = (i + 1) & mask;
+        }
+        self.slots[i] = (self.stamp as u64) << 32 | key as u64;
+        self.values[i] = value;
+    }
+}
+
+/// Scratch of one brick: field values, inside flags, per-group accumulators, edge cache.
+struct BrickScratch {
+    value: Vec<f32>,
+    inside: Vec<u8>,
+    acc: Vec<f32>,
+    edge_vertex: Vec<u32>,
+    edge_stamp: Vec<u32>,
+    stamp: u32,
+}
+
+impl Default for BrickScratch {
+    fn default() -> Self {
+        BrickScratch {
+            value: vec![0.0; PTS],
+            inside: vec![0; PTS],
+            acc: vec![0.0; PTS * MAX_GROUPS],
+            edge_vertex: vec![0; PTS * 3],
+            edge_stamp: vec![0; PTS * 3],
+            stamp: 0,
+        }
+    }
+}
+
+impl BrickScratch {
+    fn next_brick(&mut self) {
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.edge_stamp.fill(0);
+            self.stamp = 1;
+        }
+    }
+}
+
+/// The polygoniser and its reusable scratch. Create once, call [`Mesher::polygonize`] every
+/// frame: after the first calls have sized the scratch, it allocates nothing.
+#[derive(Default)]
+pub struct Mesher {
+    profiles: Vec<Profile>,
+    support: Vec<(Vec3, Vec3)>,
+    brick_range: Vec<[u16; 6]>,
+    brick_start: Vec<u32>,
+    brick_list: Vec<u32>,
+    hash: EdgeHash,
+    brick: Option<Box<BrickScratch>>,
+}
+
+impl std::fmt::Debug for Mesher {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Mesher").field("sources", &self.profiles.len()).finish()
+    }
+}
+
+impl Mesher {
+    pub fn new() -> Mesher {
+        Mesher::default()
+    }
+
+    /// Polygonises `field` into `out` (reset first).
+    ///
+    /// # Errors
+    /// Invalid settings, or a grid larger than [`MAX_CELLS_PER_AXIS`] along an axis (use a
+    /// larger cell size). `out` is then empty.
+    pub fn polygonize(&mut self, field: &Field, settings: &MeshSettings, out: &mut MeshBuffers) -> Result<MeshStats, String> {
+        out.reset();
+        settings.validate()?;
+        self.prepare(field);
+        let Some(grid) = self.grid(field, settings)? else {
+            return Ok(MeshStats::default());
+        };
+        let mut stats = MeshStats {
+            cells: grid.cells,
+            cell_size: grid.h,
+            bricks: grid.bricks.iter().product(),
+            ..MeshStats::default()
+        };
+        self.bin(&grid);
+        self.hash.begin(out.max_vertices());
+        let mut brick = self.brick.take().unwrap_or_default();
+        let iso = settings.iso;
+        let [nbx, nby, nbz] = grid.bricks;
+        'all: for bk in 0..nbz {
+            for bj in 0..nby {
+                for bi in 0..nbx {
+                    let b = bi + nbx * (bj + nby * bk);
+                    let (s0, s1) = (self.brick_start[b] as usize, self.brick_start[b + 1] as usize);
+                    if s0 == s1 {
+                        continue;
+                    }
+                    stats.bricks_touched += 1;
+                    let g0 = [bi * B, bj * B, bk * B];
+                    let ncell = [0, 1, 2].map(|a| B.min(grid.cells[a] as usize - g0[a]));
+                    let list = &self.brick_list[s0..s1];
+                    let lo = grid.point(g0);
+                    let hi = grid.point([g0[0] + ncell[0], g0[1] + ncell[1], g0[2] + ncell[2]]);
+                    if !may_cross(field, &self.profiles, list, lo, hi, iso) {
+                        continue;
+                    }
+                    stats.bricks_evaluated += 1;
+                    evaluate(field, &self.profiles, &self.support, list, &grid, g0, &mut brick);
+                    if !march(field, &self.profiles, list, &grid, g0, ncell, iso, &mut brick, &mut self.hash, out) {
+                        out.overflow = true;
+                        break 'all;
+                    }
+                }
+            }
+        }
+        self.brick = Some(brick);
+        stats.vertices = out.vertex_count;
+        stats.triangles = out.triangle_count;
+        stats.overflow = out.overflow;
+        Ok(stats)
+    }
+
+    fn prepare(&mut self, field: &Field) {
+        self.profiles.clear();
+        self.support.clear();
+        for s in field.sources() {
+            self.profiles.push(s.profile());
+            self.support.push(s.support_bounds());
+        }
+    }
+
+    fn grid(&self, field: &Field, settings: &MeshSettings) -> Result<Option<Grid>, String> {
+        let (lo, hi, fixed) = match settings.bounds {
+            Some((lo, hi)) => (lo, hi, true),
+            None => {
+                let mut b: Option<(Vec3, Vec3)> = None;
+                for (s, &(lo, hi)) in field.sources().iter().zip(&self.support) {
+                    if s.strength > 0.0 {
+                        b = Some(b.map_or((lo, hi), |(a, c)| (a.min(lo), c.max(hi))));
+                    }
+                }
+                let Some((lo, hi)) = b else { return Ok(None) };
+                (lo, hi, false)
+            }
+        };
+        let extent = hi - lo;
+        let (h, origin, top) = match settings.resolution {
+            Resolution::Cells(n) => {
+                let h = extent.max_element() / n as f32;
+                if fixed {
+                    (h, lo, hi)
+                } else {
+                    (h, lo - Vec3::splat(h), hi + Vec3::splat(h))
+                }
+            }
+            Resolution::CellSize(h) => {
+                if fixed {
+                    (h, lo, hi)
+                } else {
+                    // Anchor the lattice at multiples of h, padded by a cell.
+                    ((h), ((lo / h).floor() - Vec3::ONE) * h, ((hi / h).ceil() + Vec3::ONE) * h)
+                }
+            }
+        };
+        let mut cells = [0u32; 3];
+        for a in 0..3 {
+            let n = ((top[a] - origin[a]) / h).round().max(1.0);
+            if n > MAX_CELLS_PER_AXIS as f32 {
+                return Err(format!(
+                    "the grid would need {n} cells along {} (at most {MAX_CELLS_PER_AXIS}); use a larger cell size or a smaller resolution",
+                    ["x", "y", "z"][a]
+                ));
+            }
+            cells[a] = n as u32;
+        }
+        let bricks = cells.map(|c| (c as usize).div_ceil(B));
+        if bricks.iter().product::<usize>() > MAX_BRICKS {
+            return Err(format!("the grid {}×{}×{} is too large; use a larger cell size", cells[0], cells[1], cells[2]));
+        }
+        Ok(Some(Grid { origin, h, cells, bricks }))
+    }
+
+    /// Counting sort of the sources into the bricks their support boxes touch.
+    fn bin(&mut self, grid: &Grid) {
+        let [nbx, nby, nbz] = grid.bricks;
+        let nb = nbx * nby * nbz;
+        self.brick_start.clear();
+        grow(&mut self.brick_start, nb + 1);
+        self.brick_start.resize(nb + 1, 0);
+        self.brick_range.clear();
+        let inv = 1.0 / (grid.h * B as f32);
+        for &(lo, hi) in &self.support {
+            // Brick b holds points [7b, 7b + 7]: it is touched when 7b ≤ max and 7b + 7 ≥ min
+            // (in cells), with a margin of one cell so shared points see the same sources.
+            let r = [0, 1, 2].map(|a| {
+                let n = grid.bricks[a] as f32;
+                let first = (((lo[a] - grid.origin[a]) - grid.h) * inv - 1.0).ceil().clamp(0.0, n);
+                let last = (((hi[a] - grid.origin[a]) + grid.h) * inv).floor().clamp(-1.0, n - 1.0);
+                (first as i32, last as i32)
+            });
+            if r.iter().any(|&(f, l)| f > l) {
+                self.brick_range.push([1, 0, 1, 0, 1, 0]);
+                continue;
+            }
+            self.brick_range.push([r[0].0 as u16, r[0].1 as u16, r[1].0 as u16, r[1].1 as u16, r[2].0 as u16, r[2].1 as u16]);
+            for k in r[2].0..=r[2].1 {
+                for j in r[1].0..=r[1].1 {
+                    let row = nbx * (j as usize + nby * k as usize);
+                    for i in r[0].0..=r[0].1 {
+                        self.brick_start[row + i as usize + 1] += 1;
+                    }
+                }
+            }
+        }
+        for b in 0..nb {
+            self.brick_start[b + 1] += self.brick_start[b];
+        }
+        let total = self.brick_start[nb] as usize;
+        self.brick_list.clear();
+        grow(&mut self.brick_list, total);
+        self.brick_list.resize(total, 0);
+        // Fill with a moving cursor per brick (brick_start[b] is restored afterwards by a shift).
+        for (si, r) in self.brick_range.iter().enumerate() {
+            if r[0] > r[1] {
+                continue;
+            }
+            for k in r[4]..=r[5] {
+                for j in r[2]..=r[3] {
+                    let row = nbx * (j as usize + nby * k as usize);
+                    for i in r[0]..=r[1] {
+                        let b = row + i as usize;
+                        let at = self.brick_start[b] as usize;
+                        self.brick_list[at] = si as u32;
+                        self.brick_start[b] += 1;
+                    }
+                }
+            }
+        }
+        // Each start now equals the next brick's original start: shift back by one.
+        for b in (1..=nb).rev() {
+            self.brick_start[b] = self.brick_start[b - 1];
+        }
+        self.brick_start[0] = 0;
+    }
+}
+
+/// Reserves room for `n` items with 50 % headroom, so a body that moves a little from frame
+/// to frame does not reallocate.
+fn grow<T>(v: &mut Vec<T>, n: usize) {
+    if v.capacity() < n {
+        v.reserve_exact(n + n / 2 - v.len());
+    }
+}
+
+/// Whether the surface may cross the brick box [lo, hi]: an interval bound on F from each
+/// source's nearest and farthest distance to the box.
+fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Vec3, iso: f32) -> bool {
+    let mut up = [0f32; MAX_GROUPS];
+    let mut down = [0f32; MAX_GROUPS];
+    let mut present = 0u32;
+    let center = (lo + hi) * 0.5;
+    let half_diag = (hi - lo).length() * 0.5;
+    for &i in list {
+        let s = &field.sources()[i as usize];
+        let p = &profiles[i as usize];
+        let (near2, far2) = match s.shape {
+            Shape::Ball(c) => {
+                let near = (lo - c).max(c - hi).max(Vec3::ZERO);
+                let far = (c - lo).abs().max((c - hi).abs());
+                (near.length_squared(), far.length_squared())
+            }
+            Shape::Capsule(..) => {
+                let d = (center - s.shape.nearest(center)).length();
+                let near = (d - half_diag).max(0.0);
+                (near * near, (d + half_diag) * (d + half_diag))
+            }
+        };
+        let (vn, vf) = (p.value(near2), p.value(far2));
+        let g = s.group as usize;
+        present |= 1 << g;
+        up[g] += vn.max(vf);
+        down[g] += vn.min(vf);
+    }
+    let (mut fmax, mut fmin) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
+    for group in field.groups() {
+        let mut m = group.blend & present;
+        if m == 0 {
+            continue;
+        }
+        let (mut u, mut d) = (0.0, 0.0);
+        while m != 0 {
+            let h = m.trailing_zeros() as usize;
+            u += up[h];
+            d += down[h];
+            m &= m - 1;
+        }
+        fmax = fmax.max(u);
+        fmin = fmin.max(d);
+    }
+    // Rounding slack: the bound must never skip a brick the exact evaluation would mesh.
+    let slack = 1e-4 * iso;
+    fmax > iso - slack && fmin <= iso + slack
+}
+
+/// Fills `brick.value` with F at the brick's 8³ points.
+fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Vec3)], list: &[u32], grid: &Grid, g0: [usize; 3], brick: &mut BrickScratch) {
+    let mut present = 0u32;
+    for &i in list {
+        present |= 1 << field.sources()[i as usize].group;
+    }
+    let single = present.count_ones() == 1;
+    // Accumulator slot of each present group.
+    let mut slot = [0u8; MAX_GROUPS];
+    let mut n = 0;
+    let mut m = present;
+    while m != 0 {
+        slot[m.trailing_zeros() as usize] = n;
+        n += 1;
+        m &= m - 1;
+    }
+    let xs = [0, 4].map(|o| F4::new(grid.coord(0, g0[0] + o), grid.coord(0, g0[0] + o + 1), grid.coord(0, g0[0] + o + 2), grid.coord(0, g0[0] + o + 3)));
+    let ys: [f32; P] = std::array::from_fn(|j| grid.coord(1, g0[1] + j));
+    let zs: [f32; P] = std::array::from_fn(|k| grid.coord(2, g0[2] + k));
+    let acc_len = if single { PTS } else { PTS * n as usize };
+    let (value, acc) = (&mut brick.value, &mut brick.acc);
+    let target: &mut [f32] = if single { &mut value[..] } else { &mut acc[..acc_len] };
+    target.fill(0.0);
+    let base = Vec3::new(grid.coord(0, g0[0]), ys[0], zs[0]);
+    for &i in list {
+        let i = i as usize;
+        let s = &field.sources()[i];
+        let (slo, shi) = support[i];
+        // Point ranges the support reaches, widened by a point (exact zeros outside it).
+        let r = [0, 1, 2].map(|a| {
+            let f = (((slo[a] - base[a]) / grid.h).floor() - 1.0).clamp(0.0, (P - 1) as f32) as usize;
+            let l = (((shi[a] - base[a]) / grid.h).ceil() + 1.0).clamp(-1.0, (P - 1) as f32);
+            (f, l as isize)
+        });
+        if r.iter().any(|&(f, l)| (f as isize) > l) {
+            continue;
+        }
+        let rows = RowRange { x: (r[0].0 < 4, r[0].1 >= 4), y: (r[1].0, r[1].1 as usize), z: (r[2].0, r[2].1 as usize) };
+        let out = if single { &mut target[..] } else { &mut target[PTS * slot[s.group as usize] as usize..][..PTS] };
+        let p = &profiles[i];
+        match (s.kernel, s.shape) {
+            (Kernel::Polynomial, shape) => {
+                let (k, s1) = (F4::splat(p.inv_r2), F4::splat(p.s));
+                accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| {
+                    let t = F4::splat(1.0).sub(d2.mul(k)).max(F4::splat(0.0));
+                    s1.mul(t).mul(t).mul(t)
+                })
+            }
+            (Kernel::InverseSquare, shape) => {
+                let (s1, eps, r2) = (F4::splat(p.s), F4::splat(p.eps), F4::splat(p.r2));
+                accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| s1.div(d2.max(eps)).keep_lt(d2, r2))
+            }
+            (Kernel::Three, shape) => {
+                let (a, b, eps, sign) = (F4::splat(p.a), F4::splat(p.b), F4::splat(p.eps), F4::splat(p.sign));
+                accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| sign.mul(a.div(eps.add(d2)).sub(b).max(F4::splat(0.0))))
+            }
+        }
+    }
+    if single {
+        return;
+    }
+    // F = max over the groups touching this brick of the sum over their blend set.
+    let mut masks = [0u32; MAX_GROUPS];
+    let mut nm = 0;
+    for group in field.groups() {
+        let m = group.blend & present;
+        if m != 0 && !masks[..nm].contains(&m) {
+            masks[nm] = m;
+            nm += 1;
+        }
+    }
+    for q in (0..PTS).step_by(4) {
+        let mut best = F4::splat(f32::NEG_INFINITY);
+        for &mask in &masks[..nm] {
+            let mut sum = F4::splat(0.0);
+            let mut m = mask;
+            while m != 0 {
+                let h = m.trailing_zeros() as usize;
+                sum = sum.add(F4::load(&acc[PTS * slot[h] as usize + q..]));
+                m &= m - 1;
+            }
+            best = best.max(sum);
+        }
+        best.store(&mut value[q..]);
+    }
+}
+
+/// The rows (y, z inclusive ranges) and x halves of a brick a source reaches.
+struct RowRange {
+    x: (bool, bool),
+    y: (usize, usize),
+    z: (usize, usize),
+}
+
+/// Adds `kernel(d²)` to `out` over the reached rows; d² from the ball centre or capsule axis.
+#[inline(always)]
+fn accumulate(out: &mut [f32], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, kernel: impl Fn(F4) -> F4) {
+    let halves = [rows.x.0, rows.x.1];
+    match shape {
+        Shape::Ball(c) => {
+            let dxs = [xs[0].sub(F4::splat(c.x)), xs[1].sub(F4::splat(c.x))];
+            let dx2 = [dxs[0].mul(dxs[0]), dxs[1].mul(dxs[1])];
+            for k in rows.z.0..=rows.z.1 {
+                let dz = zs[k] - c.z;
+                for j in rows.y.0..=rows.y.1 {
+                    let dy = ys[j] - c.y;
+                    let dyz = F4::splat(dy * dy + dz * dz);
+                    let row = P * j + P * P * k;
+                    for h in 0..2 {
+                        if halves[h] {
+                            let at = &mut out[row + 4 * h..row + 4 * h + 4];
+                            F4::load(at).add(kernel(dx2[h].add(dyz))).store(at);
+                        }
+                    }
+                }
+            }
+        }
+        Shape::Capsule(a, b) => {
+            let ab = b - a;
+            let l2 = ab.length_squared();
+            let inv = if l2 > 0.0 { 1.0 / l2 } else { 0.0 };
+            let (abx, aby, abz, invl) = (F4::splat(ab.x), F4::splat(ab.y), F4::splat(ab.z), F4::splat(inv));
+            let apx = [xs[0].sub(F4::splat(a.x)), xs[1].sub(F4::splat(a.x))];
+            let (zero, one) = (F4::splat(0.0), F4::splat(1.0));
+            for k in rows.z.0..=rows.z.1 {
+                let apz = zs[k] - a.z;
+                for j in rows.y.0..=rows.y.1 {
+                    let apy = ys[j] - a.y;
+                    let dyz = F4::splat(apy * ab.y + apz * ab.z);
+                    let (py, pz) = (F4::splat(apy), F4::splat(apz));
+                    let row = P * j + P * P * k;
+                    for h in 0..2 {
+                        if halves[h] {
+                            let t = apx[h].mul(abx).add(dyz).mul(invl).max(zero).min(one);
+                            let dx = apx[h].sub(t.mul(abx));
+                            let dy = py.sub(t.mul(aby));
+                            let dz = pz.sub(t.mul(abz));
+                            let d2 = dx.mul(dx).add(dy.mul(dy)).add(dz.mul(dz));
+                            let at = &mut out[row + 4 * h..row + 4 * h + 4];
+                            F4::load(at).add(kernel(d2)).store(at);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Emits the brick's cells. False when the buffers are full (the cell in progress is
+/// dropped whole, so the output stays a valid mesh).
+#[allow(clippy::too_many_arguments)]
+fn march(field: &Field, profiles: &[Profile], list: &[u32], grid: &Grid, g0: [usize; 3], ncell: [usize; 3], iso: f32, brick: &mut BrickScratch, hash: &mut EdgeHash, out: &mut MeshBuffers) -> bool {
+    let isos = F4::splat(iso);
+    let mut count = 0u32;
+    for q in (0..PTS).step_by(4) {
+        let m = F4::load(&brick.value[q..]).gt_mask(isos);
+        for l in 0..4 {
+            brick.inside[q + l] = (m >> l & 1) as u8;
+        }
+        count += m.count_ones();
+    }
+    if count == 0 || count == PTS as u32 {
+        return true;
+    }
+    brick.next_brick();
+    let table = case_table();
+    let ctx = VertexCtx { field, profiles, list, grid, g0, iso };
+    for k in 0..ncell[2] {
+        for j in 0..ncell[1] {
+            for i in 0..ncell[0] {
+                let c = i + P * j + P * P * k;
+                let ins = &brick.inside;
+                let case = (ins[c]
+                    | ins[c + 1] << 1
+                    | ins[c + P] << 2
+                    | ins[c + P + 1] << 3
+                    | ins[c + P * P] << 4
+                    | ins[c + P * P + 1] << 5
+                    | ins[c + P * P + P] << 6
+                    | ins[c + P * P + P + 1] << 7) as usize;
+                if case == 0 || case == 255 {
+                    continue;
+                }
+                let nt = table.tri_count[case] as usize;
+                if out.triangle_count + nt > out.max_triangles() {
+                    return false;
+                }
+                let mut vid = [0u32; 12];
+                let mut m = table.edge_mask[case];
+                while m != 0 {
+                    let e = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    match vertex(&ctx, c, e, brick, hash, out) {
+                        Some(v) => vid[e] = v,
+                        None => return false,
+                    }
+                }
+                let t0 = 3 * out.triangle_count;
+                for (slot, &e) in out.indices[t0..t0 + 3 * nt].iter_mut().zip(&table.tris[case][..3 * nt]) {
+                    *slot = vid[e as usize];
+                }
+                out.triangle_count += nt;
+            }
+        }
+    }
+    true
+}
+
+struct VertexCtx<'a> {
+    field: &'a Field,
+    profiles: &'a [Profile],
+    list: &'a [u32],
+    grid: &'a Grid,
+    g0: [usize; 3],
+    iso: f32,
+}
+
+/// The vertex on edge `e` of the cell whose lower corner is point `c`: cached, or made.
+#[inline]
+fn vertex(ctx: &VertexCtx, c: usize, e: usize, brick: &mut BrickScratch, hash: &mut EdgeHash, out: &mut MeshBuffers) -> Option<u32> {
+    let axis = e / 4;
+    let pt = c + CORNER[EDGES[e].0 as usize];
+    let slot = 3 * pt + axis;
+    if brick.edge_stamp[slot] == brick.stamp {
+        return Some(brick.edge_vertex[slot]);
+    }
+    let l = [pt % P, pt / P % P, pt / (P * P)];
+    let on_face = (0..3).any(|a| a != axis && (l[a] == 0 || l[a] == P - 1));
+    let g = [ctx.g0[0] + l[0], ctx.g0[1] + l[1], ctx.g0[2] + l[2]];
+    let cells = ctx.grid.cells;
+    let key = ((((g[2] * (cells[1] as usize + 1) + g[1]) * (cells[0] as usize + 1) + g[0]) * 3) + axis) as u32;
+    if on_face {
+        if let Some(v) = hash.get(key) {
+            brick.edge_stamp[slot] = brick.stamp;
+            brick.edge_vertex[slot] = v;
+            return Some(v);
+        }
+    }
+    let (v0, v1) = (brick.value[pt], brick.value[pt + STEP[axis]]);
+    let t = ((ctx.iso - v0) / (v1 - v0)).clamp(T_MARGIN, 1.0 - T_MARGIN);
+    let mut p = ctx.grid.point(g);
+    p[axis] += t * ctx.grid.h;
+    let s = ctx.field.sample_subset(p, ctx.list, ctx.profiles);
+    let len = s.gradient.length();
+    let n = if len > 0.0 && len.is_finite() {
+        -s.gradient / len
+    } else {
+        // Flat field: point from the inside corner towards the outside one.
+        let mut n = Vec3::ZERO;
+        n[axis] = if v1 > v0 { -1.0 } else { 1.0 };
+        n
+    };
+    let v = out.push_vertex(p.to_array(), n.to_array(), s.color)?;
+    brick.edge_stamp[slot] = brick.stamp;
+    brick.edge_vertex[slot] = v;
+    if on_face {
+        hash.insert(key, v);
+    }
+    Some(v)
+}

@@ -1,0 +1,100 @@
+//! Sparse, output-sensitive marching cubes into reusable buffers (issue 4).
+//!
+//! The grid box is derived from the sources' supports (or fixed by the caller) and cut into
+//! bricks of 7³ cells (8³ corner points: two 4-lane rows per x run). Each frame:
+//! 1. sources are binned into the bricks their support touches (counting sort, no allocation);
+//! 2. an interval bound on each touched brick (nearest/farthest distance to each source) skips
+//!    bricks that are wholly inside or outside;
+//! 3. the remaining bricks evaluate the field at their 512 points, 4 lanes at a time
+//!    (wasm simd128 when built with it), each source only over the rows its support reaches;
+//! 4. cells crossing the iso value emit triangles from the 256-case table; vertices are shared
+//!    (a per-brick edge cache, plus a hash of edges on brick faces, stamped so it is never
+//!    cleared) and get analytic normals and colours from the brick's sources.
+//!
+//! Grid bricks are untouched where no source reaches: the cost follows the surface, not the
+//! box volume.
+
+mod buffers;
+pub mod lanes;
+mod mesher;
+pub mod tables;
+
+pub use buffers::MeshBuffers;
+pub use mesher::Mesher;
+
+use glam::Vec3;
+
+/// The most cells along one axis of the grid.
+pub const MAX_CELLS_PER_AXIS: u32 = 1024;
+
+/// How fine the grid is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Resolution {
+    /// Cells along the longest side of the box (the cell size then follows the box).
+    Cells(u32),
+    /// Cell size in metres; the lattice is anchored at multiples of it in model space, so a
+    /// moving body does not make the surface swim.
+    CellSize(f32),
+}
+
+/// What to polygonise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshSettings {
+    /// The iso value (> 0): the surface is F = iso, the inside F > iso.
+    pub iso: f32,
+    pub resolution: Resolution,
+    /// A fixed box (min, max) in model space instead of the sources' support box. Surfaces
+    /// crossing its sides are left open there.
+    pub bounds: Option<(Vec3, Vec3)>,
+}
+
+impl MeshSettings {
+    /// Iso value and resolution, box from the sources.
+    pub fn new(iso: f32, resolution: Resolution) -> MeshSettings {
+        MeshSettings { iso, resolution, bounds: None }
+    }
+
+    /// Checks the numbers.
+    ///
+    /// # Errors
+    /// A non-positive or non-finite iso value, cell size or cell count, or a bad box.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.iso.is_finite() && self.iso > 0.0) {
+            return Err(format!("iso must be a positive finite number, got {}", self.iso));
+        }
+        match self.resolution {
+            Resolution::Cells(n) if n == 0 || n > MAX_CELLS_PER_AXIS => {
+                return Err(format!("resolution must be between 1 and {MAX_CELLS_PER_AXIS} cells, got {n}"))
+            }
+            Resolution::CellSize(h) if !(h.is_finite() && h > 0.0) => {
+                return Err(format!("cell size must be a positive finite number of metres, got {h}"))
+            }
+            _ => {}
+        }
+        if let Some((lo, hi)) = self.bounds {
+            if !(lo.is_finite() && hi.is_finite() && lo.cmplt(hi).all()) {
+                return Err(format!("box min {lo} must be below max {hi}, finite"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// What one polygonisation did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MeshStats {
+    pub vertices: usize,
+    pub triangles: usize,
+    /// The mesh did not fit the buffers and was cut short.
+    pub overflow: bool,
+    /// Cells along x, y, z.
+    pub cells: [u32; 3],
+    /// Cell size (metres).
+    pub cell_size: f32,
+    /// Bricks in the grid box.
+    pub bricks: usize,
+    /// Bricks some source's support reaches.
+    pub bricks_touched: usize,
+    /// Bricks whose field was evaluated (not skipped by the interval bound).
+    pub bricks_evaluated: usize,
+}

@@ -1,0 +1,380 @@
+//! Mesh quality and topology of the sparse marching cubes: closed, manifold, outward, the
+//! right shape, separate feet, reported overflow, no allocation in steady state.
+
+use glam::Vec3;
+use proptest::prelude::*;
+use skeg::field::{Field, Kernel, Source};
+use skeg::mesh::{MeshBuffers, MeshSettings, Mesher, Resolution};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+// ---- allocation counter (only counts on a thread that asked for it) ----
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        if COUNTING.with(|c| c.get()) {
+            ALLOCS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        if COUNTING.with(|c| c.get()) {
+            ALLOCS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCS.load(Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
+    f();
+    COUNTING.with(|c| c.set(false));
+    ALLOCS.load(Ordering::Relaxed) - before
+}
+
+// ---- helpers ----
+
+fn polygonize(field: &Field, settings: MeshSettings) -> MeshBuffers {
+    let mut out = MeshBuffers::new(400_000, 800_000).unwrap();
+    let stats = Mesher::new().polygonize(field, &settings, &mut out).unwrap();
+    assert!(!stats.overflow);
+    out
+}
+
+fn p(m: &MeshBuffers, i: u32) -> Vec3 {
+    Vec3::from(m.position(i as usize))
+}
+
+/// Connected components (by shared vertices) with their V, E, F counts, and defects.
+#[derive(Debug, Default)]
+struct Topology {
+    /// Edges not shared by exactly two triangles (as opposite directed edges).
+    bad_edges: usize,
+    /// Triangles with a repeated index or (near) zero area.
+    degenerate: usize,
+    /// (vertices, edges, faces) per component.
+    components: Vec<(usize, usize, usize)>,
+    /// Vertices used by no triangle.
+    unused_vertices: usize,
+}
+
+impl Topology {
+    fn euler(&self) -> Vec<i64> {
+        self.components.iter().map(|&(v, e, f)| v as i64 - e as i64 + f as i64).collect()
+    }
+}
+
+fn find(parent: &mut [u32], mut x: u32) -> u32 {
+    while parent[x as usize] != x {
+        parent[x as usize] = parent[parent[x as usize] as usize];
+        x = parent[x as usize];
+    }
+    x
+}
+
+fn topology(m: &MeshBuffers, min_area: f32) -> Topology {
+    let nv = m.vertex_count();
+    let mut t = Topology::default();
+    let mut directed: HashMap<(u32, u32), i32> = HashMap::new();
+    let mut parent: Vec<u32> = (0..nv as u32).collect();
+    let mut used = vec![false; nv];
+    for [a, b, c] in m.triangles() {
+        let area = (p(m, b) - p(m, a)).cross(p(m, c) - p(m, a)).length() * 0.5;
+        if a == b || b == c || a == c || area <= min_area {
+            t.degenerate += 1;
+        }
+        for (x, y) in [(a, b), (b, c), (c, a)] {
+            *directed.entry((x, y)).or_default() += 1;
+            let (rx, ry) = (find(&mut parent, x), find(&mut parent, y));
+            parent[rx as usize] = ry;
+            used[x as usize] = true;
+        }
+    }
+    // A closed, consistently wound manifold: each directed edge once, its reverse once.
+    let mut undirected: HashMap<(u32, u32), u32> = HashMap::new();
+    for (&(x, y), &n) in &directed {
+        if n != 1 || directed.get(&(y, x)) != Some(&1) {
+            t.bad_edges += 1;
+        }
+        undirected.insert((x.min(y), x.max(y)), find(&mut parent, x));
+    }
+    let mut comp: HashMap<u32, (usize, usize, usize)> = HashMap::new();
+    for v in 0..nv as u32 {
+        if used[v as usize] {
+            comp.entry(find(&mut parent, v)).or_default().0 += 1;
+        } else {
+            t.unused_vertices += 1;
+        }
+    }
+    for (_, r) in undirected {
+        comp.get_mut(&r).unwrap().1 += 1;
+    }
+    for [a, _, _] in m.triangles() {
+        comp.get_mut(&find(&mut parent, a)).unwrap().2 += 1;
+    }
+    t.components = comp.into_values().collect();
+    t
+}
+
+fn volume_area(m: &MeshBuffers) -> (f64, f64) {
+    let (mut vol, mut area) = (0.0f64, 0.0f64);
+    for [a, b, c] in m.triangles() {
+        let (a, b, c) = (p(m, a).as_dvec3(), p(m, b).as_dvec3(), p(m, c).as_dvec3());
+        vol += a.dot(b.cross(c)) / 6.0;
+        area += (b - a).cross(c - a).length() / 2.0;
+    }
+    (vol, area)
+}
+
+fn assert_closed_spheres(m: &MeshBuffers, h: f32, components: usize) {
+    let t = topology(m, 1e-10 * h * h);
+    assert_eq!(t.bad_edges, 0, "{t:?}");
+    assert_eq!(t.degenerate, 0, "{t:?}");
+    assert_eq!(t.unused_vertices, 0, "{t:?}");
+    assert_eq!(t.euler(), vec![2; components], "{t:?}");
+}
+
+/// The iso radius of a lone polynomial ball: (1 − d²/R²)³ s = iso.
+fn poly_radius(strength: f32, radius: f32, iso: f32) -> f32 {
+    radius * (1.0 - (iso / strength).powf(1.0 / 3.0)).sqrt()
+}
+
+// ---- tests ----
+
+#[test]
+fn single_ball_matches_analytic_sphere_volume_and_area() {
+    let mut f = Field::new();
+    f.add(Source::ball(Vec3::new(0.13, -0.07, 0.21), 1.0, 1.0)).unwrap();
+    let r = poly_radius(1.0, 1.0, 0.5) as f64;
+    let h = r as f32 / 40.0;
+    let m = polygonize(&f, MeshSettings::new(0.5, Resolution::CellSize(h)));
+    assert_closed_spheres(&m, h, 1);
+    let (vol, area) = volume_area(&m);
+    let (v0, a0) = (4.0 / 3.0 * std::f64::consts::PI * r.powi(3), 4.0 * std::f64::consts::PI * r * r);
+    assert!((vol / v0 - 1.0).abs() < 0.01, "volume {vol} vs {v0}");
+    assert!((area / a0 - 1.0).abs() < 0.01, "area {area} vs {a0}");
+    assert!(vol > 0.0, "outward winding gives a positive volume");
+}
+
+#[test]
+fn three_and_seed_kernels_give_spheres_of_the_analytic_radius() {
+    // three: s/(ε + d²) − subtract = iso  →  d² = s/(iso + subtract) − ε.
+    let mut f = Field::new();
+    f.add(Source::three_ball(Vec3::new(0.5, 0.5, 0.5), 0.5, 12.0)).unwrap();
+    let r = (0.5f64 / 92.0 - 1e-6).sqrt();
+    let h = r as f32 / 30.0;
+    let m = polygonize(&f, MeshSettings::new(80.0, Resolution::CellSize(h)));
+    assert_closed_spheres(&m, h, 1);
+    let (vol, _) = volume_area(&m);
+    assert!((vol / (4.0 / 3.0 * std::f64::consts::PI * r.powi(3)) - 1.0).abs() < 0.01);
+    // seed: s/d² = iso → d = sqrt(s/iso).
+    let mut f = Field::new();
+    f.add(Source { kernel: Kernel::InverseSquare, ..Source::ball(Vec3::ZERO, 0.125, 1.0) }).unwrap();
+    let r = 0.5f64;
+    let h = 1.0 / 60.0;
+    let m = polygonize(&f, MeshSettings::new(0.5, Resolution::CellSize(h)));
+    assert_closed_spheres(&m, h, 1);
+    let (vol, _) = volume_area(&m);
+    assert!((vol / (4.0 / 3.0 * std::f64::consts::PI * r.powi(3)) - 1.0).abs() < 0.01, "{vol}");
+}
+
+#[test]
+fn normals_are_outward_and_match_the_mesh_and_the_analytic_gradient() {
+    let mut f = Field::new();
+    f.add(Source::ball(Vec3::new(-0.3, 0.0, 0.0), 1.0, 0.8)).unwrap();
+    f.add(Source::capsule(Vec3::new(0.1, -0.2, 0.0), Vec3::new(0.4, 0.3, 0.1), 0.9, 0.5)).unwrap();
+    f.add(Source::ball(Vec3::new(0.0, 0.35, 0.0), -0.5, 0.3)).unwrap();
+    let h = 0.01;
+    let m = polygonize(&f, MeshSettings::new(0.4, Resolution::CellSize(h)));
+    let t = topology(&m, 0.0);
+    assert_eq!(t.bad_edges, 0);
+    // Area-weighted face normals per vertex.
+    let mut acc = vec![Vec3::ZERO; m.vertex_count()];
+    for [a, b, c] in m.triangles() {
+        let n = (p(&m, b) - p(&m, a)).cross(p(&m, c) - p(&m, a));
+        for v in [a, b, c] {
+            acc[v as usize] += n;
+        }
+    }
+    let mut worst_fd = 0.0f32;
+    let mut angles = Vec::new();
+    for (i, face) in acc.iter().enumerate() {
+        let n = Vec3::from(m.normal(i));
+        assert!((n.length() - 1.0).abs() < 1e-4);
+        angles.push(n.angle_between(face.normalize()).to_degrees());
+        // Against a central finite difference of the field itself.
+        let x = p(&m, i as u32);
+        let e = 1e-3;
+        let fd = -Vec3::new(
+            f.value(x + Vec3::X * e) - f.value(x - Vec3::X * e),
+            f.value(x + Vec3::Y * e) - f.value(x - Vec3::Y * e),
+            f.value(x + Vec3::Z * e) - f.value(x - Vec3::Z * e),
+        );
+        worst_fd = worst_fd.max(n.angle_between(fd.normalize()).to_degrees());
+    }
+    angles.sort_by(f32::total_cmp);
+    let median = angles[angles.len() / 2];
+    let p99 = angles[angles.len() * 99 / 100];
+    assert!(median < 2.0 && p99 < 10.0, "mesh vs analytic normals: median {median}°, p99 {p99}°");
+    assert!(worst_fd < 3.0, "analytic vs finite-difference gradient: {worst_fd}°");
+}
+
+#[test]
+fn feet_in_different_groups_pressed_together_stay_two_components() {
+    // Two feet 0.24 apart with support radius 0.25: their surfaces (radius ≈ 0.11) leave a
+    // gap, but the supports overlap, so summed fields would bridge them.
+    let feet = |groups: bool| {
+        let mut f = Field::with_groups(&["footL", "footR"]).unwrap();
+        let g = if groups { 1 } else { 0 };
+        f.add(Source::capsule(Vec3::new(-0.12, 0.0, -0.1), Vec3::new(-0.12, 0.0, 0.15), 1.0, 0.25)).unwrap();
+        f.add(Source::capsule(Vec3::new(0.12, 0.0, -0.1), Vec3::new(0.12, 0.0, 0.15), 1.0, 0.25).in_group(g)).unwrap();
+        let h = 0.01;
+        let m = polygonize(&f, MeshSettings::new(0.5, Resolution::CellSize(h)));
+        let t = topology(&m, 1e-10 * h * h);
+        assert_eq!((t.bad_edges, t.degenerate), (0, 0));
+        t.euler()
+    };
+    assert_eq!(feet(true), vec![2, 2], "separate groups: two closed feet");
+    assert_eq!(feet(false), vec![2], "one group: the feet fuse (the seed's flaw)");
+}
+
+#[test]
+fn overflow_is_reported_and_output_stays_valid() {
+    let mut f = Field::new();
+    f.add(Source::ball(Vec3::ZERO, 1.0, 1.0)).unwrap();
+    let settings = MeshSettings::new(0.5, Resolution::CellSize(0.02));
+    let mut mesher = Mesher::new();
+    let mut big = MeshBuffers::new(100_000, 200_000).unwrap();
+    let full = mesher.polygonize(&f, &settings, &mut big).unwrap();
+    assert!(!full.overflow && full.triangles > 2000);
+    for (mv, mt) in [(full.vertices / 2, 1_000_000), (1_000_000, full.triangles / 3)] {
+        let mut small = MeshBuffers::new(mv, mt).unwrap();
+        let s = mesher.polygonize(&f, &settings, &mut small).unwrap();
+        assert!(s.overflow && small.overflow());
+        assert!(s.vertices <= mv && s.triangles <= mt);
+        assert!(s.triangles > 0);
+        assert!(small.triangles().all(|t| t.iter().all(|&v| (v as usize) < s.vertices)), "indices stay in range");
+    }
+}
+
+#[test]
+fn steady_state_polygonize_allocates_nothing() {
+    let mut f = Field::with_groups(&["a", "b"]).unwrap();
+    f.set_blend(0, 1).unwrap();
+    let mut mesher = Mesher::new();
+    let mut out = MeshBuffers::new(100_000, 200_000).unwrap();
+    let settings = MeshSettings::new(0.5, Resolution::CellSize(0.02));
+    let frame = |f: &mut Field, t: f32| {
+        f.clear();
+        for i in 0..12 {
+            let a = i as f32 * 0.7 + t;
+            f.add(Source::ball(Vec3::new(a.sin() * 0.4, (a * 1.3).cos() * 0.3, 0.1 * i as f32 - 0.5), 1.0, 0.3).in_group(i % 2)).unwrap();
+        }
+        f.add(Source::capsule(Vec3::new(-0.5, 0.0, 0.0), Vec3::new(0.5, 0.1, 0.0), 0.8, 0.2)).unwrap();
+    };
+    for w in 0..3 {
+        frame(&mut f, w as f32 * 0.1);
+        mesher.polygonize(&f, &settings, &mut out).unwrap();
+    }
+    let ptr = out.positions().as_ptr();
+    let mut tris = 0;
+    let n = allocations_during(|| {
+        for w in 0..10 {
+            frame(&mut f, 0.2 + w as f32 * 0.01);
+            tris += mesher.polygonize(&f, &settings, &mut out).unwrap().triangles;
+        }
+    });
+    assert!(tris > 10_000);
+    assert_eq!(n, 0, "allocations in 10 steady-state frames");
+    assert_eq!(out.positions().as_ptr(), ptr);
+}
+
+#[test]
+fn sparse_output_equals_a_dense_scan_of_the_same_grid() {
+    // Bricks skipped by the interval bound must never hold surface: compare with every cell.
+    let mut f = Field::with_groups(&["a", "b"]).unwrap();
+    f.add(Source::ball(Vec3::new(0.0, 0.0, 0.0), 1.0, 0.5)).unwrap();
+    f.add(Source::ball(Vec3::new(0.45, 0.1, 0.0), 1.0, 0.4).in_group(1)).unwrap();
+    f.add(Source::capsule(Vec3::new(-0.3, -0.3, 0.1), Vec3::new(0.3, -0.35, 0.0), 0.7, 0.3)).unwrap();
+    f.add(Source::ball(Vec3::new(0.0, 0.15, 0.0), -0.6, 0.2)).unwrap();
+    let h = 0.02;
+    let m = polygonize(&f, MeshSettings::new(0.3, Resolution::CellSize(h)));
+    let (lo, hi) = f.sources().iter().filter(|s| s.strength > 0.0).map(|s| s.support_bounds()).fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(a, b), (c, d)| (a.min(c), b.max(d)));
+    let o = ((lo / h).floor() - Vec3::ONE) * h;
+    let n = (((hi / h).ceil() + Vec3::ONE) * h - o) / h;
+    let n = n.round().as_uvec3();
+    let table = skeg::mesh::tables::case_table();
+    let mut dense = 0usize;
+    let value = |i: u32, j: u32, k: u32| f.value(o + Vec3::new(i as f32, j as f32, k as f32) * h);
+    for k in 0..n.z {
+        for j in 0..n.y {
+            for i in 0..n.x {
+                let mut case = 0;
+                for c in 0..8u32 {
+                    if value(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)) > 0.3 {
+                        case |= 1 << c;
+                    }
+                }
+                dense += table.tri_count[case] as usize;
+            }
+        }
+    }
+    let diff = (dense as i64 - m.triangle_count() as i64).abs();
+    assert!(diff <= 4, "dense {dense} vs sparse {}", m.triangle_count());
+    assert_closed_spheres(&m, h, topology(&m, 0.0).components.len());
+}
+
+fn arb_ball() -> impl Strategy<Value = (Vec3, f32, f32, u8)> {
+    ((-0.5f32..0.5, -0.5f32..0.5, -0.5f32..0.5), 0.5f32..1.5, 0.15f32..0.45, 0u8..3).prop_map(|((x, y, z), s, r, g)| (Vec3::new(x, y, z), s, r, g))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// Any mix of balls, capsules, subtractive sources and groups gives a closed, consistently
+    /// wound manifold (every edge shared by exactly two triangles, in opposite directions) with
+    /// no degenerate triangle, and each component's Euler characteristic is even and ≤ 2.
+    #[test]
+    fn random_bodies_are_watertight(balls in prop::collection::vec(arb_ball(), 1..8), caps in prop::collection::vec((arb_ball(), (-0.4f32..0.4, -0.4f32..0.4, -0.4f32..0.4)), 0..3), neg in prop::collection::vec(arb_ball(), 0..2), blend in any::<bool>(), h in 0.015f32..0.05, iso in 0.2f32..0.7) {
+        let mut f = Field::with_groups(&["a", "b", "c"]).unwrap();
+        if blend { f.set_blend(0, 1).unwrap(); }
+        for (c, s, r, g) in balls { f.add(Source::ball(c, s, r).in_group(g)).unwrap(); }
+        for ((c, s, r, g), (dx, dy, dz)) in caps { f.add(Source::capsule(c, c + Vec3::new(dx, dy, dz), s, r).in_group(g)).unwrap(); }
+        for (c, s, r, g) in neg { f.add(Source::ball(c, -0.5 * s, r).in_group(g)).unwrap(); }
+        let m = polygonize(&f, MeshSettings::new(iso, Resolution::CellSize(h)));
+        let t = topology(&m, 1e-10 * h * h);
+        prop_assert_eq!(t.bad_edges, 0);
+        prop_assert_eq!(t.degenerate, 0);
+        prop_assert_eq!(t.unused_vertices, 0);
+        for e in t.euler() { prop_assert!(e <= 2 && e % 2 == 0, "euler {:?}", t.euler()); }
+    }
+
+    /// Positive balls centred on one line make a field decreasing away from the line: every
+    /// component is a topological sphere (Euler characteristic 2).
+    #[test]
+    fn balls_on_a_line_give_spheres(dir in (-1f32..1.0, -1f32..1.0, 0.2f32..1.0), balls in prop::collection::vec((-0.6f32..0.6, 0.5f32..1.5, 0.15f32..0.4, 0u8..2), 1..6), h in 0.015f32..0.04) {
+        let d = Vec3::new(dir.0, dir.1, dir.2).normalize();
+        let mut f = Field::with_groups(&["a", "b"]).unwrap();
+        for (t, s, r, g) in balls { f.add(Source::ball(d * t, s, r).in_group(g)).unwrap(); }
+        let m = polygonize(&f, MeshSettings::new(0.5, Resolution::CellSize(h)));
+        let t = topology(&m, 1e-10 * h * h);
+        prop_assert_eq!(t.bad_edges, 0);
+        prop_assert_eq!(t.degenerate, 0);
+        for e in t.euler() { prop_assert_eq!(e, 2, "euler {:?}", t.euler()); }
+    }
+}

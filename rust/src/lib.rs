@@ -5,6 +5,8 @@
 //! - [`ik`]: goals and the damped least-squares solver (`step`, `solve`);
 //! - [`field`]: metaball sources, kernels and blend groups;
 //! - [`mesh`]: sparse marching cubes into reusable buffers;
+//! - [`gait`]: the walk, a state machine of IK moves advanced by `tick(dt)`;
+//! - [`character`]: a character file (skeleton + body + gait) as one per-frame unit;
 //! - [`swing`]: a small procedural chain used by the foundation demo and boundary tests.
 //!
 //! [`wasm`] is the only module that touches wasm-bindgen: it wraps the core types for
@@ -12,7 +14,9 @@
 //!
 //! Units: model space, metres, radians, seconds.
 
+pub mod character;
 pub mod field;
+pub mod gait;
 pub mod ik;
 pub mod mesh;
 pub mod skeleton;

@@ -1,0 +1,553 @@
+//! The walk: the seed's `walk_step` as a small state machine of IK moves, advanced by
+//! `tick(dt)` from the frame loop so that motion is visible and frame-rate independent.
+//!
+//! One step, as in the original:
+//! 1. the support foot becomes the rig's root;
+//! 2. *swing*: the other foot moves one stride along the walking direction (on an arc of
+//!    height `lift`), while the head must not dip (an inequality goal);
+//! 3. *shift*: the head moves forward (half a stride on average: it goes above the midpoint of
+//!    the feet) while the moving foot stays pinned where it landed on its rail.
+//!
+//! Each phase ends with a solve to tolerance, so positions are exact at step boundaries
+//! whatever the frame rate. Rails are two lines parallel to the heading, one per foot, at the
+//! feet's rest spacing; a turn rotates them about the support foot. Presses during a step are
+//! queued (at most one pending); a step is never interrupted, so the feet never leave the
+//! rails and the walker never hangs by one foot.
+//!
+//! Heading θ (radians) is measured from +z towards +x: direction d = (sin θ, 0, cos θ),
+//! lateral l = (cos θ, 0, −sin θ). Units: metres, seconds.
+
+use crate::ik::{Axes, Goal, IkError, Rig, SolveOptions};
+use glam::DVec3;
+use serde::Deserialize;
+use std::f64::consts::PI;
+use std::fmt;
+
+/// The `gait` part of a character file (README, "Character file format").
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct GaitDoc {
+    /// Name of the left foot joint.
+    pub left_foot: String,
+    /// Name of the right foot joint.
+    pub right_foot: String,
+    /// Name of the head joint (it advances, and must not dip).
+    pub head: String,
+    /// A joint ahead of the head (beak, nose) that turns the body towards the heading.
+    #[serde(default)]
+    pub front: Option<String>,
+    /// Stride in metres: how far a moving foot goes per step (default 0.2).
+    #[serde(default)]
+    pub stride: Option<f64>,
+    /// Height of the foot's arc in metres (default 0.05).
+    #[serde(default)]
+    pub lift: Option<f64>,
+    /// Duration of one step in seconds (default 0.7).
+    #[serde(default)]
+    pub step_seconds: Option<f64>,
+}
+
+/// Why a gait could not be built or configured (nothing changed).
+#[derive(Debug, Clone, PartialEq)]
+pub enum GaitError {
+    /// A joint name of the gait is not in the skeleton.
+    UnknownJoint { role: &'static str, name: String },
+    /// Two roles name the same joint.
+    SameJoint(String),
+    /// A number out of its range.
+    Setting { name: &'static str, value: f64, range: (f64, f64) },
+    /// The rig refused an operation.
+    Ik(IkError),
+}
+
+impl fmt::Display for GaitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GaitError::UnknownJoint { role, name } => write!(f, "gait: the {role} joint '{name}' is not in the skeleton"),
+            GaitError::SameJoint(name) => write!(f, "gait: joint '{name}' is named for two roles (feet, head and front must differ)"),
+            GaitError::Setting { name, value, range } => {
+                write!(f, "gait: {name} must be a finite number in [{}, {}], got {value}", range.0, range.1)
+            }
+            GaitError::Ik(e) => write!(f, "gait: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for GaitError {}
+
+impl From<IkError> for GaitError {
+    fn from(e: IkError) -> Self {
+        GaitError::Ik(e)
+    }
+}
+
+/// What the walker is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Both feet down, no step under way.
+    Standing,
+    /// The moving foot travels to its landing point.
+    Swing,
+    /// The head moves forward over the feet.
+    Shift,
+}
+
+impl Phase {
+    /// Lower-case name, as used in TypeScript (`"standing"`, `"swing"`, `"shift"`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Phase::Standing => "standing",
+            Phase::Swing => "swing",
+            Phase::Shift => "shift",
+        }
+    }
+}
+
+/// A snapshot of the walk, for the UI and tests.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaitState {
+    pub phase: Phase,
+    /// Progress through the phase, 0 to 1.
+    pub phase_progress: f64,
+    /// Heading, radians from +z towards +x.
+    pub heading: f64,
+    /// Steps completed.
+    pub steps: u64,
+    /// Steps queued behind the current one (0 or 1).
+    pub pending: u32,
+    /// Presses dropped because one step was already queued.
+    pub dropped: u64,
+    /// True while continuous walking is on.
+    pub walking: bool,
+    /// 0 when the left foot supports, 1 when the right foot does.
+    pub support: u32,
+    /// The head's position (model space, metres).
+    pub head: DVec3,
+    /// Largest dip of the head below its height at the start of a step, over all steps (m).
+    pub max_dip: f64,
+    /// Largest distance of a foot from its rail at a step boundary, over all steps (m).
+    pub max_rail_error: f64,
+}
+
+const LEFT: usize = 0;
+const RIGHT: usize = 1;
+
+/// Accuracy of the solves that end each phase (metres).
+const PHASE_TOLERANCE: f64 = 2e-5;
+/// Iteration budget of a phase's final solve (it converges in a few dozen).
+const PHASE_FINAL_STEPS: u32 = 400;
+/// Iterations per tick while a phase is under way.
+const TICK_STEPS: u32 = 6;
+/// Largest joint rotation per iteration during the walk (smooth motion).
+const TICK_STEP_ANGLE: f64 = 0.1;
+/// Weight of the soft goal that turns the body towards the heading.
+const FRONT_WEIGHT: f64 = 0.15;
+/// Weight of the head's no-dip inequality (it must hold at every frame, not only at the end).
+const DIP_WEIGHT: f64 = 4.0;
+
+/// The walk of a biped character over a rig. See the module documentation.
+#[derive(Debug, Clone)]
+pub struct Gait {
+    feet: [usize; 2],
+    head: usize,
+    front: Option<usize>,
+    stride: f64,
+    lift: f64,
+    step_seconds: f64,
+    max_turn_per_step: f64,
+    /// Lateral offset of each foot's rail from the centre line (metres, signed along l).
+    rail_offset: [f64; 2],
+    /// The head's rest offset from the feet's midpoint, along d and along l.
+    head_offset: (f64, f64),
+    /// The front joint's rest offset from the head in the horizontal plane, along d and l.
+    front_offset: (f64, f64),
+    /// Ground height of each foot (its rest y).
+    ground: [f64; 2],
+
+    phase: Phase,
+    elapsed: f64,
+    support: usize,
+    heading: f64,
+    /// A point on the centre line and the heading that define the rails.
+    origin: DVec3,
+    steps: u64,
+    pending: u32,
+    dropped: u64,
+    walking: bool,
+    pending_turn: f64,
+    max_dip: f64,
+    max_rail_error: f64,
+    /// Where each foot was planned to stand (its landing point): the frame of the next step is
+    /// built from these, not from the solved positions, so solver tolerance never accumulates.
+    planted: [DVec3; 2],
+
+    // The plan of the current step.
+    foot_start: DVec3,
+    foot_end: DVec3,
+    head_start: DVec3,
+    head_end: DVec3,
+    head_floor: f64,
+    front_start: DVec3,
+    front_end: DVec3,
+}
+
+fn direction(heading: f64) -> DVec3 {
+    DVec3::new(heading.sin(), 0.0, heading.cos())
+}
+
+fn lateral(heading: f64) -> DVec3 {
+    DVec3::new(heading.cos(), 0.0, -heading.sin())
+}
+
+fn smoothstep(t: f64) -> f64 {
+    let t = t.clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+fn check(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<f64, GaitError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(GaitError::Setting { name, value, range: (lo, hi) })
+    }
+}
+
+impl Gait {
+    /// Builds the walk of `rig` from a gait document; the rig must be standing in its rest
+    /// pose (feet on the ground, facing +z). Sets the left foot as the rig's root.
+    ///
+    /// # Errors
+    /// [`GaitError`] for unknown or repeated joints, or numbers out of range.
+    pub fn new(rig: &mut Rig, doc: &GaitDoc) -> Result<Gait, GaitError> {
+        let skeleton = rig.skeleton();
+        let find = |role: &'static str, name: &str| {
+            skeleton.joint_index(name).ok_or_else(|| GaitError::UnknownJoint { role, name: name.to_string() })
+        };
+        let left = find("left foot", &doc.left_foot)?;
+        let right = find("right foot", &doc.right_foot)?;
+        let head = find("head", &doc.head)?;
+        let front = doc.front.as_deref().map(|f| find("front", f)).transpose()?;
+        let mut roles = vec![(left, &doc.left_foot), (right, &doc.right_foot), (head, &doc.head)];
+        if let (Some(f), Some(name)) = (front, doc.front.as_ref()) {
+            roles.push((f, name));
+        }
+        for (i, (a, name)) in roles.iter().enumerate() {
+            if roles[..i].iter().any(|(b, _)| b == a) {
+                return Err(GaitError::SameJoint((*name).clone()));
+            }
+        }
+        let stride = check("stride", doc.stride.unwrap_or(0.2), 0.0, 100.0)?;
+        let lift = check("lift", doc.lift.unwrap_or(0.05), 0.0, 100.0)?;
+        let step_seconds = check("stepSeconds", doc.step_seconds.unwrap_or(0.7), 0.05, 60.0)?;
+
+        let p = rig.joint_positions();
+        let (pl, pr, ph) = (p[left], p[right], p[head]);
+        let mid = (pl + pr) * 0.5;
+        let origin = DVec3::new(mid.x, 0.0, mid.z);
+        let (d, l) = (direction(0.0), lateral(0.0));
+        let head_rel = ph - origin;
+        let front_offset = front.map_or((0.0, 0.0), |f| {
+            let r = p[f] - ph;
+            (r.dot(d), r.dot(l))
+        });
+        let mut gait = Gait {
+            feet: [left, right],
+            head,
+            front,
+            stride,
+            lift,
+            step_seconds,
+            max_turn_per_step: PI / 6.0,
+            rail_offset: [(pl - origin).dot(l), (pr - origin).dot(l)],
+            head_offset: (head_rel.dot(d), head_rel.dot(l)),
+            front_offset,
+            ground: [pl.y, pr.y],
+            phase: Phase::Standing,
+            elapsed: 0.0,
+            support: LEFT,
+            heading: 0.0,
+            origin,
+            steps: 0,
+            pending: 0,
+            dropped: 0,
+            walking: false,
+            pending_turn: 0.0,
+            max_dip: 0.0,
+            max_rail_error: 0.0,
+            planted: [pl, pr],
+            foot_start: pl,
+            foot_end: pl,
+            head_start: ph,
+            head_end: ph,
+            head_floor: ph.y,
+            front_start: ph,
+            front_end: ph,
+        };
+        rig.set_root(gait.feet[gait.support])?;
+        // Foot rail offsets are measured along the feet's lateral axis; they must differ or
+        // the two rails would coincide.
+        if (gait.rail_offset[0] - gait.rail_offset[1]).abs() < 1e-6 {
+            gait.rail_offset = [-0.05, 0.05];
+        }
+        Ok(gait)
+    }
+
+    /// Asks for one step: starts it when standing, otherwise queues it (at most one step
+    /// waits; further presses during a step are dropped and counted).
+    pub fn walk(&mut self, rig: &mut Rig) -> Result<(), GaitError> {
+        if self.phase == Phase::Standing {
+            self.start_step(rig, self.stride)
+        } else {
+            if self.pending == 0 {
+                self.pending = 1;
+            } else {
+                self.dropped += 1;
+            }
+            Ok(())
+        }
+    }
+
+    /// Continuous walking on or off (a step under way always finishes).
+    pub fn set_walking(&mut self, rig: &mut Rig, on: bool) -> Result<(), GaitError> {
+        self.walking = on;
+        if on && self.phase == Phase::Standing {
+            self.start_step(rig, self.stride)?;
+        }
+        Ok(())
+    }
+
+    /// Turns the heading by `angle` radians (positive: towards +x from +z, i.e. to the
+    /// walker's left). Applied over the next steps, at most 30° per step; when standing, the
+    /// walker turns on the spot.
+    ///
+    /// # Errors
+    /// [`GaitError::Setting`] for a non-finite or absurd angle (|angle| > 4π).
+    pub fn turn(&mut self, rig: &mut Rig, angle: f64) -> Result<(), GaitError> {
+        check("turn angle", angle, -4.0 * PI, 4.0 * PI)?;
+        self.pending_turn += angle;
+        if self.phase == Phase::Standing {
+            self.start_step(rig, 0.0)?;
+        }
+        Ok(())
+    }
+
+    /// Sets the stride in metres (from the next step on).
+    ///
+    /// # Errors
+    /// [`GaitError::Setting`] outside [0, 100].
+    pub fn set_stride(&mut self, stride: f64) -> Result<(), GaitError> {
+        self.stride = check("stride", stride, 0.0, 100.0)?;
+        Ok(())
+    }
+
+    /// Sets the duration of one step in seconds (the walking speed).
+    ///
+    /// # Errors
+    /// [`GaitError::Setting`] outside [0.05, 60].
+    pub fn set_step_seconds(&mut self, seconds: f64) -> Result<(), GaitError> {
+        self.step_seconds = check("stepSeconds", seconds, 0.05, 60.0)?;
+        Ok(())
+    }
+
+    /// The stride in metres.
+    pub fn stride(&self) -> f64 {
+        self.stride
+    }
+
+    /// A snapshot of the walk.
+    pub fn state(&self, rig: &Rig) -> GaitState {
+        let half = 0.5 * self.step_seconds;
+        GaitState {
+            phase: self.phase,
+            phase_progress: if self.phase == Phase::Standing { 0.0 } else { (self.elapsed / half).min(1.0) },
+            heading: self.heading,
+            steps: self.steps,
+            pending: self.pending,
+            dropped: self.dropped,
+            walking: self.walking,
+            support: self.support as u32,
+            head: rig.joint_positions()[self.head],
+            max_dip: self.max_dip,
+            max_rail_error: self.max_rail_error,
+        }
+    }
+
+    /// The joint indices of the left foot, right foot and head.
+    pub fn joints(&self) -> (usize, usize, usize) {
+        (self.feet[LEFT], self.feet[RIGHT], self.head)
+    }
+
+    /// Where a foot's rail is: a point on it and the rail's direction (horizontal, unit).
+    pub fn rail(&self, foot: usize) -> (DVec3, DVec3) {
+        let point = self.origin + self.rail_offset[foot] * lateral(self.heading) + DVec3::Y * self.ground[foot];
+        (point, direction(self.heading))
+    }
+
+    /// Distance of a foot from its rail (metres): lateral and vertical offsets combined.
+    pub fn rail_error(&self, rig: &Rig, foot: usize) -> f64 {
+        let (point, dir) = self.rail(foot);
+        let r = rig.joint_positions()[self.feet[foot]] - point;
+        (r - dir * r.dot(dir)).length()
+    }
+
+    /// Advances the walk by `dt` seconds (clamped to [0, 0.1]; NaN counts as 0): moves the
+    /// goals along the current phase and takes a few IK iterations; at a phase's end, solves
+    /// to tolerance and moves on.
+    pub fn tick(&mut self, rig: &mut Rig, dt: f64) -> Result<(), GaitError> {
+        if self.phase == Phase::Standing {
+            return Ok(());
+        }
+        let dt = if dt.is_finite() { dt.clamp(0.0, 0.1) } else { 0.0 };
+        let half = 0.5 * self.step_seconds;
+        self.elapsed += dt;
+        let done = self.elapsed >= half;
+        self.aim(rig, smoothstep(self.elapsed / half))?;
+        if done {
+            // The soft front goal may conflict with the exact ones (joint limits): the end of
+            // a phase is exact for the feet and the head, so it is dropped for the final solve.
+            if let Some(f) = self.front {
+                let id = rig.goals().find(|(_, g)| g.joint == f).map(|(id, _)| id);
+                if let Some(id) = id {
+                    rig.remove_goal(id)?;
+                }
+            }
+            rig.solve(SolveOptions { max_steps: Some(PHASE_FINAL_STEPS), tolerance: PHASE_TOLERANCE, step_angle: 0.5 })?;
+        } else {
+            rig.solve(SolveOptions { max_steps: Some(TICK_STEPS), tolerance: PHASE_TOLERANCE, step_angle: TICK_STEP_ANGLE })?;
+        }
+        self.record_dip(rig);
+        if done {
+            self.elapsed = 0.0;
+            match self.phase {
+                Phase::Swing => {
+                    self.phase = Phase::Shift;
+                    self.aim(rig, 0.0)?;
+                }
+                Phase::Shift => self.finish_step(rig)?,
+                Phase::Standing => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs the current step (and any queued ones) to the end at once, as if time passed.
+    pub fn finish(&mut self, rig: &mut Rig) -> Result<(), GaitError> {
+        let walking = self.walking;
+        self.walking = false;
+        let mut guard = 0;
+        while self.phase != Phase::Standing && guard < 100_000 {
+            self.tick(rig, 0.1)?;
+            guard += 1;
+        }
+        self.walking = walking;
+        Ok(())
+    }
+
+    fn record_dip(&mut self, rig: &Rig) {
+        let y = rig.joint_positions()[self.head].y;
+        self.max_dip = self.max_dip.max(self.head_floor - y);
+    }
+
+    /// Plans a step: frame, landing point, head and front targets; installs the goals.
+    fn start_step(&mut self, rig: &mut Rig, stride: f64) -> Result<(), GaitError> {
+        let p = rig.joint_positions();
+        let moving = 1 - self.support;
+        let support_pos = self.planted[self.support];
+        let moving_pos = p[self.feet[moving]];
+        // Along-coordinate of the moving foot in the old frame, relative to the support foot.
+        let moving_along = (self.planted[moving] - support_pos).dot(direction(self.heading));
+
+        let turn = self.pending_turn.clamp(-self.max_turn_per_step, self.max_turn_per_step);
+        let heading = self.heading + turn;
+        let (d, l) = (direction(heading), lateral(heading));
+        // The new frame pivots about the support foot, which stays exactly on its rail.
+        let origin = DVec3::new(support_pos.x, 0.0, support_pos.z) - self.rail_offset[self.support] * l;
+        let moving_end_along = moving_along + stride;
+        let foot_end = origin + moving_end_along * d + self.rail_offset[moving] * l + DVec3::Y * self.ground[moving];
+        let feet_mid_along = 0.5 * moving_end_along;
+        let head_pos = p[self.head];
+        let head_end_h = origin + (feet_mid_along + self.head_offset.0) * d + self.head_offset.1 * l;
+        let head_end = DVec3::new(head_end_h.x, head_pos.y, head_end_h.z);
+        let front_start = self.front.map_or(head_pos, |f| p[f]);
+        let front_end = head_end + self.front_offset.0 * d + self.front_offset.1 * l;
+
+        rig.set_root(self.feet[self.support])?;
+        self.pending_turn -= turn;
+        self.heading = wrap_angle(heading);
+        self.origin = origin;
+        self.foot_start = moving_pos;
+        self.foot_end = foot_end;
+        self.head_start = head_pos;
+        self.head_end = head_end;
+        self.head_floor = head_pos.y;
+        self.front_start = front_start;
+        self.front_end = front_end;
+        self.phase = Phase::Swing;
+        self.elapsed = 0.0;
+        rig.clear_goals();
+        self.aim(rig, 0.0)
+    }
+
+    /// Sets the goals for progress `s` (0 to 1, eased) through the current phase. In the
+    /// swing only the foot and the no-dip inequality hold (the body follows freely, as in the
+    /// seed); in the shift the head's horizontal position and the front are driven too.
+    fn aim(&mut self, rig: &mut Rig, s: f64) -> Result<(), GaitError> {
+        let moving = self.feet[1 - self.support];
+        let horizontal = Axes::X.union(Axes::Z);
+        match self.phase {
+            Phase::Swing => {
+                let arc = self.foot_start.lerp(self.foot_end, s) + DVec3::Y * (self.lift * (PI * s).sin());
+                rig.set_goal(Goal::reach(moving, arc))?;
+            }
+            Phase::Shift => {
+                if s == 0.0 {
+                    // The body moved during the swing: the shift starts from where it is.
+                    let p = rig.joint_positions();
+                    self.head_start = p[self.head];
+                    self.front_start = self.front.map_or(self.head_start, |f| p[f]);
+                }
+                rig.set_goal(Goal::reach(moving, self.foot_end))?;
+                rig.set_goal(Goal::reach(self.head, self.head_start.lerp(self.head_end, s)).with_axes(horizontal))?;
+                if let Some(f) = self.front {
+                    let front = self.front_start.lerp(self.front_end, s);
+                    rig.set_goal(Goal::reach(f, front).with_axes(horizontal).with_weight(FRONT_WEIGHT))?;
+                }
+            }
+            Phase::Standing => return Ok(()),
+        }
+        rig.set_goal(Goal::at_least(self.head, 1, self.head_floor).with_weight(DIP_WEIGHT))?;
+        Ok(())
+    }
+
+    fn finish_step(&mut self, rig: &mut Rig) -> Result<(), GaitError> {
+        for foot in [LEFT, RIGHT] {
+            self.max_rail_error = self.max_rail_error.max(self.rail_error(rig, foot));
+        }
+        self.steps += 1;
+        self.planted[1 - self.support] = self.foot_end;
+        self.support = 1 - self.support;
+        rig.clear_goals();
+        rig.set_root(self.feet[self.support])?;
+        self.phase = Phase::Standing;
+        if self.pending > 0 {
+            self.pending -= 1;
+            self.start_step(rig, self.stride)
+        } else if self.walking {
+            self.start_step(rig, self.stride)
+        } else if self.pending_turn.abs() > 1e-12 {
+            self.start_step(rig, 0.0)
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// Wraps an angle to (−π, π].
+fn wrap_angle(a: f64) -> f64 {
+    let w = a.rem_euclid(2.0 * PI);
+    if w > PI {
+        w - 2.0 * PI
+    } else {
+        w
+    }
+}

@@ -1,0 +1,113 @@
+//! Applying a motion (seed §2.1.3): per-bone rotation increments are composed from the root
+//! down the current order, joint limits are projected on the way, and positions are rebuilt
+//! from the rest offsets so bone lengths never drift.
+
+use crate::skeleton::Skeleton;
+use glam::{DQuat, DVec3};
+
+/// A rotation vector (world axis × angle, radians) as a unit quaternion, to first order:
+/// normalise (θ/2, 1). No trigonometry (a software routine in WASM); the angle it turns is
+/// 2·atan(|θ|/2), within 2 % of |θ| for |θ| ≤ 0.5 and never larger.
+#[inline]
+pub(crate) fn small_rotation(theta: DVec3) -> DQuat {
+    let h = theta * 0.5;
+    DQuat::from_xyzw(h.x, h.y, h.z, 1.0).normalize()
+}
+
+/// A unit quaternion's rotation vector to first order (2·v, with w ≥ 0): exact in
+/// direction, close in magnitude for small angles.
+#[inline]
+pub(crate) fn rotation_vector_approx(q: DQuat) -> DVec3 {
+    let v = DVec3::new(q.x, q.y, q.z) * 2.0;
+    if q.w < 0.0 {
+        -v
+    } else {
+        v
+    }
+}
+
+/// Rotates each bone's subtree by `dtheta[bone]` (world-frame rotation vector about the
+/// bone's pivot, i.e. the joint nearer the root), parents first, projects cone limits and
+/// recomputes positions from the root (which does not move). `acc` is per-joint scratch.
+pub(crate) fn apply(skeleton: &Skeleton, rotations: &mut [DQuat], positions: &mut [DVec3], dtheta: &[DVec3], acc: &mut [DQuat]) {
+    let order = skeleton.order();
+    let parents = skeleton.parents();
+    let parent_bones = skeleton.parent_bones();
+    let rest = skeleton.rest_positions_f64();
+    let root = order[0] as usize;
+    acc[root] = DQuat::IDENTITY;
+    for &j in &order[1..] {
+        let j = j as usize;
+        let p = parents[j] as usize;
+        let b = parent_bones[j] as usize;
+        let mut a = acc[p] * small_rotation(dtheta[b]);
+        let mut r = (a * rotations[b]).normalize();
+        let offset = rest[j] - rest[p];
+        if let Some(limit) = skeleton.limit(p) {
+            let reference = if p == root { offset } else { rotations[parent_bones[p] as usize] * offset };
+            if let Some(corr) = cone_correction(r * offset, reference, limit.cos_sin()) {
+                r = (corr * r).normalize();
+                a = corr * a;
+            }
+        }
+        acc[j] = a;
+        rotations[b] = r;
+        positions[j] = positions[p] + r * offset;
+    }
+}
+
+/// Recomputes every position from the root's and the bone rotations (a forward pass).
+pub(crate) fn forward(skeleton: &Skeleton, rotations: &[DQuat], positions: &mut [DVec3]) {
+    let order = skeleton.order();
+    let rest = skeleton.rest_positions_f64();
+    for &j in &order[1..] {
+        let j = j as usize;
+        let p = skeleton.parents()[j] as usize;
+        let b = skeleton.parent_bones()[j] as usize;
+        positions[j] = positions[p] + rotations[b] * (rest[j] - rest[p]);
+    }
+}
+
+/// The rotation bringing direction `current` back onto the cone of half-angle (cos, sin)
+/// around `reference`, or `None` when it is inside already.
+fn cone_correction(current: DVec3, reference: DVec3, (cos, sin): (f64, f64)) -> Option<DQuat> {
+    let c = current.normalize();
+    let r = reference.normalize();
+    let along = c.dot(r);
+    if along >= cos - 1e-12 {
+        return None;
+    }
+    let perp = c - r * along;
+    let len = perp.length();
+    let t = if len > 1e-12 { perp / len } else { r.any_orthonormal_vector() };
+    let target = (r * cos + t * sin).normalize();
+    Some(DQuat::from_rotation_arc(c, target))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_rotation_turns_about_the_axis_by_about_the_angle() {
+        let q = small_rotation(DVec3::new(0.0, 0.0, 0.1));
+        let (axis, angle) = q.to_axis_angle();
+        assert!(axis.distance(DVec3::Z) < 1e-12);
+        assert!(angle <= 0.1 && angle > 0.0999, "{angle}");
+        let v = rotation_vector_approx(q);
+        assert!(v.distance(DVec3::new(0.0, 0.0, 0.1)) < 1e-3);
+    }
+
+    #[test]
+    fn cone_correction_lands_on_the_cone_boundary() {
+        let (s, c) = 0.5f64.sin_cos();
+        let corr = cone_correction(DVec3::new(1.0, 1.0, 0.0), DVec3::Y, (c, s)).unwrap();
+        let d = corr * DVec3::new(1.0, 1.0, 0.0).normalize();
+        assert!((d.dot(DVec3::Y) - c).abs() < 1e-12);
+        assert!(d.z.abs() < 1e-12 && d.x > 0.0);
+        assert!(cone_correction(DVec3::new(0.1, 1.0, 0.0), DVec3::Y, (c, s)).is_none());
+        // Pointing straight back still gives a finite correction.
+        let corr = cone_correction(-DVec3::Y, DVec3::Y, (c, s)).unwrap();
+        assert!(((corr * -DVec3::Y).dot(DVec3::Y) - c).abs() < 1e-9);
+    }
+}

@@ -97,15 +97,15 @@ impl Default for SolveOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SolveStatus {
     /// Every goal is within tolerance.
-    Converged,
+    Converged = 0,
     /// No more progress, and no goal is out of reach: goals conflict, a joint limit blocks,
     /// or a local minimum.
-    Stalled,
+    Stalled = 1,
     /// No more progress because some goal is farther than the bones leading to it can reach;
     /// the skeleton rests as close as it gets.
-    Unreachable,
+    Unreachable = 2,
     /// The step budget ran out while still making progress.
-    MaxSteps,
+    MaxSteps = 3,
 }
 
 impl SolveStatus {

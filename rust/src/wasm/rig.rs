@@ -1,0 +1,269 @@
+//! `RawRig`: the IK rig for JavaScript (web/src/rig.ts wraps it). Joint positions, bone
+//! rotations and bones are read through views over WASM memory (pointer + length, no copy).
+//! Every input is checked here or in the core; errors become `JsError`s with the core
+//! message and leave the rig unchanged.
+
+use crate::ik::{Axes, Goal, GoalId, GoalKind, IkError, Rig, SolveOptions, SolverSettings};
+use crate::skeleton::Skeleton;
+use glam::DVec3;
+use wasm_bindgen::prelude::*;
+
+fn js(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+/// A skeleton with its pose, goals and solver, owned by WASM.
+#[wasm_bindgen]
+pub struct RawRig {
+    pub(crate) inner: Rig,
+    last_steps: u32,
+    last_error: f64,
+    last_max_rotation: f64,
+}
+
+impl RawRig {
+    fn wrap(inner: Rig) -> RawRig {
+        RawRig { inner, last_steps: 0, last_error: 0.0, last_max_rotation: 0.0 }
+    }
+
+    fn joint(&self, name: &str) -> Result<usize, JsError> {
+        self.inner.skeleton().joint_index(name).ok_or_else(|| js(IkError::UnknownJoint(name.to_string())))
+    }
+}
+
+#[wasm_bindgen]
+impl RawRig {
+    /// A rig from a JSON skeleton document (README, "Skeleton file format").
+    ///
+    /// # Errors
+    /// The parse or validation message.
+    #[wasm_bindgen(js_name = fromJSON)]
+    pub fn from_json(json: &str) -> Result<RawRig, JsError> {
+        Rig::from_json(json).map(RawRig::wrap).map_err(js)
+    }
+
+    /// A rig from an n × n adjacency matrix (row-major, non-zero = bone) and 3n positions.
+    ///
+    /// # Errors
+    /// The validation message.
+    #[wasm_bindgen(js_name = fromAdjacency)]
+    pub fn from_adjacency(adjacency: &[u8], positions: &[f32]) -> Result<RawRig, JsError> {
+        Skeleton::from_adjacency(adjacency, positions).map(|s| RawRig::wrap(Rig::new(s))).map_err(js)
+    }
+
+    #[wasm_bindgen(getter, js_name = jointCount)]
+    pub fn joint_count(&self) -> usize {
+        self.inner.skeleton().joint_count()
+    }
+
+    #[wasm_bindgen(getter, js_name = boneCount)]
+    pub fn bone_count(&self) -> usize {
+        self.inner.skeleton().bone_count()
+    }
+
+    /// The skeleton's display name.
+    #[wasm_bindgen(getter)]
+    pub fn name(&self) -> String {
+        self.inner.skeleton().name().to_string()
+    }
+
+    /// Joint names by index.
+    #[wasm_bindgen(js_name = jointNames)]
+    pub fn joint_names(&self) -> Vec<String> {
+        self.inner.skeleton().joint_names().to_vec()
+    }
+
+    /// The current root's index.
+    #[wasm_bindgen(getter)]
+    pub fn root(&self) -> usize {
+        self.inner.skeleton().root()
+    }
+
+    /// Makes the named joint the root.
+    ///
+    /// # Errors
+    /// Unknown joint.
+    #[wasm_bindgen(js_name = setRoot)]
+    pub fn set_root(&mut self, name: &str) -> Result<(), JsError> {
+        let j = self.joint(name)?;
+        self.inner.set_root(j).map_err(js)
+    }
+
+    /// Sets the goal of (joint, kind): axes bits x = 1, y = 2, z = 4; kind 0 = equality,
+    /// 1 = at least, 2 = at most. Returns the goal's id.
+    ///
+    /// # Errors
+    /// Unknown joint, bad axes or kind, non-finite target, bad weight, too many goals.
+    #[wasm_bindgen(js_name = setGoal)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn set_goal(&mut self, name: &str, x: f64, y: f64, z: f64, axes: u32, weight: f64, kind: u32) -> Result<u32, JsError> {
+        let joint = self.joint(name)?;
+        let axes = u8::try_from(axes)
+            .ok()
+            .and_then(Axes::from_bits)
+            .ok_or_else(|| JsError::new(&format!("axes must be a non-empty subset of x, y, z (bits 1..7), got {axes}")))?;
+        let kind = match kind {
+            0 => GoalKind::Equality,
+            1 => GoalKind::AtLeast,
+            2 => GoalKind::AtMost,
+            k => return Err(JsError::new(&format!("goal kind must be 0 (equality), 1 (atLeast) or 2 (atMost), got {k}"))),
+        };
+        let goal = Goal { joint, target: DVec3::new(x, y, z), axes, weight, kind };
+        self.inner.set_goal(goal).map(|id| id.0).map_err(js)
+    }
+
+    /// Moves an existing goal's target.
+    ///
+    /// # Errors
+    /// Unknown goal or non-finite target.
+    #[wasm_bindgen(js_name = setGoalTarget)]
+    pub fn set_goal_target(&mut self, id: u32, x: f64, y: f64, z: f64) -> Result<(), JsError> {
+        self.inner.set_goal_target(GoalId(id), DVec3::new(x, y, z)).map_err(js)
+    }
+
+    /// Removes a goal.
+    ///
+    /// # Errors
+    /// Unknown goal.
+    #[wasm_bindgen(js_name = removeGoal)]
+    pub fn remove_goal(&mut self, id: u32) -> Result<(), JsError> {
+        self.inner.remove_goal(GoalId(id)).map_err(js)
+    }
+
+    #[wasm_bindgen(js_name = clearGoals)]
+    pub fn clear_goals(&mut self) {
+        self.inner.clear_goals();
+    }
+
+    #[wasm_bindgen(getter, js_name = goalCount)]
+    pub fn goal_count(&self) -> usize {
+        self.inner.goals().count()
+    }
+
+    /// One elementary move; returns the largest goal error after it (metres).
+    pub fn step(&mut self) -> f64 {
+        let r = self.inner.step();
+        self.last_steps = 1;
+        self.last_error = r.error;
+        self.last_max_rotation = r.max_rotation;
+        r.error
+    }
+
+    /// Solves: `max_steps` a non-negative integer or +Infinity (unlimited), `tolerance` in
+    /// metres, `step_angle` in radians. Returns the status: 0 converged, 1 stalled,
+    /// 2 unreachable, 3 max steps; `lastSteps` and `lastError` give the rest.
+    ///
+    /// # Errors
+    /// Out-of-range numbers (nothing moves).
+    pub fn solve(&mut self, max_steps: f64, tolerance: f64, step_angle: f64) -> Result<u32, JsError> {
+        let max_steps = if max_steps == f64::INFINITY {
+            None
+        } else if max_steps.is_finite() && max_steps >= 0.0 && max_steps.fract() == 0.0 && max_steps <= u32::MAX as f64 {
+            Some(max_steps as u32)
+        } else {
+            return Err(JsError::new(&format!("maxSteps must be a non-negative integer or Infinity, got {max_steps}")));
+        };
+        let report = self.inner.solve(SolveOptions { max_steps, tolerance, step_angle }).map_err(js)?;
+        self.last_steps = report.steps;
+        self.last_error = report.error;
+        Ok(report.status as u32)
+    }
+
+    #[wasm_bindgen(getter, js_name = lastSteps)]
+    pub fn last_steps(&self) -> u32 {
+        self.last_steps
+    }
+
+    #[wasm_bindgen(getter, js_name = lastError)]
+    pub fn last_error(&self) -> f64 {
+        self.last_error
+    }
+
+    #[wasm_bindgen(getter, js_name = lastMaxRotation)]
+    pub fn last_max_rotation(&self) -> f64 {
+        self.last_max_rotation
+    }
+
+    /// The largest goal error now, metres.
+    #[wasm_bindgen(getter)]
+    pub fn error(&self) -> f64 {
+        self.inner.error()
+    }
+
+    /// Solver settings as [stepAngle, targetStep, dampingGain, dampingMin, restGain].
+    pub fn settings(&self) -> Vec<f64> {
+        let s = self.inner.settings();
+        vec![s.step_angle, s.target_step, s.damping_gain, s.damping_min, s.rest_gain]
+    }
+
+    /// Replaces the solver settings (same order as `settings()`).
+    ///
+    /// # Errors
+    /// A field out of range (nothing changes).
+    #[wasm_bindgen(js_name = setSettings)]
+    pub fn set_settings(&mut self, step_angle: f64, target_step: f64, damping_gain: f64, damping_min: f64, rest_gain: f64) -> Result<(), JsError> {
+        self.inner.set_settings(SolverSettings { step_angle, target_step, damping_gain, damping_min, rest_gain }).map_err(js)
+    }
+
+    /// Moves the whole skeleton by (x, y, z) metres.
+    ///
+    /// # Errors
+    /// Non-finite or out-of-range values.
+    pub fn translate(&mut self, x: f64, y: f64, z: f64) -> Result<(), JsError> {
+        self.inner.translate(DVec3::new(x, y, z)).map_err(js)
+    }
+
+    /// Back to the rest pose, the root staying where it is.
+    #[wasm_bindgen(js_name = resetPose)]
+    pub fn reset_pose(&mut self) {
+        self.inner.reset_pose();
+    }
+
+    /// Sets the pose from bone rotations (x, y, z, w per bone) and the root's position.
+    ///
+    /// # Errors
+    /// Wrong length or unusable numbers (nothing changes).
+    #[wasm_bindgen(js_name = setPose)]
+    pub fn set_pose(&mut self, rotations: &[f32], x: f64, y: f64, z: f64) -> Result<(), JsError> {
+        self.inner.set_pose(rotations, DVec3::new(x, y, z)).map_err(js)
+    }
+
+    /// Address of the joint positions (f32, x, y, z per joint).
+    #[wasm_bindgen(js_name = positionsPtr)]
+    pub fn positions_ptr(&self) -> *const f32 {
+        self.inner.positions().as_ptr()
+    }
+
+    #[wasm_bindgen(js_name = positionsLen)]
+    pub fn positions_len(&self) -> usize {
+        self.inner.positions().len()
+    }
+
+    /// Address of the bone rotations (f32, x, y, z, w per bone, rest-relative).
+    #[wasm_bindgen(js_name = boneRotationsPtr)]
+    pub fn bone_rotations_ptr(&self) -> *const f32 {
+        self.inner.bone_rotations().as_ptr()
+    }
+
+    #[wasm_bindgen(js_name = boneRotationsLen)]
+    pub fn bone_rotations_len(&self) -> usize {
+        self.inner.bone_rotations().len()
+    }
+
+    /// Address of the bones (u32 joint index pairs, document order).
+    #[wasm_bindgen(js_name = bonesPtr)]
+    pub fn bones_ptr(&self) -> *const u32 {
+        self.inner.bones().as_ptr()
+    }
+
+    #[wasm_bindgen(js_name = bonesLen)]
+    pub fn bones_len(&self) -> usize {
+        self.inner.bones().len()
+    }
+
+    /// Rest positions, x, y, z per joint (a copy: read once).
+    #[wasm_bindgen(js_name = restPositions)]
+    pub fn rest_positions(&self) -> Vec<f32> {
+        self.inner.skeleton().rest_positions().iter().flat_map(|p| p.to_array()).collect()
+    }
+}

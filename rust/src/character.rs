@@ -5,6 +5,7 @@
 use crate::field::{BodyDoc, Binding, Field};
 use crate::gait::{Gait, GaitDoc, GaitError};
 use crate::ik::Rig;
+use crate::mesh::{MeshBuffers, MeshSettings, MeshStats, Mesher, Resolution};
 use crate::skeleton::{Skeleton, SkeletonDoc};
 use serde::Deserialize;
 use std::fmt;
@@ -38,18 +39,31 @@ impl fmt::Display for CharacterError {
 impl std::error::Error for CharacterError {}
 
 /// A skeleton rig, its metaball body and (optionally) its walk.
-#[derive(Debug, Clone)]
 pub struct Character {
     pub name: String,
     pub rig: Rig,
     pub field: Field,
     pub binding: Binding,
     pub gait: Option<Gait>,
+    /// Iso value and resolution, from the body document (changeable by the app).
+    pub mesh_settings: MeshSettings,
+    pub mesher: Mesher,
+    pub mesh: MeshBuffers,
+}
+
+impl std::fmt::Debug for Character {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Character").field("name", &self.name).field("joints", &self.rig.skeleton().joint_count()).finish_non_exhaustive()
+    }
 }
 
 impl Character {
     /// The largest character file accepted, in bytes.
     pub const MAX_FILE_BYTES: usize = 8 << 20;
+    /// Vertex capacity of the body mesh (36 bytes each).
+    pub const MAX_VERTICES: usize = 1 << 17;
+    /// Triangle capacity of the body mesh (12 bytes each).
+    pub const MAX_TRIANGLES: usize = 1 << 18;
 
     /// Parses and validates a character file.
     ///
@@ -77,7 +91,15 @@ impl Character {
             .bind(rig.skeleton().joint_names(), rig.bones(), &rest)
             .map_err(|e| CharacterError(format!("body: {e}")))?;
         let gait = doc.gait.as_ref().map(|g| Gait::new(&mut rig, g)).transpose().map_err(|e: GaitError| CharacterError(e.to_string()))?;
-        let mut character = Character { name: doc.name, rig, field, binding, gait };
+        let resolution = match (doc.body.cell_size, doc.body.resolution) {
+            (Some(h), _) => Resolution::CellSize(h),
+            (None, Some(n)) => Resolution::Cells(n),
+            (None, None) => Resolution::Cells(64),
+        };
+        let mesh_settings = MeshSettings::new(doc.body.iso, resolution);
+        mesh_settings.validate().map_err(|e| CharacterError(format!("body: {e}")))?;
+        let mesh = MeshBuffers::new(Self::MAX_VERTICES, Self::MAX_TRIANGLES).map_err(CharacterError)?;
+        let mut character = Character { name: doc.name, rig, field, binding, gait, mesh_settings, mesher: Mesher::new(), mesh };
         character.place_body();
         Ok(character)
     }
@@ -91,6 +113,15 @@ impl Character {
             Some(g) => g.tick(&mut self.rig, dt),
             None => Ok(()),
         }
+    }
+
+    /// Places the body on the current pose and polygonises it into [`Character::mesh`].
+    ///
+    /// # Errors
+    /// The mesher's message for invalid settings (they are validated when set).
+    pub fn polygonize(&mut self) -> Result<MeshStats, String> {
+        self.place_body();
+        self.mesher.polygonize(&self.field, &self.mesh_settings, &mut self.mesh)
     }
 
     /// Moves every metaball source with its bone, from the rig's current pose.

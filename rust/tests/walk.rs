@@ -163,3 +163,73 @@ fn rejects_bad_gait_settings_and_files() {
     let e = Character::from_json(&PENGUIN[..PENGUIN.len() / 2]).unwrap_err().to_string();
     assert!(e.contains("character file"), "{e}");
 }
+
+/// Connected components of the mesh's triangles (through shared vertices), by union-find.
+fn components(c: &Character) -> usize {
+    let n = c.mesh.vertex_count();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
+        }
+        i
+    }
+    for t in c.mesh.triangles() {
+        for k in 1..3 {
+            let (a, b) = (find(&mut parent, t[0] as usize), find(&mut parent, t[k] as usize));
+            parent[a] = b;
+        }
+    }
+    let mut roots: Vec<usize> = c.mesh.triangles().map(|t| find(&mut parent, t[0] as usize)).collect();
+    roots.sort_unstable();
+    roots.dedup();
+    roots.len()
+}
+
+#[test]
+fn the_penguins_feet_stay_two_components_while_walking() {
+    let mut c = Character::from_json(PENGUIN).unwrap();
+    // The whole body is one surface (each foot joins it through its own leg), and near the
+    // ground it is two separate soles: the feet never fuse, even when they pass each other.
+    let stats = c.polygonize().unwrap();
+    assert!(stats.triangles > 1000 && !stats.overflow, "{stats:?}");
+    assert_eq!(components(&c), 1, "the penguin is one body");
+    c.gait.as_mut().unwrap().walk(&mut c.rig).unwrap();
+    let (l, r, _) = c.gait.as_ref().unwrap().joints();
+    let mut min_gap = f64::INFINITY;
+    for _ in 0..90 {
+        c.tick(1.0 / 60.0).unwrap();
+        c.polygonize().unwrap();
+        let p = c.rig.joint_positions();
+        min_gap = min_gap.min(p[l].distance(p[r]));
+        // Vertices near the ground (below the ankles) form exactly two islands: two feet.
+        assert_eq!(ground_islands(&c, 0.035), 2);
+    }
+    assert!(min_gap < 0.25);
+}
+
+/// Connected pieces of the part of the mesh below height `h` (triangles with all vertices
+/// below h): the soles of the feet.
+fn ground_islands(c: &Character, h: f32) -> usize {
+    let n = c.mesh.vertex_count();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
+        }
+        i
+    }
+    let low: Vec<[u32; 3]> = c.mesh.triangles().filter(|t| t.iter().all(|&v| c.mesh.position(v as usize)[1] < h)).collect();
+    for t in &low {
+        for k in 1..3 {
+            let (a, b) = (find(&mut parent, t[0] as usize), find(&mut parent, t[k] as usize));
+            parent[a] = b;
+        }
+    }
+    let mut roots: Vec<usize> = low.iter().map(|t| find(&mut parent, t[0] as usize)).collect();
+    roots.sort_unstable();
+    roots.dedup();
+    roots.len()
+}

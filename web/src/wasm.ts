@@ -82,7 +82,7 @@ type TypedArrayCtor<T> = { new (buffer: ArrayBufferLike, byteOffset: number, len
  * copies: the data must be read (or copied out) before the next call into WASM that could
  * grow memory.
  */
-export class WasmView<T extends Float32Array | Uint32Array> {
+export class WasmView<T extends Float32Array | Float64Array | Uint32Array> {
   private view: T | null = null;
   private buffer: ArrayBufferLike | null = null;
   private ptr = -1;
@@ -114,6 +114,11 @@ export class WasmView<T extends Float32Array | Uint32Array> {
 /** A Float32Array view over WASM memory (see {@link WasmView}). */
 export function f32View(ptrOf: () => number, lenOf: () => number): WasmView<Float32Array> {
   return new WasmView(Float32Array, ptrOf, lenOf);
+}
+
+/** A Float64Array view over WASM memory (see {@link WasmView}). */
+export function f64View(ptrOf: () => number, lenOf: () => number): WasmView<Float64Array> {
+  return new WasmView(Float64Array, ptrOf, lenOf);
 }
 
 /** A Uint32Array view over WASM memory (see {@link WasmView}). */

@@ -6,6 +6,7 @@
 //! Errors cross as `JsError` with the core error's message; nothing here panics on bad input.
 
 mod body;
+mod gait;
 mod rig;
 mod swing;
 

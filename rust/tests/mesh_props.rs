@@ -344,7 +344,7 @@ fn arb_ball() -> impl Strategy<Value = (Vec3, f32, f32, u8)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("MESH_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(24), ..ProptestConfig::default() })]
 
     /// Any mix of balls, capsules, subtractive sources and groups gives a closed, consistently
     /// wound manifold (every edge shared by exactly two triangles, in opposite directions) with
@@ -364,13 +364,15 @@ proptest! {
         for e in t.euler() { prop_assert!(e <= 2 && e % 2 == 0, "euler {:?}", t.euler()); }
     }
 
-    /// Positive balls centred on one line make a field decreasing away from the line: every
-    /// component is a topological sphere (Euler characteristic 2).
+    /// Positive blended balls centred on one line make a smooth field decreasing away from the
+    /// line: every component is a topological sphere (Euler characteristic 2). (Across the
+    /// crease of two max-combined groups, marching cubes' face ambiguity can open a handle,
+    /// so that case is covered by the watertightness property only.)
     #[test]
-    fn balls_on_a_line_give_spheres(dir in (-1f32..1.0, -1f32..1.0, 0.2f32..1.0), balls in prop::collection::vec((-0.6f32..0.6, 0.5f32..1.5, 0.15f32..0.4, 0u8..2), 1..6), h in 0.015f32..0.04) {
+    fn blended_balls_on_a_line_give_spheres(dir in (-1f32..1.0, -1f32..1.0, 0.2f32..1.0), balls in prop::collection::vec((-0.6f32..0.6, 0.5f32..1.5, 0.15f32..0.4), 1..6), h in 0.015f32..0.04) {
         let d = Vec3::new(dir.0, dir.1, dir.2).normalize();
-        let mut f = Field::with_groups(&["a", "b"]).unwrap();
-        for (t, s, r, g) in balls { f.add(Source::ball(d * t, s, r).in_group(g)).unwrap(); }
+        let mut f = Field::new();
+        for (t, s, r) in balls { f.add(Source::ball(d * t, s, r)).unwrap(); }
         let m = polygonize(&f, MeshSettings::new(0.5, Resolution::CellSize(h)));
         let t = topology(&m, 1e-10 * h * h);
         prop_assert_eq!(t.bad_edges, 0);

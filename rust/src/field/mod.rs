@@ -2,13 +2,14 @@
 //! and blend groups (issue 4).
 //!
 //! Sources blend (their contributions add) within a group and with the groups that group is
-//! declared to blend with; different groups that do not blend combine by `max` (a union), so
-//! two feet in separate groups stay two feet even when their supports overlap. Precisely,
-//! with `S_h(p)` the summed contribution of group h's sources and `blend(g)` the set of g
-//! and its partners:
+//! declared to blend with; groups that do not blend combine by `max` (a union), so two feet
+//! in separate groups stay two feet even when their supports overlap. A sum never mixes two
+//! groups that do not blend, even through a third that blends with both (a torso blending
+//! with each foot must not bridge the feet). Precisely, with `S_h(p)` the summed
+//! contribution of group h's sources and C the maximal cliques of the blend graph:
 //!
 //! ```text
-//! F_g(p) = Σ_{h ∈ blend(g)} S_h(p)        F(p) = max_g F_g(p)
+//! F(p) = max_{c ∈ C} Σ_{h ∈ c} S_h(p)
 //! ```
 //!
 //! Positions are in model space (metres). The surface is the iso-set `F = iso` with
@@ -190,7 +191,7 @@ pub struct Sample {
     pub gradient: Vec3,
     /// Colour blended from the winning group's sources, weighted by their contribution.
     pub color: [f32; 3],
-    /// The group g whose F_g is the maximum.
+    /// The lowest group of the winning blend set.
     pub group: u8,
 }
 
@@ -199,6 +200,35 @@ pub struct Sample {
 pub struct Field {
     sources: Vec<Source>,
     groups: Vec<Group>,
+    /// Maximal cliques of the blend graph, as group masks.
+    cliques: Vec<u32>,
+}
+
+/// The most blend sets (maximal cliques of the blend graph) a field accepts.
+pub const MAX_BLEND_SETS: usize = 256;
+
+/// Maximal cliques of a graph on ≤ 32 nodes given as neighbour masks (Bron–Kerbosch with
+/// pivoting on bit sets).
+fn maximal_cliques(adj: &[u32], out: &mut Vec<u32>) {
+    fn bk(r: u32, mut p: u32, mut x: u32, adj: &[u32], out: &mut Vec<u32>) {
+        if p == 0 && x == 0 {
+            out.push(r);
+            return;
+        }
+        let pivot = (p | x).trailing_zeros() as usize;
+        let mut todo = p & !adj[pivot];
+        while todo != 0 {
+            let v = todo.trailing_zeros() as usize;
+            todo &= todo - 1;
+            bk(r | 1 << v, p & adj[v], x & adj[v], adj, out);
+            p &= !(1 << v);
+            x |= 1 << v;
+        }
+    }
+    out.clear();
+    let all = if adj.len() == 32 { u32::MAX } else { (1u32 << adj.len()) - 1 };
+    bk(0, all, 0, adj, out);
+    out.sort_unstable();
 }
 
 impl Default for Field {
@@ -213,7 +243,7 @@ pub const DEFAULT_COLOR: [f32; 3] = [0.8, 0.8, 0.8];
 impl Field {
     /// An empty field with one group, "default" (index 0).
     pub fn new() -> Field {
-        Field { sources: Vec::new(), groups: vec![Group { name: "default".into(), color: DEFAULT_COLOR, blend: 1 }] }
+        Field { sources: Vec::new(), groups: vec![Group { name: "default".into(), color: DEFAULT_COLOR, blend: 1 }], cliques: vec![1] }
     }
 
     /// An empty field whose groups are exactly `names` (at least one), none blending yet.
@@ -224,7 +254,7 @@ impl Field {
         if names.is_empty() {
             return Err(FieldError::new("a field needs at least one group"));
         }
-        let mut f = Field { sources: Vec::new(), groups: Vec::new() };
+        let mut f = Field { sources: Vec::new(), groups: Vec::new(), cliques: Vec::new() };
         for n in names {
             f.add_group(n, DEFAULT_COLOR)?;
         }
@@ -247,6 +277,8 @@ impl Field {
         }
         let i = self.groups.len();
         self.groups.push(Group { name: name.to_string(), color, blend: 1 << i });
+        self.cliques.push(1 << i);
+        self.cliques.sort_unstable();
         Ok(i as u8)
     }
 
@@ -259,9 +291,25 @@ impl Field {
         if a as usize >= n || b as usize >= n {
             return Err(FieldError(format!("group {} does not exist (the field has {n})", a.max(b))));
         }
+        let before = (self.groups[a as usize].blend, self.groups[b as usize].blend);
         self.groups[a as usize].blend |= 1 << b;
         self.groups[b as usize].blend |= 1 << a;
+        let adj: Vec<u32> = self.groups.iter().enumerate().map(|(i, g)| g.blend & !(1 << i)).collect();
+        let mut cliques = Vec::new();
+        maximal_cliques(&adj, &mut cliques);
+        if cliques.len() > MAX_BLEND_SETS {
+            self.groups[a as usize].blend = before.0;
+            self.groups[b as usize].blend = before.1;
+            return Err(FieldError(format!("the blend graph has more than {MAX_BLEND_SETS} blend sets; declare fewer blends")));
+        }
+        self.cliques = cliques;
         Ok(())
+    }
+
+    /// The blend sets: maximal sets of groups that all blend with each other, as bit masks.
+    /// F is the max over these sets of the sum of their groups' contributions.
+    pub fn blend_sets(&self) -> &[u32] {
+        &self.cliques
     }
 
     /// Sets a group's colour.
@@ -380,8 +428,9 @@ impl GroupSums {
             return best;
         }
         let mut best_value = f32::NEG_INFINITY;
-        for (g, group) in field.groups.iter().enumerate() {
-            let mask = group.blend & self.present;
+        let mut best_mask = 0;
+        for &set in &field.cliques {
+            let mask = set & self.present;
             if mask == 0 {
                 continue;
             }
@@ -394,10 +443,11 @@ impl GroupSums {
             }
             if v > best_value {
                 best_value = v;
-                best.group = g as u8;
+                best_mask = mask;
             }
         }
-        let mask = field.groups[best.group as usize].blend & self.present;
+        best.group = best_mask.trailing_zeros() as u8;
+        let mask = best_mask;
         let (mut grad, mut w, mut c) = (Vec3::ZERO, 0.0, Vec3::ZERO);
         let mut m = mask;
         while m != 0 {
@@ -448,6 +498,20 @@ mod tests {
         assert!((f.value(p) - single).abs() < 1e-6, "max, not sum");
         f.set_blend(0, 1).unwrap();
         assert!((f.value(p) - 2.0 * single).abs() < 1e-6, "blended groups sum");
+    }
+
+    #[test]
+    fn a_group_blending_with_two_others_does_not_bridge_them() {
+        let mut f = Field::with_groups(&["torso", "footL", "footR"]).unwrap();
+        f.set_blend(0, 1).unwrap();
+        f.set_blend(0, 2).unwrap();
+        assert_eq!(f.blend_sets(), &[0b011, 0b101]);
+        f.add(Source::ball(Vec3::new(-0.1, 0.0, 0.0), 1.0, 0.5).in_group(1)).unwrap();
+        f.add(Source::ball(Vec3::new(0.1, 0.0, 0.0), 1.0, 0.5).in_group(2)).unwrap();
+        let single = Profile::new(Kernel::Polynomial, 1.0, 0.5, 0.0).value(0.01);
+        assert!((f.value(Vec3::ZERO) - single).abs() < 1e-6, "the feet do not sum through the torso");
+        f.set_blend(1, 2).unwrap();
+        assert_eq!(f.blend_sets(), &[0b111]);
     }
 
     #[test]

@@ -45,7 +45,7 @@ impl Grid {
 
 /// Stamped open-addressing map from a global edge id to a vertex index; "clearing" is a
 /// stamp increment.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, Clone)]
 struct EdgeHash {
     slots: Vec<u64>,
     values: Vec<u32>,
@@ -103,6 +103,7 @@ impl EdgeHash {
 }
 
 /// Scratch of one brick: field values, inside flags, per-group accumulators, edge cache.
+#[derive(Clone)]
 struct BrickScratch {
     value: Vec<f32>,
     inside: Vec<u8>,
@@ -136,8 +137,9 @@ impl BrickScratch {
 }
 
 /// The polygoniser and its reusable scratch. Create once, call [`Mesher::polygonize`] every
-/// frame: after the first calls have sized the scratch, it allocates nothing.
-#[derive(Default)]
+/// frame: after the first calls have sized the scratch, it allocates nothing. Cloning copies
+/// the scratch (a fresh `Mesher::new()` is as good).
+#[derive(Default, Clone)]
 pub struct Mesher {
     profiles: Vec<Profile>,
     support: Vec<(Vec3, Vec3)>,
@@ -377,8 +379,8 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Ve
         down[g] += vn.min(vf);
     }
     let (mut fmax, mut fmin) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
-    for group in field.groups() {
-        let mut m = group.blend & present;
+    for &set in field.blend_sets() {
+        let mut m = set & present;
         if m == 0 {
             continue;
         }
@@ -458,11 +460,11 @@ fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Vec3)], list:
     if single {
         return;
     }
-    // F = max over the groups touching this brick of the sum over their blend set.
-    let mut masks = [0u32; MAX_GROUPS];
+    // F = max over the blend sets touching this brick of the sum over the set.
+    let mut masks = [0u32; crate::field::MAX_BLEND_SETS];
     let mut nm = 0;
-    for group in field.groups() {
-        let m = group.blend & present;
+    for &set in field.blend_sets() {
+        let m = set & present;
         if m != 0 && !masks[..nm].contains(&m) {
             masks[nm] = m;
             nm += 1;

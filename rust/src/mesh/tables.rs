@@ -64,6 +64,13 @@ fn faces() -> [[u8; 4]; 6] {
     out
 }
 
+/// The two faces (bit axis·2 + side) that contain edge e.
+fn edge_faces(e: u8) -> u8 {
+    let (lower, _) = EDGES[e as usize];
+    let axis = e as usize / 4;
+    (0..3).filter(|&b| b != axis).fold(0, |m, b| m | 1 << (b * 2 + (lower as usize >> b & 1)))
+}
+
 fn build() -> CaseTable {
     let faces = faces();
     let mut t = CaseTable { edge_mask: [0; 256], tri_count: [0; 256], tris: [[0; 3 * MAX_TRIANGLES]; 256] };
@@ -110,6 +117,13 @@ fn build() -> CaseTable {
                 e = next[e] as usize;
             }
             assert_eq!(e, start, "case {case}: contour does not close");
+            // Fan from an apex such that no triangle lies within a face of the cell: the
+            // neighbour across an ambiguous face would make the same triangle back to back.
+            let k = ring.len();
+            let apex = (0..k)
+                .find(|&a| (1..k - 1).all(|i| edge_faces(ring[a]) & edge_faces(ring[(a + i) % k]) & edge_faces(ring[(a + i + 1) % k]) == 0))
+                .unwrap_or_else(|| panic!("case {case}: no fan apex keeps triangles off the faces"));
+            ring.rotate_left(apex);
             for i in 1..ring.len() - 1 {
                 // The loop runs counter-clockwise seen from outside (checked by a test).
                 let tri = [ring[0], ring[i], ring[i + 1]];
@@ -166,6 +180,16 @@ mod tests {
             let tb = &t.tris[b][..3];
             let rot = |x: &[u8]| [[x[0], x[1], x[2]], [x[1], x[2], x[0]], [x[2], x[0], x[1]]];
             assert!(rot(tb).contains(&[ta[0], ta[2], ta[1]]), "corner {c}: {ta:?} vs {tb:?}");
+        }
+    }
+
+    #[test]
+    fn no_triangle_lies_within_a_cell_face() {
+        let t = case_table();
+        for case in 0..256 {
+            for tri in t.tris[case][..3 * t.tri_count[case] as usize].chunks(3) {
+                assert_eq!(edge_faces(tri[0]) & edge_faces(tri[1]) & edge_faces(tri[2]), 0, "case {case}: {tri:?}");
+            }
         }
     }
 

@@ -1,0 +1,378 @@
+//! `RawBody`: the metaball body for JavaScript (web/src/body.ts). It owns the field, the
+//! optional rig binding, the mesher's scratch and the output buffers (allocated once at
+//! construction); JS reads positions, normals, colours and indices through views.
+//!
+//! Per frame: write the pose into the pose buffers (or call `place` with arrays), then
+//! `polygonize`; both allocate nothing once warm.
+
+use crate::field::{BodyDoc, Binding, Field, Kernel, Shape, Source};
+use crate::mesh::lanes::F4;
+use crate::mesh::{MeshBuffers, MeshSettings, MeshStats, Mesher, Resolution};
+use glam::Vec3;
+use wasm_bindgen::prelude::*;
+
+/// Default capacity: 131 072 vertices (4.5 MiB) and 262 144 triangles (3 MiB).
+pub const DEFAULT_MAX_VERTICES: u32 = 1 << 17;
+/// See [`DEFAULT_MAX_VERTICES`].
+pub const DEFAULT_MAX_TRIANGLES: u32 = 1 << 18;
+
+fn js(msg: impl AsRef<str>) -> JsError {
+    JsError::new(msg.as_ref())
+}
+
+/// A metaball body owned by WASM.
+#[wasm_bindgen]
+pub struct RawBody {
+    field: Field,
+    binding: Option<Binding>,
+    pose_positions: Vec<f32>,
+    pose_rotations: Vec<f32>,
+    mesher: Mesher,
+    out: MeshBuffers,
+    iso: f32,
+    cell_size: Option<f32>,
+    resolution: u32,
+    bounds: Option<(Vec3, Vec3)>,
+    stats: MeshStats,
+}
+
+impl RawBody {
+    fn with_field(field: Field, max_vertices: u32, max_triangles: u32) -> Result<RawBody, JsError> {
+        let mv = if max_vertices == 0 { DEFAULT_MAX_VERTICES } else { max_vertices };
+        let mt = if max_triangles == 0 { DEFAULT_MAX_TRIANGLES } else { max_triangles };
+        Ok(RawBody {
+            field,
+            binding: None,
+            pose_positions: Vec::new(),
+            pose_rotations: Vec::new(),
+            mesher: Mesher::new(),
+            out: MeshBuffers::new(mv as usize, mt as usize).map_err(js)?,
+            iso: 0.5,
+            cell_size: None,
+            resolution: 64,
+            bounds: None,
+            stats: MeshStats::default(),
+        })
+    }
+
+    fn color(r: f32, g: f32, b: f32) -> Result<Option<[f32; 3]>, JsError> {
+        if r.is_nan() || r < 0.0 {
+            return Ok(None);
+        }
+        if !(g.is_finite() && b.is_finite() && r.is_finite()) {
+            return Err(js("colour components must be finite"));
+        }
+        Ok(Some([r, g, b]))
+    }
+
+    fn kernel(code: u32) -> Result<Kernel, JsError> {
+        Kernel::from_code(code).ok_or_else(|| js(format!("unknown kernel code {code} (0 polynomial, 1 inverseSquare, 2 three)")))
+    }
+}
+
+#[wasm_bindgen]
+impl RawBody {
+    /// An empty body with one group ("default") and room for `max_vertices` vertices and
+    /// `max_triangles` triangles (0: the defaults, 131 072 and 262 144).
+    ///
+    /// # Errors
+    /// A capacity above 16 777 216.
+    #[wasm_bindgen(constructor)]
+    pub fn new(max_vertices: u32, max_triangles: u32) -> Result<RawBody, JsError> {
+        RawBody::with_field(Field::new(), max_vertices, max_triangles)
+    }
+
+    /// A body from a body document (JSON text) bound to a rig: `joint_names`, `bones` (pairs
+    /// of joint indices in the rig's order) and `rest_positions` (x, y, z per joint).
+    ///
+    /// # Errors
+    /// The document's parse or binding error, e.g. "source 3: bone hip–toe does not exist".
+    #[wasm_bindgen(js_name = fromDoc)]
+    pub fn from_doc(doc_json: &str, joint_names: Vec<String>, bones: &[u32], rest_positions: &[f32], max_vertices: u32, max_triangles: u32) -> Result<RawBody, JsError> {
+        let doc = BodyDoc::from_json(doc_json).map_err(|e| js(e.0))?;
+        let (field, binding) = doc.bind(&joint_names, bones, rest_positions).map_err(|e| js(e.0))?;
+        let mut body = RawBody::with_field(field, max_vertices, max_triangles)?;
+        if !(doc.iso.is_finite() && doc.iso > 0.0) {
+            return Err(js(format!("body document: iso must be a positive finite number, got {}", doc.iso)));
+        }
+        body.iso = doc.iso;
+        if let Some(h) = doc.cell_size {
+            if !(h.is_finite() && h > 0.0) {
+                return Err(js(format!("body document: cellSize must be a positive finite number of metres, got {h}")));
+            }
+            body.cell_size = Some(h);
+        }
+        if let Some(n) = doc.resolution {
+            body.resolution = n;
+        }
+        body.pose_positions = rest_positions.to_vec();
+        body.pose_rotations = [0.0, 0.0, 0.0, 1.0].repeat(binding.bone_count());
+        body.binding = Some(binding);
+        Ok(body)
+    }
+
+    /// True when this module was built with wasm simd128.
+    #[wasm_bindgen(js_name = simd)]
+    pub fn simd() -> bool {
+        F4::SIMD
+    }
+
+    /// Removes every source (keeps groups) and drops the rig binding.
+    pub fn clear(&mut self) {
+        self.field.clear();
+        self.binding = None;
+    }
+
+    /// Adds a group; returns its index.
+    ///
+    /// # Errors
+    /// A repeated name, more than 32 groups, or a non-finite colour.
+    #[wasm_bindgen(js_name = addGroup)]
+    pub fn add_group(&mut self, name: &str, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
+        let c = RawBody::color(r, g, b)?.unwrap_or(crate::field::DEFAULT_COLOR);
+        self.field.add_group(name, c).map(u32::from).map_err(|e| js(e.0))
+    }
+
+    /// Makes groups `a` and `b` blend (sum) with each other.
+    #[wasm_bindgen(js_name = setBlend)]
+    pub fn set_blend(&mut self, a: u32, b: u32) -> Result<(), JsError> {
+        let (a, b) = (u8::try_from(a).unwrap_or(u8::MAX), u8::try_from(b).unwrap_or(u8::MAX));
+        self.field.set_blend(a, b).map_err(|e| js(e.0))
+    }
+
+    /// The index of a group by name, or -1.
+    #[wasm_bindgen(js_name = groupIndex)]
+    pub fn group_index(&self, name: &str) -> i32 {
+        self.field.group_index(name).map_or(-1, i32::from)
+    }
+
+    #[wasm_bindgen(getter, js_name = groupCount)]
+    pub fn group_count(&self) -> u32 {
+        self.field.groups().len() as u32
+    }
+
+    #[wasm_bindgen(getter, js_name = sourceCount)]
+    pub fn source_count(&self) -> u32 {
+        self.field.sources().len() as u32
+    }
+
+    /// Adds a ball at (x, y, z) (metres); `radius` is the support radius (ignored by the
+    /// three kernel, which uses `subtract`); `kernel` 0 polynomial, 1 inverseSquare, 2 three;
+    /// colour (r, g, b) linear in [0, 1], r < 0 for the group's. Returns the source index.
+    ///
+    /// # Errors
+    /// NaN or infinite numbers, zero strength, negative radius, unknown group or kernel.
+    #[wasm_bindgen(js_name = addBall)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_ball(&mut self, x: f32, y: f32, z: f32, strength: f32, radius: f32, subtract: f32, group: u32, kernel: u32, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
+        let source = Source {
+            shape: Shape::Ball(Vec3::new(x, y, z)),
+            kernel: RawBody::kernel(kernel)?,
+            strength,
+            radius,
+            subtract,
+            group: u8::try_from(group).unwrap_or(u8::MAX),
+            color: RawBody::color(r, g, b)?,
+        };
+        self.field.add(source).map(|i| i as u32).map_err(|e| js(e.0))
+    }
+
+    /// Adds a capsule from (ax, ay, az) to (bx, by, bz); other arguments as `addBall`.
+    #[wasm_bindgen(js_name = addCapsule)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_capsule(&mut self, ax: f32, ay: f32, az: f32, bx: f32, by: f32, bz: f32, strength: f32, radius: f32, subtract: f32, group: u32, kernel: u32, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
+        let source = Source {
+            shape: Shape::Capsule(Vec3::new(ax, ay, az), Vec3::new(bx, by, bz)),
+            kernel: RawBody::kernel(kernel)?,
+            strength,
+            radius,
+            subtract,
+            group: u8::try_from(group).unwrap_or(u8::MAX),
+            color: RawBody::color(r, g, b)?,
+        };
+        self.field.add(source).map(|i| i as u32).map_err(|e| js(e.0))
+    }
+
+    /// True when the body follows a rig (made by `fromDoc`, not cleared since).
+    #[wasm_bindgen(getter)]
+    pub fn bound(&self) -> bool {
+        self.binding.is_some()
+    }
+
+    /// Address of the pose positions input (f32, 3 per joint): write the rig's joint
+    /// positions here, then call `placeFromPose`.
+    #[wasm_bindgen(js_name = posePositionsPtr)]
+    pub fn pose_positions_ptr(&self) -> *const f32 {
+        self.pose_positions.as_ptr()
+    }
+
+    #[wasm_bindgen(js_name = posePositionsLen)]
+    pub fn pose_positions_len(&self) -> usize {
+        self.pose_positions.len()
+    }
+
+    /// Address of the pose rotations input (f32, x, y, z, w per bone, rest-relative).
+    #[wasm_bindgen(js_name = poseRotationsPtr)]
+    pub fn pose_rotations_ptr(&self) -> *const f32 {
+        self.pose_rotations.as_ptr()
+    }
+
+    #[wasm_bindgen(js_name = poseRotationsLen)]
+    pub fn pose_rotations_len(&self) -> usize {
+        self.pose_rotations.len()
+    }
+
+    /// Moves the bound sources to the pose held in the pose buffers. Allocates nothing.
+    ///
+    /// # Errors
+    /// Not bound, or NaN in the pose (the sources then keep their previous place).
+    #[wasm_bindgen(js_name = placeFromPose)]
+    pub fn place_from_pose(&mut self) -> Result<(), JsError> {
+        let binding = self.binding.as_ref().ok_or_else(|| js("this body is not bound to a rig (use Body.forRig)"))?;
+        binding.place(&mut self.field, &self.pose_positions, &self.pose_rotations).map_err(|e| js(e.0))
+    }
+
+    /// Moves the bound sources to a pose given as arrays (copied in by wasm-bindgen).
+    ///
+    /// # Errors
+    /// As `placeFromPose`, plus wrong lengths.
+    pub fn place(&mut self, positions: &[f32], rotations: &[f32]) -> Result<(), JsError> {
+        let binding = self.binding.as_ref().ok_or_else(|| js("this body is not bound to a rig (use Body.forRig)"))?;
+        binding.place(&mut self.field, positions, rotations).map_err(|e| js(e.0))?;
+        self.pose_positions.copy_from_slice(positions);
+        self.pose_rotations.copy_from_slice(rotations);
+        Ok(())
+    }
+
+    /// Polygonises over a fixed box instead of the sources' support box (e.g. to match
+    /// three.js MarchingCubes' grid).
+    #[wasm_bindgen(js_name = setBounds)]
+    pub fn set_bounds(&mut self, min_x: f32, min_y: f32, min_z: f32, max_x: f32, max_y: f32, max_z: f32) -> Result<(), JsError> {
+        let (lo, hi) = (Vec3::new(min_x, min_y, min_z), Vec3::new(max_x, max_y, max_z));
+        if !(lo.is_finite() && hi.is_finite() && lo.cmplt(hi).all()) {
+            return Err(js(format!("box min {lo} must be below max {hi}, finite")));
+        }
+        self.bounds = Some((lo, hi));
+        Ok(())
+    }
+
+    /// Back to the box derived from the sources.
+    #[wasm_bindgen(js_name = clearBounds)]
+    pub fn clear_bounds(&mut self) {
+        self.bounds = None;
+    }
+
+    /// Polygonises the field. `iso` ≤ 0 or NaN: the body's (0.5, or the document's);
+    /// `cell_size` > 0 wins over `resolution` (cells along the longest side); both 0: the
+    /// document's cell size, else its resolution (64). Returns the triangle count.
+    ///
+    /// # Errors
+    /// Bad numbers or a grid too large (the mesh is then empty).
+    pub fn polygonize(&mut self, iso: f32, cell_size: f32, resolution: u32) -> Result<u32, JsError> {
+        let iso = if iso > 0.0 { iso } else if iso.is_nan() || iso == 0.0 { self.iso } else { iso };
+        let res = if cell_size > 0.0 || cell_size.is_infinite() {
+            Resolution::CellSize(cell_size)
+        } else if resolution > 0 {
+            Resolution::Cells(resolution)
+        } else if let Some(h) = self.cell_size {
+            Resolution::CellSize(h)
+        } else {
+            Resolution::Cells(self.resolution)
+        };
+        if cell_size < 0.0 {
+            return Err(js(format!("cell size must be a positive finite number of metres, got {cell_size}")));
+        }
+        let settings = MeshSettings { iso, resolution: res, bounds: self.bounds };
+        match self.mesher.polygonize(&self.field, &settings, &mut self.out) {
+            Ok(s) => {
+                self.stats = s;
+                Ok(s.triangles as u32)
+            }
+            Err(e) => {
+                self.stats = MeshStats::default();
+                Err(js(e))
+            }
+        }
+    }
+
+    #[wasm_bindgen(getter, js_name = vertexCount)]
+    pub fn vertex_count(&self) -> u32 {
+        self.out.vertex_count() as u32
+    }
+
+    #[wasm_bindgen(getter, js_name = triangleCount)]
+    pub fn triangle_count(&self) -> u32 {
+        self.out.triangle_count() as u32
+    }
+
+    /// True when the last mesh did not fit the buffers (it was cut short, still valid).
+    #[wasm_bindgen(getter)]
+    pub fn overflow(&self) -> bool {
+        self.out.overflow()
+    }
+
+    #[wasm_bindgen(getter, js_name = maxVertices)]
+    pub fn max_vertices(&self) -> u32 {
+        self.out.max_vertices() as u32
+    }
+
+    #[wasm_bindgen(getter, js_name = maxTriangles)]
+    pub fn max_triangles(&self) -> u32 {
+        self.out.max_triangles() as u32
+    }
+
+    /// The default iso value (document or 0.5).
+    #[wasm_bindgen(getter)]
+    pub fn iso(&self) -> f32 {
+        self.iso
+    }
+
+    /// Last grid: cells x, y, z, cell size, bricks, touched, evaluated.
+    #[wasm_bindgen(js_name = gridStats)]
+    pub fn grid_stats(&self) -> Vec<f32> {
+        let s = &self.stats;
+        vec![s.cells[0] as f32, s.cells[1] as f32, s.cells[2] as f32, s.cell_size, s.bricks as f32, s.bricks_touched as f32, s.bricks_evaluated as f32]
+    }
+
+    /// Address of the positions buffer (f32, 3 per vertex, full capacity).
+    #[wasm_bindgen(js_name = positionsPtr)]
+    pub fn positions_ptr(&self) -> *const f32 {
+        self.out.positions().as_ptr()
+    }
+
+    #[wasm_bindgen(js_name = positionsLen)]
+    pub fn positions_len(&self) -> usize {
+        self.out.positions().len()
+    }
+
+    #[wasm_bindgen(js_name = normalsPtr)]
+    pub fn normals_ptr(&self) -> *const f32 {
+        self.out.normals().as_ptr()
+    }
+
+    #[wasm_bindgen(js_name = normalsLen)]
+    pub fn normals_len(&self) -> usize {
+        self.out.normals().len()
+    }
+
+    #[wasm_bindgen(js_name = colorsPtr)]
+    pub fn colors_ptr(&self) -> *const f32 {
+        self.out.colors().as_ptr()
+    }
+
+    #[wasm_bindgen(js_name = colorsLen)]
+    pub fn colors_len(&self) -> usize {
+        self.out.colors().len()
+    }
+
+    /// Address of the index buffer (u32, 3 per triangle, full capacity).
+    #[wasm_bindgen(js_name = indicesPtr)]
+    pub fn indices_ptr(&self) -> *const u32 {
+        self.out.indices().as_ptr()
+    }
+
+    #[wasm_bindgen(js_name = indicesLen)]
+    pub fn indices_len(&self) -> usize {
+        self.out.indices().len()
+    }
+}

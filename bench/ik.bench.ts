@@ -1,0 +1,263 @@
+// IK: cold solves from the rest pose to 1 mm, our WASM damped least squares side by side with
+// three.js CCDIKSolver and closed-chain-ik (both in this Node process, on the same targets).
+// Chains of 8 and 20 bones with 3-DoF joints, 1 m long; a branched body with 4 goals at once.
+// Targets come from random poses of the same skeleton, so they are reachable.
+import { Bone, BufferGeometry, MeshBasicMaterial, Quaternion, Skeleton, SkinnedMesh, Vector3 } from 'three';
+import { CCDIKSolver, type IK } from 'three/examples/jsm/animation/CCDIKSolver.js';
+// The core entry: the package index also pulls in its WebWorker and three.js helpers.
+import { Goal, Joint, Link, Solver } from 'closed-chain-ik/src/core/index.js';
+
+/** closed-chain-ik's DOF values (its typings declare a const enum, unusable with isolatedModules). */
+const DOF = { X: 0, Y: 1, Z: 2, EX: 3, EY: 4, EZ: 5 } as const;
+import { Rig, type SkeletonDocument } from '../web/src/index.js';
+import { loadSkeg } from '../tests/support/wasm-node.js';
+import { rng, summarize, table } from './stats.js';
+import type { BenchSection } from './run.js';
+
+type V3 = [number, number, number];
+
+/** A tree of joints: parent index (-1 for the root) and offset from the parent at rest. */
+interface Tree {
+  name: string;
+  parents: number[];
+  offsets: V3[];
+  /** Joints that get a goal. */
+  goals: number[];
+}
+
+const TOLERANCE = 1e-3;
+const MAX_ITERATIONS = 100;
+const TARGETS = 200;
+const WARMUP = 20;
+
+function chain(bones: number): Tree {
+  return {
+    name: `chain of ${bones} bones`,
+    parents: Array.from({ length: bones + 1 }, (_, i) => i - 1),
+    offsets: Array.from({ length: bones + 1 }, (_, i): V3 => (i === 0 ? [0, 0, 0] : [0, 1 / bones, 0])),
+    goals: [bones],
+  };
+}
+
+/** A body: a 3-bone spine from the hip, two 4-bone arms from the chest, two 4-bone legs. Goals on hands and feet. */
+function body(): Tree {
+  const parents = [-1];
+  const offsets: V3[] = [[0, 1, 0]];
+  const limb = (from: number, dir: V3, n: number): number => {
+    let j = from;
+    for (let i = 0; i < n; i++) {
+      parents.push(j);
+      offsets.push(dir);
+      j = parents.length - 1;
+    }
+    return j;
+  };
+  const chest = limb(0, [0, 0.15, 0], 3);
+  const lhand = limb(chest, [0.1, -0.02, 0], 4);
+  const rhand = limb(chest, [-0.1, -0.02, 0], 4);
+  const lfoot = limb(0, [0.03, -0.24, 0], 4);
+  const rfoot = limb(0, [-0.03, -0.24, 0], 4);
+  return { name: 'branched body (20 bones, 4 goals)', parents, offsets, goals: [lhand, rhand, lfoot, rfoot] };
+}
+
+/** Targets for the tree's goals from random per-joint rotations (each joint turns its children). */
+function targets(tree: Tree, count: number, seed: number, maxAngle: number): V3[][] {
+  const rand = rng(seed);
+  const n = tree.parents.length;
+  const world = Array.from({ length: n }, () => new Quaternion());
+  const pos = Array.from({ length: n }, () => new Vector3());
+  const local = new Quaternion();
+  const axis = new Vector3();
+  const out: V3[][] = [];
+  for (let t = 0; t < count; t++) {
+    for (let j = 0; j < n; j++) {
+      const z = 2 * rand() - 1;
+      const phi = 2 * Math.PI * rand();
+      const r = Math.sqrt(1 - z * z);
+      axis.set(r * Math.cos(phi), z, r * Math.sin(phi));
+      local.setFromAxisAngle(axis, maxAngle * rand());
+      const p = tree.parents[j];
+      if (p < 0) {
+        pos[j].set(...tree.offsets[j]);
+        world[j].copy(local);
+      } else {
+        pos[j].set(...tree.offsets[j]).applyQuaternion(world[p]).add(pos[p]);
+        world[j].copy(world[p]).multiply(local);
+      }
+    }
+    out.push(tree.goals.map((g): V3 => [pos[g].x, pos[g].y, pos[g].z]));
+  }
+  return out;
+}
+
+interface Result {
+  ok: number;
+  times: number[];
+  errors: number[];
+}
+
+function dist(a: ArrayLike<number>, b: V3): number {
+  return Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
+
+/** Runs `solve` on every target set (after a warm-up), timing each call. */
+function measure(sets: V3[][], solve: (t: V3[]) => number): Result {
+  for (let i = 0; i < WARMUP; i++) solve(sets[i % sets.length]);
+  const r: Result = { ok: 0, times: [], errors: [] };
+  for (const t of sets) {
+    const t0 = performance.now();
+    const error = solve(t);
+    r.times.push(performance.now() - t0);
+    r.errors.push(error);
+    if (error <= TOLERANCE) r.ok++;
+  }
+  return r;
+}
+
+/** Our rig; `steps` collects the iterations of each solve. */
+function ours(tree: Tree, steps: number[]): (t: V3[]) => number {
+  const rest: V3[] = [];
+  tree.parents.forEach((p, j) => {
+    const o = tree.offsets[j];
+    rest.push(p < 0 ? [...o] : [rest[p][0] + o[0], rest[p][1] + o[1], rest[p][2] + o[2]]);
+  });
+  const doc: SkeletonDocument = {
+    joints: rest.map((position, j) => ({ name: `j${j}`, position })),
+    bones: tree.parents.flatMap((p, j) => (p < 0 ? [] : [[`j${p}`, `j${j}`] as const])),
+  };
+  const rig = Rig.fromJSON(doc);
+  const names = tree.goals.map((g) => `j${g}`);
+  const p = rig.positions();
+  return (t) => {
+    rig.resetPose();
+    for (let g = 0; g < names.length; g++) rig.setGoal(names[g], t[g]);
+    const r = rig.solve({ maxSteps: MAX_ITERATIONS, tolerance: TOLERANCE });
+    steps.push(r.steps);
+    let e = 0;
+    for (let g = 0; g < names.length; g++) e = Math.max(e, dist(p.subarray(3 * tree.goals[g]), t[g]));
+    return e;
+  };
+}
+
+function ccd(tree: Tree): (t: V3[]) => number {
+  const holder = new Bone();
+  const bones = tree.offsets.map((o) => {
+    const b = new Bone();
+    b.position.set(...o);
+    return b;
+  });
+  tree.parents.forEach((p, j) => (p < 0 ? holder : bones[p]).add(bones[j]));
+  const goalBones = tree.goals.map(() => new Bone());
+  for (const g of goalBones) holder.add(g);
+  const all = [holder, ...bones, ...goalBones];
+  const mesh = new SkinnedMesh(new BufferGeometry(), new MeshBasicMaterial());
+  mesh.add(holder);
+  mesh.bind(new Skeleton(all));
+  const iks: IK[] = tree.goals.map((g, k) => {
+    const links: { index: number }[] = [];
+    for (let j = tree.parents[g]; j >= 0; j = tree.parents[j]) links.push({ index: 1 + j });
+    return { target: 1 + bones.length + k, effector: 1 + g, links, iteration: 1 };
+  });
+  const solver = new CCDIKSolver(mesh, iks);
+  const v = new Vector3();
+  const error = (t: V3[]) => {
+    let e = 0;
+    for (let k = 0; k < t.length; k++) e = Math.max(e, dist(v.setFromMatrixPosition(bones[tree.goals[k]].matrixWorld).toArray(), t[k]));
+    return e;
+  };
+  return (t) => {
+    for (const b of bones) b.quaternion.identity();
+    goalBones.forEach((b, k) => b.position.set(...t[k]));
+    mesh.updateMatrixWorld(true);
+    let e = error(t);
+    for (let i = 0; i < MAX_ITERATIONS && e > TOLERANCE; i++) {
+      solver.update();
+      e = error(t);
+    }
+    return e;
+  };
+}
+
+function closedChain(tree: Tree): (t: V3[]) => number {
+  const links = tree.offsets.map(() => new Link());
+  const joints: Joint[] = [];
+  tree.parents.forEach((p, j) => {
+    if (p < 0) {
+      links[j].setPosition(...tree.offsets[j]);
+      return;
+    }
+    // One 3-DoF joint per bone, at the parent joint, as in our rig.
+    const joint = new Joint();
+    joint.setDoF(DOF.EX, DOF.EY, DOF.EZ);
+    links[p].addChild(joint);
+    links[j].setPosition(...tree.offsets[j]);
+    joint.addChild(links[j]);
+    joints.push(joint);
+  });
+  const goals = tree.goals.map((g) => {
+    const goal = new Goal();
+    goal.setDoF(DOF.X, DOF.Y, DOF.Z);
+    goal.makeClosure(links[g]);
+    return goal;
+  });
+  const solver = new Solver([links[0], ...goals]);
+  // Its default divergence test stops at once on a straight (singular) rest pose: disabled.
+  Object.assign(solver, { maxIterations: MAX_ITERATIONS, translationConvergeThreshold: TOLERANCE, stallThreshold: 1e-7, divergeThreshold: 1e9 });
+  const w = [0, 0, 0];
+  return (t) => {
+    for (const j of joints) j.setDoFValues(0, 0, 0);
+    goals.forEach((g, k) => g.setPosition(...t[k]));
+    solver.solve();
+    let e = 0;
+    for (let k = 0; k < t.length; k++) {
+      links[tree.goals[k]].getWorldPosition(w);
+      e = Math.max(e, dist(w, t[k]));
+    }
+    return e;
+  };
+}
+
+const us = (ms: number) => (ms * 1000).toFixed(ms < 0.01 ? 2 : 1);
+
+export default async function run(): Promise<BenchSection> {
+  loadSkeg();
+  const rows: (string | number)[][] = [];
+  const notes: string[] = [];
+  for (const [tree, seed, angle] of [[chain(8), 8, 0.8], [chain(20), 20, 0.5], [body(), 4, 0.6]] as const) {
+    const sets = targets(tree, TARGETS, seed, angle);
+    const steps: number[] = [];
+    const solvers: [string, (t: V3[]) => number][] = [
+      ['Skeg (WASM DLS)', ours(tree, steps)],
+      ['three.js CCDIKSolver', ccd(tree)],
+      ['closed-chain-ik', closedChain(tree)],
+    ];
+    let base = NaN;
+    for (const [name, solve] of solvers) {
+      const r = measure(sets, solve);
+      const s = summarize(r.times);
+      const err = summarize(r.errors);
+      if (Number.isNaN(base)) base = s.median;
+      rows.push([
+        tree.name,
+        name,
+        `${((100 * r.ok) / sets.length).toFixed(1)} %`,
+        us(s.median),
+        us(s.p95),
+        (err.median * 1000).toFixed(3),
+        Number.isNaN(base) || name.startsWith('Skeg') ? '1' : `${(s.median / base).toFixed(0)}×`,
+      ]);
+      if (name.startsWith('Skeg')) {
+        const st = summarize(steps.slice(WARMUP));
+        notes.push(`Skeg on the ${tree.name}: median ${st.median} iterations per solve, p95 ${st.p95}, max ${Math.max(...steps)}.`);
+      }
+      console.log(`${tree.name} / ${name}: ${r.ok}/${sets.length}, median ${us(s.median)} µs, p95 ${us(s.p95)} µs`);
+    }
+  }
+  notes.unshift(
+    `${TARGETS} targets per skeleton from random poses (seeded), each solve from the rest pose until every goal is within ${TOLERANCE * 1000} mm or ${MAX_ITERATIONS} iterations (CCD: ${MAX_ITERATIONS} \`update()\` calls of 1 iteration; closed-chain-ik: \`maxIterations = ${MAX_ITERATIONS}\`, no SVD). Time per solve includes resetting the pose and setting the targets; ${WARMUP} warm-up solves first.`,
+    'Skeg: default settings (damping 0.3·|e|, rest pull 0.05), `solve({ maxSteps: 100, tolerance: 1e-3 })`, step angle 0.5 rad. CCD turns each joint (all its children together); Skeg and closed-chain-ik have a 3-DoF joint per bone (the same for chains).',
+  );
+  const markdown =
+    table(['skeleton', 'solver', 'success (≤ 1 mm)', 'median µs', 'p95 µs', 'median error mm', 'median vs Skeg'], rows) + '\n\n' + notes.join('\n\n');
+  return { title: 'IK: cold solves to 1 mm', markdown };
+}

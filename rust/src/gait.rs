@@ -136,7 +136,9 @@ const RIGHT: usize = 1;
 const PHASE_TOLERANCE: f64 = 2e-5;
 /// Iteration budget of a phase's final solve (it converges in a few dozen).
 const PHASE_FINAL_STEPS: u32 = 400;
-/// Iterations per tick while a phase is under way.
+/// Longest sub-tick, seconds (a frame of 60 Hz).
+const SUB_TICK: f64 = 1.0 / 60.0;
+/// Iterations per sub-tick while a phase is under way.
 const TICK_STEPS: u32 = 6;
 /// Largest joint rotation per iteration during the walk (smooth motion).
 const TICK_STEP_ANGLE: f64 = 0.1;
@@ -392,12 +394,24 @@ impl Gait {
 
     /// Advances the walk by `dt` seconds (clamped to [0, 0.1]; NaN counts as 0): moves the
     /// goals along the current phase and takes a few IK iterations; at a phase's end, solves
-    /// to tolerance and moves on.
+    /// to tolerance and moves on. Long frames are cut into sub-ticks of at most 1/60 s, so the
+    /// motion (and how well the no-dip inequality is tracked) does not depend on the frame rate.
     pub fn tick(&mut self, rig: &mut Rig, dt: f64) -> Result<(), GaitError> {
+        let mut remaining = if dt.is_finite() { dt.clamp(0.0, 0.1) } else { 0.0 };
+        loop {
+            let sub = remaining.min(SUB_TICK);
+            self.sub_tick(rig, sub)?;
+            remaining -= sub;
+            if remaining <= 1e-9 {
+                return Ok(());
+            }
+        }
+    }
+
+    fn sub_tick(&mut self, rig: &mut Rig, dt: f64) -> Result<(), GaitError> {
         if self.phase == Phase::Standing {
             return Ok(());
         }
-        let dt = if dt.is_finite() { dt.clamp(0.0, 0.1) } else { 0.0 };
         let half = 0.5 * self.step_seconds;
         self.elapsed += dt;
         let done = self.elapsed >= half;

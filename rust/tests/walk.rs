@@ -233,3 +233,24 @@ fn ground_islands(c: &Character, h: f32) -> usize {
     roots.dedup();
     roots.len()
 }
+
+#[test]
+fn slow_frames_walk_the_same_without_dipping() {
+    // 10 fps frames are cut into 60 Hz sub-ticks: same steps, the head still does not dip.
+    let mut c = Character::from_json(PENGUIN).unwrap();
+    let stride = c.gait.as_ref().unwrap().stride();
+    let h0 = head(&c);
+    c.gait.as_mut().unwrap().set_walking(&mut c.rig, true).unwrap();
+    for _ in 0..60 {
+        c.tick(0.1).unwrap();
+    }
+    c.gait.as_mut().unwrap().set_walking(&mut c.rig, false).unwrap();
+    for _ in 0..30 {
+        c.tick(0.1).unwrap();
+    }
+    let s = c.gait.as_ref().unwrap().state(&c.rig);
+    assert_eq!(s.phase, Phase::Standing);
+    assert!(s.steps >= 8, "{} steps in 6 s", s.steps);
+    assert!(s.max_dip < 2e-4, "the head dipped by {} m", s.max_dip);
+    assert!((head(&c).z - h0.z - s.steps as f64 * stride / 2.0).abs() < 1e-3);
+}

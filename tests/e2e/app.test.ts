@@ -1,8 +1,10 @@
-// The built static site (dist/) in real headless Chromium, served from a nested folder of a
-// plain static server: it loads without console errors, renders with WebGL2, and the scene
-// computed in Rust each frame is on screen (pixels read back) and moving.
+// The app (dist/, served from a nested folder of a plain static server) in real headless
+// Chromium with WebGL2 on SwiftShader: it renders the metaball penguin, a joint follows the
+// mouse, Space walks one step, holding W walks, N / M switch character and mode. Screenshots
+// of each state go to test-output/.
 import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
+import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launch, nonBackgroundPixels, OUTPUT_DIR, type Browser } from '../support/browser.js';
 import { serveStatic, type StaticServer } from '../support/static-server.js';
@@ -21,54 +23,163 @@ afterAll(async () => {
   await server?.close();
 });
 
-describe('demo page', () => {
-  it('renders the Rust-computed skeleton with WebGL2 and no console errors', async () => {
-    const page = await browser.newPage();
-    await page.goto(server.url, { waitUntil: 'load' });
-    await page.waitForFunction(() => (window.skeg?.frames ?? 0) > 10, null, { timeout: 30_000 });
+async function open(query = '', width = 720, height = 480): Promise<Page> {
+  const page = await browser.newPage(width, height);
+  await page.goto(server.url + query, { waitUntil: 'load' });
+  await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
+  return page;
+}
 
-    const a = await page.evaluate(() => window.skeg!.positions());
-    await page.waitForTimeout(300);
-    const b = await page.evaluate(() => window.skeg!.positions());
-    expect(a.length).toBe(27);
-    const moved = Math.hypot(a[24] - b[24], a[25] - b[25], a[26] - b[26]);
-    expect(moved).toBeGreaterThan(1e-3);
+/** Waits until the viewer has drawn `n` more frames. */
+async function frames(page: Page, n: number): Promise<void> {
+  const start = await page.evaluate(() => window.skeg!.viewer.frames);
+  await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, start + n, { timeout: 60_000 });
+}
 
+function gaitState(page: Page) {
+  return page.evaluate(() => window.skeg!.viewer.character!.state()!);
+}
+
+describe('the app', () => {
+  it('renders the metaball penguin with WebGL2 and no console errors', async () => {
+    const page = await open();
     const pixels = await nonBackgroundPixels(page);
     expect(pixels.webgl2).toBe(true);
-    expect(pixels.differing / pixels.total).toBeGreaterThan(0.005);
-
-    // The orange joint spheres are drawn (not only the grid).
-    const orange = await page.evaluate(() => {
+    expect(pixels.differing / pixels.total).toBeGreaterThan(0.05);
+    // Orange feet and beak, black body: the body's vertex colours reached the screen.
+    const colours = await page.evaluate(() => {
       const c = document.querySelector('canvas')!;
       const off = new OffscreenCanvas(c.width, c.height);
       const ctx = off.getContext('2d')!;
       ctx.drawImage(c, 0, 0);
       const d = ctx.getImageData(0, 0, c.width, c.height).data;
-      let n = 0;
-      for (let i = 0; i < d.length; i += 4) if (d[i] > 150 && d[i + 1] > 60 && d[i + 1] < 200 && d[i + 2] < 110) n++;
-      return n;
+      let orange = 0;
+      let dark = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (d[i]! > 170 && d[i + 1]! > 70 && d[i + 1]! < 170 && d[i + 2]! < 90) orange++;
+        if (d[i]! < 40 && d[i + 1]! < 40 && d[i + 2]! < 50) dark++;
+      }
+      return { orange, dark };
     });
-    expect(orange).toBeGreaterThan(200);
-
-    await page.screenshot({ path: join(OUTPUT_DIR, 'foundation-demo.png') });
-    expect(await page.locator('#fps').textContent()).toMatch(/\d+ fps/);
+    expect(colours.orange).toBeGreaterThan(300);
+    expect(colours.dark).toBeGreaterThan(3000);
+    const mesh = await page.evaluate(() => window.skeg!.viewer.times.triangles);
+    expect(mesh).toBeGreaterThan(3000);
+    expect(await page.locator('#fps').textContent()).toMatch(/fps .* IK .* mesh .* render/);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'app-walk-mode.png') });
     expect(browser.errors).toEqual([]);
     await page.close();
   });
 
-  it('follows the canvas size when the window is resized', async () => {
-    const page = await browser.newPage(640, 480);
-    await page.goto(server.url, { waitUntil: 'load' });
-    await page.waitForFunction(() => (window.skeg?.frames ?? 0) > 2, null, { timeout: 30_000 });
-    await page.setViewportSize({ width: 500, height: 300 });
-    await page.waitForFunction(() => document.querySelector('canvas')!.clientWidth === 500);
-    await page.waitForTimeout(200);
-    const size = await page.evaluate(() => {
-      const c = document.querySelector('canvas')!;
-      return { w: c.width / devicePixelRatio, h: c.height / devicePixelRatio };
+  it('drags a joint with the mouse: it follows the cursor and bones keep their lengths', async () => {
+    const page = await open('?mode=interactive');
+    const before = await page.evaluate(() => {
+      const r = window.skeg!.viewer.character!.rig;
+      return { positions: Array.from(r.positions()), bones: Array.from(r.bones()), index: r.jointIndex('flipperL') };
     });
-    expect(size).toEqual({ w: 500, h: 300 });
+    const box = (await page.locator('canvas').boundingBox())!;
+    const [sx, sy] = await page.evaluate(() => window.skeg!.viewer.jointScreenPosition('flipperL'));
+    await page.mouse.move(box.x + sx, box.y + sy);
+    await frames(page, 1);
+    expect(await page.evaluate(() => window.skeg!.viewer.status)).toContain('drag a joint');
+    await page.mouse.down();
+    const [tx, ty] = [sx + 45, sy - 70];
+    for (let k = 1; k <= 6; k++) {
+      await page.mouse.move(box.x + sx + ((tx - sx) * k) / 6, box.y + sy + ((ty - sy) * k) / 6);
+      await frames(page, 1);
+    }
+    await frames(page, 12);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'app-drag.png') });
+    await page.mouse.up();
+    await frames(page, 2);
+
+    const after = await page.evaluate(() => ({
+      screen: window.skeg!.viewer.jointScreenPosition('flipperL'),
+      positions: Array.from(window.skeg!.viewer.character!.rig.positions()),
+      status: window.skeg!.viewer.status,
+    }));
+    // The joint ended under the cursor (a few pixels, the IK converges to 0.1 mm).
+    expect(Math.hypot(after.screen[0] - tx, after.screen[1] - ty)).toBeLessThan(6);
+    const j = before.index;
+    const moved = Math.hypot(after.positions[3 * j]! - before.positions[3 * j]!, after.positions[3 * j + 1]! - before.positions[3 * j + 1]!);
+    expect(moved).toBeGreaterThan(0.05);
+    const length = (p: number[], a: number, b: number) => Math.hypot(p[3 * a]! - p[3 * b]!, p[3 * a + 1]! - p[3 * b + 1]!, p[3 * a + 2]! - p[3 * b + 2]!);
+    for (let i = 0; i < before.bones.length; i += 2) {
+      const [a, b] = [before.bones[i]!, before.bones[i + 1]!];
+      expect(Math.abs(length(after.positions, a, b) - length(before.positions, a, b))).toBeLessThan(1e-5);
+    }
+    expect(after.status).toMatch(/solver: (converged|moving|stalled|unreachable)/);
+    // Releasing keeps the pose.
+    await frames(page, 5);
+    const kept = await page.evaluate(() => Array.from(window.skeg!.viewer.character!.rig.positions()));
+    expect(kept[3 * j]).toBeCloseTo(after.positions[3 * j]!, 6);
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('walks one step per press of Space, and continuously while W is held', async () => {
+    const page = await open('', 560, 380);
+    const start = await gaitState(page);
+    expect(start.steps).toBe(0);
+    await page.keyboard.press('Space');
+    await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.steps >= 1 && window.skeg!.viewer.character!.state()!.phase === 'standing', null, { timeout: 60_000 });
+    const one = await gaitState(page);
+    const stride = await page.evaluate(() => window.skeg!.viewer.character!.gait!.stride);
+    expect(one.steps).toBe(1);
+    expect(one.head[2] - start.head[2]).toBeCloseTo(stride / 2, 3);
+    expect(one.maxRailError).toBeLessThan(1e-4);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'app-one-step.png') });
+
+    await page.keyboard.down('KeyW');
+    await page.waitForTimeout(1000);
+    const held = await gaitState(page);
+    expect(held.walking).toBe(true);
+    await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.steps >= 3, null, { timeout: 60_000 });
+    await page.keyboard.up('KeyW');
+    await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.phase === 'standing', null, { timeout: 60_000 });
+    const done = await gaitState(page);
+    expect(done.walking).toBe(false);
+    expect(done.steps).toBeGreaterThanOrEqual(3);
+    expect(done.head[2] - start.head[2]).toBeCloseTo((done.steps * stride) / 2, 3);
+    expect(done.maxDip).toBeLessThan(2e-4);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'app-walked.png') });
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('switches character (N) and mode (M), keeping settings in the URL', async () => {
+    const page = await open('?iso=0.55', 560, 380);
+    await page.keyboard.press('KeyN');
+    await page.waitForFunction(() => window.skeg!.characterName === 'barbapapa' && window.skeg!.viewer.character!.name === 'barbapapa', null, { timeout: 30_000 });
+    await frames(page, 2);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'app-barbapapa.png') });
+    await page.keyboard.press('KeyN');
+    await page.waitForFunction(() => window.skeg!.viewer.character!.name === 'nose guy', null, { timeout: 30_000 });
+    await page.keyboard.press('KeyM');
+    await frames(page, 2);
+    expect(await page.evaluate(() => window.skeg!.viewer.settings.mode)).toBe('interactive');
+    await page.screenshot({ path: join(OUTPUT_DIR, 'app-noseguy-interactive.png') });
+    const url = new URL(page.url());
+    expect(url.searchParams.get('character')).toBe('noseguy');
+    expect(url.searchParams.get('mode')).toBe('interactive');
+    expect(url.searchParams.get('iso')).toBe('0.55');
+    // A shared link restores the state.
+    const copy = await open(url.search, 480, 320);
+    expect(await copy.evaluate(() => [window.skeg!.viewer.character!.name, window.skeg!.viewer.settings.mode, window.skeg!.viewer.settings.iso])).toEqual(['nose guy', 'interactive', 0.55]);
+    expect(browser.errors).toEqual([]);
+    await copy.close();
+    await page.close();
+  });
+
+  it('ignores bad URL settings with a visible note and keeps working', async () => {
+    const page = await open('?iso=NaN&mode=fly&steps=1e9&character=%3Cscript%3E', 480, 320);
+    const note = await page.locator('#error').textContent();
+    expect(note).toContain('Ignored URL settings');
+    expect(note).toContain('iso=NaN');
+    expect(await page.evaluate(() => [window.skeg!.viewer.settings.iso, window.skeg!.viewer.settings.mode, window.skeg!.viewer.character!.name])).toEqual([0.5, 'walk', 'penguin']);
+    await page.keyboard.press('Slash');
+    expect(await page.locator('.skeg-help').isVisible()).toBe(true);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'app-help.png') });
     expect(browser.errors).toEqual([]);
     await page.close();
   });

@@ -1,110 +1,128 @@
-// The demo app (foundation slice): a chain of joints and bones computed in Rust each frame,
-// drawn by three.js from views over WASM memory, with OrbitControls, an fps readout and a
-// resize-aware canvas. Imports only the public library entry.
+// The demo app: the original's two modes in one page. Interactive: drag any joint of the
+// skeleton (pins, root). Walk: the metaball penguin walks on its rails with the keyboard.
+// Settings and mode live in the URL. Imports only the public library entry.
 
 import {
-  AmbientLight, Color, DirectionalLight, GridHelper, InstancedMesh, LineBasicMaterial, LineSegments,
-  Matrix4, MeshStandardMaterial, PerspectiveCamera, Scene, SphereGeometry, WebGLRenderer,
-} from 'three';
-import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { DynamicLines, Swing, init, version } from '../src/index.js';
+  CHARACTER_NAMES, Viewer, createHelp, createPanel, formatUrlState, init, parseUrlState, version,
+  type ViewerSettings,
+} from '../src/index.js';
 
-const stage = document.getElementById('stage')!;
+const stageEl = document.getElementById('stage')!;
 const fpsEl = document.getElementById('fps')!;
 const statusEl = document.getElementById('status')!;
+const errorEl = document.getElementById('error')!;
+const nameEl = document.getElementById('character-name')!;
 
-/** State the browser tests read (window.skeg). */
-interface AppState {
+/** What the browser tests read and drive (window.skeg). */
+export interface AppHandle {
   ready: boolean;
   version: string;
-  frames: number;
-  jointCount: number;
-  positions: () => number[];
+  viewer: Viewer;
+  characterName: string;
+  errors: string[];
+  loadCharacter(name: string): Promise<void>;
 }
 declare global {
-  interface Window { skeg?: AppState }
+  interface Window {
+    skeg?: AppHandle;
+  }
+}
+
+let errorTimer = 0;
+function showError(message: string): void {
+  errorEl.textContent = message;
+  errorEl.hidden = false;
+  clearTimeout(errorTimer);
+  errorTimer = window.setTimeout(() => (errorEl.hidden = true), 8000);
 }
 
 async function main(): Promise<void> {
   await init();
-  const renderer = new WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(Math.min(devicePixelRatio, 2));
-  stage.appendChild(renderer.domElement);
+  const initial = parseUrlState(location.search);
+  let characterName = initial.character;
+  const errors: string[] = [];
+  const help = createHelp();
+  document.body.appendChild(help.element);
 
-  const scene = new Scene();
-  scene.background = new Color(0x1d2330);
-  const camera = new PerspectiveCamera(45, 1, 0.05, 100);
-  camera.position.set(2.6, 1.9, 3.4);
-  const controls = new OrbitControls(camera, renderer.domElement);
-  controls.target.set(0, 0.9, 0);
-  controls.enableDamping = true;
-  controls.update();
-
-  scene.add(new AmbientLight(0xffffff, 0.6));
-  const sun = new DirectionalLight(0xffffff, 2.2);
-  sun.position.set(3, 5, 2);
-  scene.add(sun);
-  scene.add(new GridHelper(6, 12, 0x4a5670, 0x2c3445));
-
-  const swing = new Swing(9, 0.22);
-  const lines = new DynamicLines(swing.jointCount, swing.jointCount - 1);
-  scene.add(new LineSegments(lines.geometry, new LineBasicMaterial({ color: 0xf2f5fa })));
-  const joints = new InstancedMesh(
-    new SphereGeometry(0.045, 20, 14),
-    new MeshStandardMaterial({ color: 0xffa040, roughness: 0.45 }),
-    swing.jointCount,
-  );
-  joints.frustumCulled = false;
-  scene.add(joints);
-  const m = new Matrix4();
-
-  function resize(): void {
-    const { clientWidth: w, clientHeight: h } = stage;
-    renderer.setSize(w, h, false);
-    camera.aspect = w / Math.max(1, h);
-    camera.updateProjectionMatrix();
-  }
-  new ResizeObserver(resize).observe(stage);
-  resize();
-
-  const state: AppState = {
-    ready: false,
-    version: version(),
-    frames: 0,
-    jointCount: swing.jointCount,
-    positions: () => Array.from(swing.positions()),
+  const syncUrl = (settings: ViewerSettings) => {
+    history.replaceState(null, '', `${location.pathname}${formatUrlState(characterName, settings)}${location.hash}`);
   };
-  window.skeg = state;
-  statusEl.textContent = `Skeg ${state.version} — drag to orbit`;
 
-  let last = performance.now();
-  let fpsFrames = 0;
-  let fpsStart = last;
-  renderer.setAnimationLoop((now) => {
-    swing.setTime(now / 1000);
-    const p = swing.positions();
-    lines.update(p, swing.bones());
-    for (let i = 0; i < swing.jointCount; i++) {
-      m.makeTranslation(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
-      joints.setMatrixAt(i, m);
-    }
-    joints.instanceMatrix.needsUpdate = true;
-    controls.update();
-    renderer.render(scene, camera);
-    state.frames++;
-    state.ready = true;
-    fpsFrames++;
-    if (now - fpsStart > 500) {
-      fpsEl.textContent = `${((fpsFrames * 1000) / (now - fpsStart)).toFixed(0)} fps · ${(now - last).toFixed(1)} ms`;
-      fpsFrames = 0;
-      fpsStart = now;
-    }
-    last = now;
+  const viewer = new Viewer(stageEl, initial.settings, {
+    onError: (message) => {
+      errors.push(message);
+      showError(message);
+    },
+    onStatus: (text) => (statusEl.textContent = text),
+    onSettings: (settings) => {
+      syncUrl(settings);
+      panel?.refresh();
+    },
+    onCharacter: (c) => (nameEl.textContent = `· ${c.name}`),
   });
+
+  const loadCharacter = async (name: string) => {
+    await viewer.load(name);
+    characterName = name;
+    panel?.setCharacter(name);
+    syncUrl(viewer.settings);
+  };
+
+  let panel: ReturnType<typeof createPanel> | null = null;
+  panel = createPanel(viewer, {
+    character: characterName,
+    onCharacter: (name) => void loadCharacter(name).catch(() => panel?.setCharacter(characterName)),
+    onChange: syncUrl,
+    onHelp: () => help.toggle(),
+  });
+
+  await viewer.load(characterName);
+  if (initial.ignored.length > 0) showError(`Ignored URL settings: ${initial.ignored.join(', ')}`);
+
+  const onKey = (e: KeyboardEvent, down: boolean) => {
+    if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
+    if (down && !e.repeat && (e.code === 'Slash' || e.code === 'KeyH') && !e.ctrlKey && !e.metaKey && !e.altKey) {
+      help.toggle();
+      e.preventDefault();
+      return;
+    }
+    if (down && !e.repeat && e.code === 'KeyN' && !e.ctrlKey && !e.metaKey && !e.altKey) {
+      const next = CHARACTER_NAMES[(CHARACTER_NAMES.indexOf(characterName as (typeof CHARACTER_NAMES)[number]) + 1) % CHARACTER_NAMES.length]!;
+      void loadCharacter(next).catch(() => undefined);
+      e.preventDefault();
+      return;
+    }
+    if (down && e.code === 'Escape' && help.visible()) {
+      help.toggle(false);
+      return;
+    }
+    viewer.handleKey(e, down);
+  };
+  window.addEventListener('keydown', (e) => onKey(e, true));
+  window.addEventListener('keyup', (e) => onKey(e, false));
+  window.addEventListener('blur', () => viewer.character?.gait?.setWalking(false));
+
+  window.skeg = {
+    ready: true,
+    version: version(),
+    viewer,
+    get characterName() {
+      return characterName;
+    },
+    errors,
+    loadCharacter,
+  };
+
+  viewer.start();
+  setInterval(() => {
+    const t = viewer.times;
+    fpsEl.textContent = `${t.fps.toFixed(0)} fps · ${t.frame.toFixed(1)} ms/frame — IK ${t.ik.toFixed(2)} · mesh ${t.mesh.toFixed(2)} · render ${t.render.toFixed(2)} ms · ${t.triangles.toLocaleString('en')} triangles`;
+  }, 250);
 }
 
 main().catch((e: unknown) => {
-  statusEl.textContent = `Skeg failed to start: ${e instanceof Error ? e.message : String(e)}`;
-  statusEl.classList.add('error');
+  const message = `Skeg failed to start: ${e instanceof Error ? e.message : String(e)}`;
+  statusEl.textContent = message;
+  showError(message);
   console.error(e);
 });

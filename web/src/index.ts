@@ -9,3 +9,9 @@ export { Gait, type GaitDocument, type GaitPhase, type GaitState } from './gait.
 export { Character, parseCharacter, MAX_CHARACTER_BYTES, type CharacterDocument } from './character.js';
 export { SkeletonView, JOINT_COLORS, type JointState } from './render/skeleton-view.js';
 export { JointDrag, type JointDragHandlers } from './controls/joint-drag.js';
+export { Viewer, DEFAULT_SETTINGS, CHARACTER_NAMES, characterUrl, fetchCharacter, type ViewerMode, type ViewerSettings, type FrameTimes, type ViewerCallbacks } from './viewer/viewer.js';
+export { Stage, type StageOptions } from './viewer/stage.js';
+export { KEY_BINDINGS, POINTER_HELP, type KeyAction, type KeyBinding } from './controls/keys.js';
+export { createHelp } from './ui/help.js';
+export { createPanel, type PanelOptions } from './ui/panel.js';
+export { parseUrlState, formatUrlState, type UrlState } from './ui/url-state.js';

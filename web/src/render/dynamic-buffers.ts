@@ -23,6 +23,7 @@ export class DynamicMesh {
   readonly geometry = new BufferGeometry();
   private readonly position: BufferAttribute;
   private readonly normal: BufferAttribute;
+  private readonly color: BufferAttribute;
   private readonly index: BufferAttribute;
   /** Set when an update did not fit; the mesh then shows the part that fitted. */
   overflowed = false;
@@ -30,6 +31,7 @@ export class DynamicMesh {
   constructor(readonly maxVertices: number, readonly maxTriangles: number) {
     this.position = dynamicAttribute(new Float32Array(maxVertices * 3), 3);
     this.normal = dynamicAttribute(new Float32Array(maxVertices * 3), 3);
+    this.color = dynamicAttribute(new Float32Array(maxVertices * 3), 3);
     this.index = dynamicAttribute(new Uint32Array(maxTriangles * 3), 1);
     this.geometry.setAttribute('position', this.position);
     this.geometry.setAttribute('normal', this.normal);
@@ -37,11 +39,16 @@ export class DynamicMesh {
     this.geometry.setDrawRange(0, 0);
   }
 
+  /** The per-vertex colour attribute (linear RGB); add it to the geometry to use vertex colours. */
+  colorAttribute(): BufferAttribute {
+    return this.color;
+  }
+
   /**
    * Uploads `vertexCount` vertices and `triangleCount` triangles from WASM views.
    * Triangles that reference vertices past the capacity are not drawn.
    */
-  update(positions: Float32Array, normals: Float32Array, indices: Uint32Array, vertexCount: number, triangleCount: number): void {
+  update(positions: Float32Array, normals: Float32Array, indices: Uint32Array, vertexCount: number, triangleCount: number, colors?: Float32Array): void {
     const v = Math.min(vertexCount, this.maxVertices);
     const t = Math.min(triangleCount, this.maxTriangles);
     const overflow = v < vertexCount || t < triangleCount;
@@ -51,6 +58,7 @@ export class DynamicMesh {
     this.overflowed = overflow;
     upload(this.position, positions, v * 3);
     upload(this.normal, normals, v * 3);
+    if (colors) upload(this.color, colors, v * 3);
     // Vertex overflow would leave indices pointing past the attribute: draw nothing then.
     const drawn = v < vertexCount ? 0 : t;
     upload(this.index, indices, drawn * 3);

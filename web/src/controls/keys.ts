@@ -1,0 +1,57 @@
+// Every key and mouse action of the viewer, in one table: the keyboard handler dispatches from
+// it and the help overlay is generated from it, so the two never disagree.
+
+export type KeyAction =
+  | 'step' | 'walk' | 'turnLeft' | 'turnRight' | 'follow' | 'cameraFront' | 'cameraSide' | 'cameraTop'
+  | 'zoomIn' | 'zoomOut' | 'mode' | 'nextCharacter' | 'body' | 'skeleton' | 'wireframe' | 'reset' | 'help';
+
+export interface KeyBinding {
+  action: KeyAction;
+  /** `KeyboardEvent.code` values. */
+  codes: string[];
+  /** How the help shows it. */
+  label: string;
+  description: string;
+  /** Only in this mode (both when absent). */
+  mode?: 'walk' | 'interactive';
+  /** Held: the action starts on keydown and stops on keyup. */
+  hold?: boolean;
+}
+
+export const KEY_BINDINGS: KeyBinding[] = [
+  { action: 'step', codes: ['Space'], label: 'Space', description: 'one walk step (presses during a step queue one more)', mode: 'walk' },
+  { action: 'walk', codes: ['KeyW', 'ArrowUp'], label: 'W / ↑ (hold)', description: 'walk continuously', mode: 'walk', hold: true },
+  { action: 'turnLeft', codes: ['KeyA', 'ArrowLeft'], label: 'A / ←', description: 'turn left 15°', mode: 'walk' },
+  { action: 'turnRight', codes: ['KeyD', 'ArrowRight'], label: 'D / →', description: 'turn right 15°', mode: 'walk' },
+  { action: 'follow', codes: ['KeyF'], label: 'F', description: 'camera follows the character (on/off)' },
+  { action: 'cameraFront', codes: ['Digit1'], label: '1', description: 'camera: front' },
+  { action: 'cameraSide', codes: ['Digit2'], label: '2', description: 'camera: side' },
+  { action: 'cameraTop', codes: ['Digit3'], label: '3', description: 'camera: above' },
+  { action: 'zoomIn', codes: ['Equal', 'NumpadAdd'], label: '+', description: 'zoom in' },
+  { action: 'zoomOut', codes: ['Minus', 'NumpadSubtract'], label: '−', description: 'zoom out' },
+  { action: 'mode', codes: ['KeyM'], label: 'M', description: 'switch mode (interactive / walk)' },
+  { action: 'nextCharacter', codes: ['KeyN'], label: 'N', description: 'next character' },
+  { action: 'body', codes: ['KeyB'], label: 'B', description: 'show the metaball body' },
+  { action: 'skeleton', codes: ['KeyK'], label: 'K', description: 'show the skeleton' },
+  { action: 'wireframe', codes: ['KeyX'], label: 'X', description: 'wireframe body' },
+  { action: 'reset', codes: ['KeyR'], label: 'R', description: 'reset the pose and the camera' },
+  { action: 'help', codes: ['Slash', 'KeyH'], label: '? / H', description: 'show or hide this help' },
+];
+
+/** Mouse actions (for the help; handled by JointDrag and OrbitControls). */
+export const POINTER_HELP: { label: string; description: string; mode?: 'walk' | 'interactive' }[] = [
+  { label: 'drag a joint', description: 'move it; the skeleton follows by IK', mode: 'interactive' },
+  { label: 'Shift + click a joint', description: 'pin / unpin it (pinned joints stay put)', mode: 'interactive' },
+  { label: 'Alt (or Ctrl) + click a joint', description: 'make it the root (fixed point)', mode: 'interactive' },
+  { label: 'drag elsewhere', description: 'orbit the camera' },
+  { label: 'right drag / wheel', description: 'pan / zoom' },
+];
+
+const byCode = new Map<string, KeyBinding>();
+for (const b of KEY_BINDINGS) for (const c of b.codes) byCode.set(c, b);
+
+/** The binding of a key event, if any (ignores events with Ctrl / Meta / Alt held). */
+export function bindingFor(e: KeyboardEvent): KeyBinding | undefined {
+  if (e.ctrlKey || e.metaKey || e.altKey) return undefined;
+  return byCode.get(e.code);
+}

@@ -1,0 +1,51 @@
+// The settings panel (lil-gui): character, mode, body resolution / iso / kernel, what to show,
+// solver steps and damping. Changes go to the viewer and, through `onChange`, to the URL.
+
+import GUI from 'lil-gui';
+import { CHARACTER_NAMES, type Viewer, type ViewerSettings } from '../viewer/viewer.js';
+
+export interface PanelOptions {
+  container?: HTMLElement;
+  character: string;
+  onCharacter(name: string): void;
+  onChange(settings: ViewerSettings): void;
+  onHelp?(): void;
+}
+
+/** A lil-gui panel bound to `viewer.settings`; call `refresh()` after outside changes. */
+export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; refresh(): void; setCharacter(name: string): void } {
+  const gui = new GUI({ title: 'Skeg', container: options.container, width: 250 });
+  const model = { ...viewer.settings, character: options.character, cellMm: viewer.settings.cellSize * 1000, step: () => viewer.act('step'), reset: () => viewer.act('reset'), help: () => options.onHelp?.() };
+  const push = (patch: Partial<ViewerSettings>) => {
+    viewer.applySettings(patch);
+    options.onChange(viewer.settings);
+  };
+  gui.add(model, 'character', [...CHARACTER_NAMES]).name('character').onChange((v: string) => options.onCharacter(v));
+  gui.add(model, 'mode', { walk: 'walk', interactive: 'interactive' }).name('mode').onChange((v: ViewerSettings['mode']) => push({ mode: v }));
+  const body = gui.addFolder('Body');
+  body.add(model, 'showBody').name('show body').onChange((v: boolean) => push({ showBody: v }));
+  body.add(model, 'wireframe').onChange((v: boolean) => push({ wireframe: v }));
+  body.add(model, 'cellMm', 0, 60, 1).name('cell size (mm, 0 = file)').onFinishChange((v: number) => push({ cellSize: v / 1000 }));
+  body.add(model, 'iso', 0.1, 0.9, 0.01).name('iso value').onFinishChange((v: number) => push({ iso: v }));
+  body.add(model, 'kernel', { 'from the file': 'file', 'polynomial (1 − r²/R²)³': 'polynomial', 'seed 1/r² (cut off)': 'inverseSquare' }).onChange((v: ViewerSettings['kernel']) => push({ kernel: v }));
+  const skel = gui.addFolder('Skeleton and solver');
+  skel.add(model, 'showSkeleton').name('show skeleton').onChange((v: boolean) => push({ showSkeleton: v }));
+  skel.add(model, 'solverSteps', 1, 30, 1).name('IK steps / frame').onChange((v: number) => push({ solverSteps: v }));
+  skel.add(model, 'damping', 0.01, 2, 0.01).name('damping gain').onFinishChange((v: number) => push({ damping: v }));
+  const walk = gui.addFolder('Walk');
+  walk.add(model, 'follow').name('camera follows').onChange((v: boolean) => push({ follow: v }));
+  walk.add(model, 'step').name('one step (Space)');
+  gui.add(model, 'reset').name('reset pose (R)');
+  gui.add(model, 'help').name('help (?)');
+  return {
+    gui,
+    refresh() {
+      Object.assign(model, viewer.settings, { cellMm: viewer.settings.cellSize * 1000 });
+      gui.controllersRecursive().forEach((c) => c.updateDisplay());
+    },
+    setCharacter(name: string) {
+      model.character = name;
+      gui.controllersRecursive().forEach((c) => c.updateDisplay());
+    },
+  };
+}

@@ -6,6 +6,7 @@ import {
   CHARACTER_NAMES, Viewer, createHelp, createPanel, formatUrlState, init, parseUrlState, version,
   type ViewerSettings,
 } from '../src/index.js';
+import { createIoActions, type IoActions } from './io-actions.js';
 
 const stageEl = document.getElementById('stage')!;
 const fpsEl = document.getElementById('fps')!;
@@ -21,6 +22,8 @@ export interface AppHandle {
   characterName: string;
   errors: string[];
   loadCharacter(name: string): Promise<void>;
+  /** Record, export, import, keyframes (web/app/io-actions.ts). */
+  io: IoActions;
 }
 declare global {
   interface Window {
@@ -68,8 +71,18 @@ async function main(): Promise<void> {
     syncUrl(viewer.settings);
   };
 
+  const io = createIoActions(viewer, {
+    showError,
+    showNote: (text) => (statusEl.textContent = text),
+    indicator: document.getElementById('recording')!,
+    indicatorTime: document.getElementById('recording-time')!,
+    picker: document.getElementById('import-file') as HTMLInputElement,
+  });
+
   let panel: ReturnType<typeof createPanel> | null = null;
   panel = createPanel(viewer, {
+    file: io.panel.file,
+    keyframes: io.panel.keyframes,
     character: characterName,
     onCharacter: (name) => void loadCharacter(name).catch(() => panel?.setCharacter(characterName)),
     onChange: syncUrl,
@@ -96,6 +109,7 @@ async function main(): Promise<void> {
       help.toggle(false);
       return;
     }
+    if (io.handleKey(e, down)) return;
     viewer.handleKey(e, down);
   };
   window.addEventListener('keydown', (e) => onKey(e, true));
@@ -111,6 +125,7 @@ async function main(): Promise<void> {
     },
     errors,
     loadCharacter,
+    io,
   };
 
   viewer.start();

@@ -3,7 +3,8 @@
 
 export type KeyAction =
   | 'step' | 'walk' | 'turnLeft' | 'turnRight' | 'follow' | 'cameraFront' | 'cameraSide' | 'cameraTop'
-  | 'zoomIn' | 'zoomOut' | 'mode' | 'nextCharacter' | 'body' | 'skeleton' | 'wireframe' | 'reset' | 'help';
+  | 'zoomIn' | 'zoomOut' | 'mode' | 'nextCharacter' | 'body' | 'skeleton' | 'wireframe' | 'reset' | 'help'
+  | 'record' | 'saveKeyframe' | 'playKeyframes';
 
 export interface KeyBinding {
   action: KeyAction;
@@ -35,6 +36,9 @@ export const KEY_BINDINGS: KeyBinding[] = [
   { action: 'skeleton', codes: ['KeyK'], label: 'K', description: 'show the skeleton' },
   { action: 'wireframe', codes: ['KeyX'], label: 'X', description: 'wireframe body' },
   { action: 'reset', codes: ['KeyR'], label: 'R', description: 'reset the pose and the camera' },
+  { action: 'record', codes: ['KeyV'], label: 'V', description: 'record a WebM video of the canvas (again: stop and download)' },
+  { action: 'saveKeyframe', codes: ['KeyJ'], label: 'J', description: 'save the pose as a keyframe' },
+  { action: 'playKeyframes', codes: ['KeyP'], label: 'P', description: 'play the keyframes (interpolated by IK)' },
   { action: 'help', codes: ['Slash', 'KeyH'], label: '? / H', description: 'show or hide this help' },
 ];
 

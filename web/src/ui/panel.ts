@@ -1,5 +1,6 @@
 // The settings panel (lil-gui): character, mode, body resolution / iso / kernel, what to show,
-// solver steps and damping. Changes go to the viewer and, through `onChange`, to the URL.
+// solver steps and damping; when given, the File (record, export, import) and Keyframes
+// folders. Changes go to the viewer and, through `onChange`, to the URL.
 
 import GUI from 'lil-gui';
 import { CHARACTER_NAMES, type Viewer, type ViewerSettings } from '../viewer/viewer.js';
@@ -10,6 +11,28 @@ export interface PanelOptions {
   onCharacter(name: string): void;
   onChange(settings: ViewerSettings): void;
   onHelp?(): void;
+  /** Buttons of the "File" folder (absent: no folder). */
+  file?: PanelFileActions;
+  /** Buttons of the "Keyframes" folder (absent: no folder). */
+  keyframes?: PanelKeyframeActions;
+}
+
+export interface PanelFileActions {
+  /** Starts or stops recording the canvas. */
+  record(): void;
+  exportGlb(): void;
+  exportSkeleton(): void;
+  exportCharacter(): void;
+  /** Opens the file picker. */
+  importFile(): void;
+}
+
+export interface PanelKeyframeActions {
+  save(): void;
+  play(): void;
+  clear(): void;
+  /** Keyframes saved so far (shown, polled). */
+  count(): number;
 }
 
 /** A lil-gui panel bound to `viewer.settings`; call `refresh()` after outside changes. */
@@ -35,6 +58,24 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
   const walk = gui.addFolder('Walk');
   walk.add(model, 'follow').name('camera follows').onChange((v: boolean) => push({ follow: v }));
   walk.add(model, 'step').name('one step (Space)');
+  if (options.file) {
+    const f = options.file;
+    const file = gui.addFolder('File');
+    file.add(f, 'record').name('record / stop video (V)');
+    file.add(f, 'exportGlb').name('export body .glb');
+    file.add(f, 'exportSkeleton').name('export skeleton + pose .json');
+    file.add(f, 'exportCharacter').name('export posed character .json');
+    file.add(f, 'importFile').name('import skeleton / character…');
+  }
+  if (options.keyframes) {
+    const k = options.keyframes;
+    const frames = gui.addFolder('Keyframes');
+    const shown = { get saved() { return `${k.count()} saved`; } };
+    frames.add(shown, 'saved').name('keyframes').disable().listen();
+    frames.add(k, 'save').name('save pose (J)');
+    frames.add(k, 'play').name('play (P)');
+    frames.add(k, 'clear').name('clear');
+  }
   gui.add(model, 'reset').name('reset pose (R)');
   gui.add(model, 'help').name('help (?)');
   return {

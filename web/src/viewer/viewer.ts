@@ -468,6 +468,9 @@ export class Viewer {
       case 'nextCharacter':
       case 'help':
       case 'walk':
+      case 'record':
+      case 'saveKeyframe':
+      case 'playKeyframes':
         break; // handled by the owner (app / element) or by hold
     }
   }

@@ -98,7 +98,9 @@ impl Rig {
     /// # Errors
     /// [`IkError::Skeleton`] with [`SkeletonError::JointIndex`] when out of range.
     pub fn set_root(&mut self, root: usize) -> Result<(), IkError> {
-        self.skeleton.set_root(root).map_err(IkError::from)
+        self.skeleton.set_root(root).map_err(IkError::from)?;
+        self.gain = self.settings.damping_gain;
+        Ok(())
     }
 
     fn check_goal(&self, goal: &Goal) -> Result<(), IkError> {
@@ -161,6 +163,7 @@ impl Rig {
         let i = self.goal_ids.iter().position(|&g| g == id).ok_or(IkError::UnknownGoal(id.0))?;
         self.goals.remove(i);
         self.goal_ids.remove(i);
+        self.gain = self.settings.damping_gain;
         Ok(())
     }
 
@@ -168,6 +171,7 @@ impl Rig {
     pub fn clear_goals(&mut self) {
         self.goals.clear();
         self.goal_ids.clear();
+        self.gain = self.settings.damping_gain;
     }
 
     /// The current goals, in the order they were added.
@@ -268,6 +272,7 @@ impl Rig {
     /// [`IkError::Setting`] for a non-positive tolerance or a bad step angle (nothing moves).
     pub fn solve(&mut self, options: SolveOptions) -> Result<SolveReport, IkError> {
         options.validate()?;
+        self.gain = self.settings.damping_gain;
         let budget = options.max_steps.unwrap_or(SolveOptions::UNLIMITED_CAP);
         let mut steps = 0;
         let mut cost = self.cost();
@@ -324,6 +329,7 @@ impl Rig {
         for p in &mut self.positions {
             *p += delta;
         }
+        self.gain = self.settings.damping_gain;
         self.publish();
         Ok(())
     }
@@ -333,6 +339,7 @@ impl Rig {
     pub fn reset_pose(&mut self) {
         self.rotations.fill(DQuat::IDENTITY);
         pose::forward(&self.skeleton, &self.rotations, &mut self.positions);
+        self.gain = self.settings.damping_gain;
         self.publish();
     }
 
@@ -361,6 +368,7 @@ impl Rig {
         }
         self.positions[self.skeleton.root()] = root_position;
         pose::forward(&self.skeleton, &self.rotations, &mut self.positions);
+        self.gain = self.settings.damping_gain;
         self.publish();
         Ok(())
     }

@@ -14,6 +14,9 @@ import { SkeletonView } from '../render/skeleton-view.js';
 import { JointDrag } from '../controls/joint-drag.js';
 import { bindingFor, type KeyAction } from '../controls/keys.js';
 import { Stage } from './stage.js';
+import { BUILT_IN_CHARACTERS, isBuiltIn } from '../characters.js';
+
+export { CHARACTER_NAMES } from '../characters.js';
 
 export type ViewerMode = 'interactive' | 'walk';
 
@@ -22,6 +25,8 @@ export interface ViewerSettings {
   mode: ViewerMode;
   /** Cell size of the body's grid in metres; 0 = the character file's. */
   cellSize: number;
+  /** Cells along the body's longest side (used when `cellSize` is 0); 0 = the file's. */
+  resolution: number;
   /** Iso value of the body surface. */
   iso: number;
   /** Kernel of the body's sources: 'file' keeps each source's own. */
@@ -35,11 +40,14 @@ export interface ViewerSettings {
   damping: number;
   /** Camera follows the character in walk mode. */
   follow: boolean;
+  /** Walk continuously (walk mode) without a key held. */
+  autoWalk: boolean;
 }
 
 export const DEFAULT_SETTINGS: ViewerSettings = {
   mode: 'walk',
   cellSize: 0,
+  resolution: 0,
   iso: 0.5,
   kernel: 'file',
   showSkeleton: false,
@@ -48,6 +56,7 @@ export const DEFAULT_SETTINGS: ViewerSettings = {
   solverSteps: 4,
   damping: 0.3,
   follow: true,
+  autoWalk: false,
 };
 
 /** Frame-time split in milliseconds (exponential moving averages). */
@@ -75,8 +84,6 @@ export interface ViewerCallbacks {
   onCharacter?(character: Character): void;
 }
 
-/** The built-in characters, by name, relative to the page (public/characters/). */
-export const CHARACTER_NAMES = ['penguin', 'barbapapa', 'noseguy'] as const;
 
 const TURN_STEP = (15 * Math.PI) / 180;
 const MAX_JOINTS = 512;
@@ -99,15 +106,23 @@ function withKernel(doc: CharacterDocument, kernel: ViewerSettings['kernel'], is
   return { ...doc, body: { ...doc.body, kernel: kernel === 'three' ? 'polynomial' : kernel, sources } };
 }
 
-/** Resolves a character name or URL against the page (names → characters/NAME.json). */
-export function characterUrl(nameOrUrl: string, base: string | URL = document.baseURI): string {
-  if ((CHARACTER_NAMES as readonly string[]).includes(nameOrUrl)) return new URL(`characters/${nameOrUrl}.json`, base).href;
-  return new URL(nameOrUrl, base).href;
+/** Resolves a character URL against the page. */
+export function characterUrl(url: string, base: string | URL = document.baseURI): string {
+  return new URL(url, base).href;
 }
 
-/** Fetches and parses a character file, with messages a user can act on. */
+/**
+ * A built-in character by name (no fetch), or a character file fetched from a URL, parsed,
+ * with messages a user can act on.
+ */
 export async function fetchCharacter(nameOrUrl: string, base?: string | URL): Promise<CharacterDocument> {
-  const url = characterUrl(nameOrUrl, base);
+  if (isBuiltIn(nameOrUrl)) return BUILT_IN_CHARACTERS[nameOrUrl];
+  let url: string;
+  try {
+    url = characterUrl(nameOrUrl, base);
+  } catch {
+    throw new Error(`'${nameOrUrl}' is neither a built-in character (${Object.keys(BUILT_IN_CHARACTERS).join(', ')}) nor a URL`);
+  }
   let response: Response;
   try {
     response = await fetch(url);
@@ -115,7 +130,12 @@ export async function fetchCharacter(nameOrUrl: string, base?: string | URL): Pr
     throw new Error(`could not fetch character '${nameOrUrl}' (${url}): ${e instanceof Error ? e.message : String(e)}`);
   }
   if (!response.ok) throw new Error(`could not fetch character '${nameOrUrl}': HTTP ${response.status} for ${url}`);
-  return parseCharacter(await response.text());
+  const text = await response.text();
+  try {
+    return parseCharacter(text);
+  } catch (e) {
+    throw new Error(`${url}: ${e instanceof Error ? e.message : String(e)}`);
+  }
 }
 
 export class Viewer {
@@ -203,6 +223,7 @@ export class Viewer {
     this.skeleton.clearStates();
     this.refreshJointStates(-1);
     this.resetCamera();
+    this.updateWalking();
     this.update(0);
     this.setStatus(`${character.name}: ${this.settings.mode === 'walk' ? (character.gait ? 'Space to step, hold W to walk' : 'no gait: switch to interactive mode') : 'drag a joint'}`);
     this.callbacks.onCharacter?.(character);
@@ -242,6 +263,7 @@ export class Viewer {
     const before = this.settings;
     this.settings = { ...before, ...patch };
     if (patch.mode !== undefined && patch.mode !== before.mode) this.enterMode(patch.mode);
+    if (patch.autoWalk !== undefined && patch.autoWalk !== before.autoWalk) this.updateWalking();
     if ((patch.kernel !== undefined && patch.kernel !== before.kernel) || (patch.iso !== undefined && before.kernel === 'inverseSquare' && patch.iso !== before.iso)) {
       if (this.character) {
         try {
@@ -407,7 +429,7 @@ export class Viewer {
     if (binding.hold) {
       if (down) this.walkHeld.add(e.code);
       else this.walkHeld.delete(e.code);
-      this.character?.gait?.setWalking(this.walkHeld.size > 0);
+      this.updateWalking();
       return true;
     }
     if (!down || (e.repeat && binding.action !== 'zoomIn' && binding.action !== 'zoomOut')) return true;
@@ -417,6 +439,24 @@ export class Viewer {
       this.callbacks.onError?.(err instanceof Error ? err.message : String(err));
     }
     return true;
+  }
+
+  /** Forgets held keys (focus lost): continuous walking stops unless auto-walk is on. */
+  releaseKeys(): void {
+    this.walkHeld.clear();
+    this.updateWalking();
+  }
+
+  private updateWalking(): void {
+    const c = this.character;
+    if (!c?.gait || this.settings.mode !== 'walk') return;
+    c.gait.setWalking(this.settings.autoWalk || this.walkHeld.size > 0);
+  }
+
+  /** Turns user input (orbit, joint dragging) on or off; keys are the owner's to route. */
+  setInteractive(on: boolean): void {
+    this.stage.controls.enabled = on;
+    this.drag.enabled = on;
   }
 
   /** Performs a key action (also used by the panel's buttons). */
@@ -502,7 +542,11 @@ export class Viewer {
   /** Advances by `dt` seconds and redraws (the owner's animation loop calls this). */
   update(dt: number): void {
     const c = this.character;
-    if (!c || this.disposed) return;
+    if (this.disposed) return;
+    if (!c) {
+      this.stage.render(); // an empty stage (e.g. the first character failed to load)
+      return;
+    }
     const t0 = performance.now();
     try {
       if (this.settings.mode === 'walk') {
@@ -516,7 +560,8 @@ export class Viewer {
     const t1 = performance.now();
     let triangles = 0;
     if (this.settings.showBody && this.bodyMesh) {
-      const r = c.polygonize({ iso: this.settings.iso, cellSize: this.settings.cellSize > 0 ? this.settings.cellSize : undefined });
+      const { cellSize, resolution, iso } = this.settings;
+      const r = c.polygonize({ iso, cellSize: cellSize > 0 ? cellSize : undefined, resolution: cellSize <= 0 && resolution > 0 ? resolution : undefined });
       triangles = r.triangles;
       const b = c.body;
       this.bodyMesh.update(b.positions(), b.normals(), b.indices(), r.vertices, r.triangles, b.colors());

@@ -1,0 +1,172 @@
+// <skeg-viewer> from the library build (dist-lib/standalone) on the example page and under a
+// strict Content-Security-Policy, in real headless Chromium.
+import { fileURLToPath } from 'node:url';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
+import { serveStatic, type StaticServer } from '../support/static-server.js';
+
+const REPO = fileURLToPath(new URL('../..', import.meta.url));
+const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'";
+let plain: StaticServer;
+let strict: StaticServer;
+let browser: Browser;
+
+beforeAll(async () => {
+  plain = await serveStatic(REPO, '/site/');
+  strict = await serveStatic(REPO, '/csp/', { 'Content-Security-Policy': CSP });
+  browser = await launch();
+});
+
+afterAll(async () => {
+  await browser?.close();
+  await plain?.close();
+  await strict?.close();
+});
+
+async function openExample(server: StaticServer): Promise<Page> {
+  const page = await browser.newPage(900, 760);
+  await page.addInitScript(() => {
+    (window as unknown as { violations: string[] }).violations = [];
+    document.addEventListener('securitypolicyviolation', (e) => (window as unknown as { violations: string[] }).violations.push(`${e.violatedDirective} ${e.blockedURI}`));
+  });
+  await page.goto(server.url + 'examples/embed.html', { waitUntil: 'load' });
+  await page.waitForFunction(() => ['left', 'right'].every((id) => (document.getElementById(id) as any)?.viewerInstance?.character && (document.getElementById(id) as any).viewerInstance.frames > 2), null, { timeout: 60_000 });
+  return page;
+}
+
+/** Pixels of a viewer's canvas that differ from its corner (background) colour. */
+function drawnFraction(page: Page, id: string): Promise<number> {
+  return page.evaluate((id) => {
+    const canvas = (document.getElementById(id) as HTMLElement).shadowRoot!.querySelector('canvas')!;
+    const off = new OffscreenCanvas(canvas.width, canvas.height);
+    const ctx = off.getContext('2d')!;
+    ctx.drawImage(canvas, 0, 0);
+    const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i]! - d[0]!) + Math.abs(d[i + 1]! - d[1]!) + Math.abs(d[i + 2]! - d[2]!) > 40) n++;
+    return n / (d.length / 4);
+  }, id);
+}
+
+const positionsOf = (page: Page, id: string) => page.evaluate((id) => Array.from((document.getElementById(id) as any).character.rig.positions() as Float32Array), id);
+const stepsOf = (page: Page, id: string) => page.evaluate((id) => (document.getElementById(id) as any).character.state().steps as number, id);
+
+describe('<skeg-viewer>', () => {
+  it('renders two independent viewers on the example page; keys go only to the focused one', async () => {
+    const page = await openExample(plain);
+    expect(await drawnFraction(page, 'left')).toBeGreaterThan(0.05);
+    expect(await drawnFraction(page, 'right')).toBeGreaterThan(0.05);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'element-example.png') });
+
+    await page.evaluate(() => document.getElementById('right')!.setAttribute('mode', 'walk'));
+    await page.waitForFunction(() => (document.getElementById('right') as any).viewerInstance.settings.mode === 'walk');
+    const rightBefore = await positionsOf(page, 'right');
+    await page.click('#left');
+    await page.keyboard.press('Space');
+    await page.waitForFunction(() => (document.getElementById('left') as any).character.state().steps === 1, null, { timeout: 60_000 });
+    expect(await stepsOf(page, 'right')).toBe(0);
+    expect(await positionsOf(page, 'right')).toEqual(rightBefore);
+    expect(await page.locator('#log').textContent()).toContain('left: skeg-step {"steps":1}');
+
+    // The element's own method walks it too, and the event says so.
+    await page.evaluate(() => (document.getElementById('right') as any).step());
+    await page.waitForFunction(() => (document.getElementById('right') as any).character.state().steps === 1, null, { timeout: 60_000 });
+    expect(await stepsOf(page, 'left')).toBe(1);
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('applies attribute changes', async () => {
+    const page = await openExample(plain);
+    await page.evaluate(() => {
+      const el = document.getElementById('left')!;
+      el.setAttribute('character', 'barbapapa');
+      el.setAttribute('background', '#203040');
+    });
+    await page.waitForFunction(() => (document.getElementById('left') as any).character.name === 'barbapapa', null, { timeout: 30_000 });
+    const bg = await page.evaluate(() => (document.getElementById('left') as any).viewerInstance.stage.scene.background.getHexString());
+    expect(bg).toBe('203040');
+    const fine = await page.evaluate(() => (document.getElementById('left') as any).viewerInstance.times.triangles as number);
+    await page.evaluate(() => document.getElementById('left')!.setAttribute('resolution', '16'));
+    await page.waitForFunction((fine) => (document.getElementById('left') as any).viewerInstance.times.triangles < fine / 2, fine, { timeout: 30_000 });
+    await page.evaluate(() => document.getElementById('left')!.setAttribute('mode', 'interactive'));
+    expect(await page.evaluate(() => (document.getElementById('left') as any).viewerInstance.settings.mode)).toBe('interactive');
+    await page.evaluate(() => document.getElementById('left')!.setAttribute('controls', 'off'));
+    expect(await page.evaluate(() => (document.getElementById('left') as any).viewerInstance.stage.controls.enabled)).toBe(false);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'element-attributes.png') });
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('frees a removed viewer while the other keeps running; memory stays flat over 50 add/remove cycles', async () => {
+    const page = await openExample(plain);
+    await page.evaluate(() => document.getElementById('right')!.remove());
+    const frames = await page.evaluate(() => (document.getElementById('left') as any).viewerInstance.frames as number);
+    await page.waitForFunction((f) => (document.getElementById('left') as any).viewerInstance.frames > f + 5, frames, { timeout: 30_000 });
+    const result = await page.evaluate(async () => {
+      const Element = customElements.get('skeg-viewer') as any;
+      const host = document.querySelector('.pair')!;
+      const cycle = async () => {
+        const el = document.createElement('skeg-viewer') as any;
+        el.setAttribute('character', 'noseguy');
+        el.style.width = '200px';
+        el.style.height = '150px';
+        host.appendChild(el);
+        await el.ready;
+        await new Promise((r) => requestAnimationFrame(r));
+        const ok = el.character?.name === 'nose guy';
+        el.remove();
+        return ok;
+      };
+      for (let i = 0; i < 5; i++) await cycle(); // warm-up
+      const before = Element.wasmMemoryBytes as number;
+      let ok = 0;
+      for (let i = 0; i < 50; i++) if (await cycle()) ok++;
+      return { before, after: Element.wasmMemoryBytes as number, ok };
+    });
+    expect(result.ok).toBe(50);
+    expect(result.after).toBe(result.before);
+    const frames2 = await page.evaluate(() => (document.getElementById('left') as any).viewerInstance.frames as number);
+    await page.waitForFunction((f) => (document.getElementById('left') as any).viewerInstance.frames > f + 3, frames2, { timeout: 30_000 });
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('reports a bad character URL with skeg-error and stays usable', async () => {
+    const page = await openExample(plain);
+    const message = await page.evaluate(
+      () =>
+        new Promise<string>((resolve) => {
+          const el = document.getElementById('left')!;
+          el.addEventListener('skeg-error', (e) => resolve((e as CustomEvent).detail.message), { once: true });
+          el.setAttribute('character', 'no/such/character.json');
+        }),
+    );
+    expect(message).toMatch(/could not fetch character 'no\/such\/character\.json': HTTP 404/);
+    expect(await page.evaluate(() => (document.getElementById('left') as any).character.name)).toBe('penguin');
+    expect(await page.evaluate(() => (document.getElementById('left') as HTMLElement).shadowRoot!.querySelector('.error')!.textContent)).toContain('HTTP 404');
+    await page.evaluate(() => (document.getElementById('left') as any).step());
+    await page.waitForFunction(() => (document.getElementById('left') as any).character.state().steps === 1, null, { timeout: 60_000 });
+    await page.screenshot({ path: join(OUTPUT_DIR, 'element-error.png') });
+    // The only errors are the expected 404 (the request and Chromium's console line for it).
+    const unexpected = browser.errors.filter((e) => !e.includes('404'));
+    browser.errors.length = 0;
+    expect(unexpected).toEqual([]);
+    await page.close();
+  });
+
+  it('works under a strict Content-Security-Policy with no violations', async () => {
+    const page = await openExample(strict);
+    expect(await drawnFraction(page, 'left')).toBeGreaterThan(0.05);
+    expect(await page.evaluate(() => (window as unknown as { violations: string[] }).violations)).toEqual([]);
+    await page.click('#left');
+    await page.keyboard.press('Space');
+    await page.waitForFunction(() => (document.getElementById('left') as any).character.state().steps === 1, null, { timeout: 60_000 });
+    expect(await page.evaluate(() => (window as unknown as { violations: string[] }).violations)).toEqual([]);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'element-csp.png') });
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+});

@@ -1,0 +1,267 @@
+// <skeg-viewer>: the viewer as a custom element for any page. Sized by its box, paused when
+// off-screen, keys only while focused (two viewers never both walk), DOM events for steps,
+// drags and errors, and everything (WASM objects, WebGL context, listeners) released on
+// disconnect. Styles are constructed stylesheets, so a strict CSP needs no 'unsafe-inline'.
+
+import { init, isReady, wasmMemory } from './wasm.js';
+import { Viewer, type ViewerMode, type ViewerSettings } from './viewer/viewer.js';
+import type { Character } from './character.js';
+
+const STYLE = `
+:host { display: block; position: relative; width: 400px; height: 320px; contain: content; outline: none; overflow: hidden; border-radius: inherit; }
+:host([hidden]) { display: none; }
+:host(:focus-visible) { box-shadow: 0 0 0 2px #6cc4ff; }
+.stage { position: absolute; inset: 0; }
+.stage canvas { outline: none; }
+.status { position: absolute; left: 8px; bottom: 6px; font: 12px/1.3 system-ui, sans-serif; color: #e8ecf3; text-shadow: 0 1px 2px #000b; pointer-events: none; opacity: 0.85; }
+.error { position: absolute; left: 8px; right: 8px; top: 8px; padding: 6px 9px; border-radius: 6px; background: #5a1d24e6; color: #ffe3e3; font: 12px/1.35 system-ui, sans-serif; }
+.error[hidden], .status[hidden] { display: none; }
+`;
+
+let sheet: CSSStyleSheet | null = null;
+function styleSheet(): CSSStyleSheet {
+  if (!sheet) {
+    sheet = new CSSStyleSheet();
+    sheet.replaceSync(STYLE);
+  }
+  return sheet;
+}
+
+/** Detail of the `skeg-step` event. */
+export interface SkegStepDetail {
+  steps: number;
+}
+/** Detail of the `skeg-drag` event. */
+export interface SkegDragDetail {
+  joint: string;
+  target: [number, number, number];
+}
+/** Detail of the `skeg-error` event. */
+export interface SkegErrorDetail {
+  message: string;
+}
+
+const BOOLEAN_FALSE = new Set(['false', 'off', '0', 'no']);
+function boolAttr(value: string | null, absent: boolean): boolean {
+  return value === null ? absent : !BOOLEAN_FALSE.has(value.trim().toLowerCase());
+}
+
+/**
+ * `<skeg-viewer character="penguin" mode="walk" resolution="48" auto-walk controls="on"
+ * background="#fff">`. See README, "Embedding".
+ */
+export class SkegViewerElement extends HTMLElement {
+  static readonly observedAttributes = ['character', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background'];
+
+  private viewer: Viewer | null = null;
+  private readonly root: ShadowRoot;
+  private readonly stageEl: HTMLDivElement;
+  private readonly statusEl: HTMLDivElement;
+  private readonly errorEl: HTMLDivElement;
+  private visibility: IntersectionObserver | null = null;
+  private visible = true;
+  private loading: Promise<void> = Promise.resolve();
+  private generation = 0;
+
+  constructor() {
+    super();
+    this.root = this.attachShadow({ mode: 'open' });
+    this.root.adoptedStyleSheets = [styleSheet()];
+    this.stageEl = document.createElement('div');
+    this.stageEl.className = 'stage';
+    this.statusEl = document.createElement('div');
+    this.statusEl.className = 'status';
+    this.errorEl = document.createElement('div');
+    this.errorEl.className = 'error';
+    this.errorEl.setAttribute('role', 'alert');
+    this.errorEl.hidden = true;
+    this.root.append(this.stageEl, this.statusEl, this.errorEl);
+  }
+
+  /** Bytes of the shared WASM memory (0 before it loads): for leak checks and diagnostics. */
+  static get wasmMemoryBytes(): number {
+    return isReady() ? wasmMemory().buffer.byteLength : 0;
+  }
+
+  /** The viewer inside (null while disconnected). */
+  get viewerInstance(): Viewer | null {
+    return this.viewer;
+  }
+
+  /** The current character (null before the first load or while disconnected). */
+  get character(): Character | null {
+    return this.viewer?.character ?? null;
+  }
+
+  /** Resolves when the current character load has finished (successfully or not). */
+  get ready(): Promise<void> {
+    return this.loading;
+  }
+
+  connectedCallback(): void {
+    if (this.viewer) return;
+    if (!this.hasAttribute('tabindex')) this.tabIndex = 0;
+    const generation = ++this.generation;
+    this.addEventListener('keydown', this.onKeyDown);
+    this.addEventListener('keyup', this.onKeyUp);
+    this.addEventListener('blur', this.onBlur);
+    this.addEventListener('pointerdown', this.onPointerDown);
+    this.visibility = new IntersectionObserver((entries) => {
+      this.visible = entries.some((e) => e.isIntersecting);
+      if (this.viewer) this.viewer.paused = !this.visible;
+    });
+    this.visibility.observe(this);
+    this.loading = init()
+      .then(() => {
+        if (generation !== this.generation || !this.isConnected) return;
+        this.viewer = new Viewer(this.stageEl, this.settingsFromAttributes(), {
+          onStep: (steps) => this.emit<SkegStepDetail>('skeg-step', { steps }),
+          onDrag: (joint, target) => this.emit<SkegDragDetail>('skeg-drag', { joint, target }),
+          onError: (message) => this.showError(message),
+          onStatus: (text) => (this.statusEl.textContent = text),
+        }, this.getAttribute('background') ?? undefined);
+        this.applyControls();
+        this.viewer.paused = !this.visible;
+        this.viewer.start();
+        return this.loadCharacter();
+      })
+      .catch((e: unknown) => this.showError(e instanceof Error ? e.message : String(e)));
+  }
+
+  disconnectedCallback(): void {
+    this.generation++;
+    this.removeEventListener('keydown', this.onKeyDown);
+    this.removeEventListener('keyup', this.onKeyUp);
+    this.removeEventListener('blur', this.onBlur);
+    this.removeEventListener('pointerdown', this.onPointerDown);
+    this.visibility?.disconnect();
+    this.visibility = null;
+    this.viewer?.dispose();
+    this.viewer = null;
+  }
+
+  attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+    const v = this.viewer;
+    if (!v || old === value) return;
+    switch (name) {
+      case 'character':
+        void this.loadCharacter();
+        break;
+      case 'mode':
+      case 'resolution':
+        v.applySettings(this.settingsFromAttributes());
+        break;
+      case 'autoplay':
+      case 'auto-walk':
+        v.applySettings({ autoWalk: this.autoWalk() });
+        break;
+      case 'controls':
+        this.applyControls();
+        break;
+      case 'background':
+        v.stage.setBackground(value ?? '#1d2330');
+        break;
+    }
+  }
+
+  // ---- methods ----
+
+  /** One walk step (switches to walk mode). */
+  step(): void {
+    this.requireViewer().step();
+  }
+
+  /** Sets the pose: bone rotations (x, y, z, w per bone) and the root's position. */
+  setPose(rotations: ArrayLike<number>, rootPosition: [number, number, number]): void {
+    this.requireViewer().setPose(rotations, rootPosition);
+  }
+
+  /** Pins (or unpins) a joint where it is. */
+  pinJoint(name: string, on = true): void {
+    this.requireViewer().pinJoint(name, on);
+  }
+
+  private requireViewer(): Viewer {
+    if (!this.viewer) throw new Error('<skeg-viewer> is not connected or not loaded yet (await element.ready)');
+    return this.viewer;
+  }
+
+  // ---- internals ----
+
+  private autoWalk(): boolean {
+    return this.hasAttribute('auto-walk') || boolAttr(this.getAttribute('autoplay'), false);
+  }
+
+  private settingsFromAttributes(): Partial<ViewerSettings> {
+    const mode = this.getAttribute('mode');
+    const resolution = Number(this.getAttribute('resolution'));
+    const patch: Partial<ViewerSettings> = { autoWalk: this.autoWalk() };
+    if (mode === 'walk' || mode === 'interactive') patch.mode = mode as ViewerMode;
+    else if (mode !== null) this.showError(`mode must be "walk" or "interactive", got "${mode}"`);
+    if (this.hasAttribute('resolution')) {
+      if (Number.isInteger(resolution) && resolution >= 8 && resolution <= 256) patch.resolution = resolution;
+      else this.showError(`resolution must be a whole number of cells from 8 to 256, got "${this.getAttribute('resolution')}"`);
+    }
+    return patch;
+  }
+
+  private applyControls(): void {
+    const on = boolAttr(this.getAttribute('controls'), true);
+    this.viewer?.setInteractive(on);
+  }
+
+  private async loadCharacter(): Promise<void> {
+    const v = this.viewer;
+    if (!v) return;
+    const source = this.getAttribute('character') || 'penguin';
+    const generation = this.generation;
+    const load = v
+      .load(source, document.baseURI)
+      .then(() => {
+        if (generation === this.generation) this.errorEl.hidden = true;
+        this.emit('skeg-ready', { character: v.character?.name ?? '' });
+      })
+      .catch(() => {
+        /* reported through onError → skeg-error; the previous character stays */
+      });
+    this.loading = load;
+    await load;
+  }
+
+  private showError(message: string): void {
+    this.errorEl.textContent = message;
+    this.errorEl.hidden = false;
+    this.emit<SkegErrorDetail>('skeg-error', { message });
+  }
+
+  private emit<T>(type: string, detail: T): void {
+    this.dispatchEvent(new CustomEvent<T>(type, { detail, bubbles: true, composed: true }));
+  }
+
+  private readonly onKeyDown = (e: KeyboardEvent): void => {
+    if (this.viewer && boolAttr(this.getAttribute('controls'), true) && this.viewer.handleKey(e, true)) e.stopPropagation();
+  };
+
+  private readonly onKeyUp = (e: KeyboardEvent): void => {
+    if (this.viewer && this.viewer.handleKey(e, false)) e.stopPropagation();
+  };
+
+  private readonly onBlur = (): void => {
+    this.viewer?.releaseKeys();
+  };
+
+  private readonly onPointerDown = (): void => {
+    if (document.activeElement !== this) this.focus({ preventScroll: true });
+  };
+}
+
+/** Defines `<skeg-viewer>` (or `tag`) once; later calls are no-ops. */
+export function defineSkegViewer(tag = 'skeg-viewer'): void {
+  if (!customElements.get(tag)) customElements.define(tag, tag === 'skeg-viewer' ? SkegViewerElement : class extends SkegViewerElement {});
+}
+
+declare global {
+  interface HTMLElementTagNameMap {
+    'skeg-viewer': SkegViewerElement;
+  }
+}

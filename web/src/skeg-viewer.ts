@@ -1,0 +1,8 @@
+// Entry of the one-line embed: importing this module defines <skeg-viewer>.
+//   <script type="module" src="skeg-viewer.js"></script>
+//   <skeg-viewer character="penguin" auto-walk></skeg-viewer>
+import { defineSkegViewer } from './element.js';
+
+defineSkegViewer();
+
+export { SkegViewerElement, defineSkegViewer, type SkegStepDetail, type SkegDragDetail, type SkegErrorDetail } from './element.js';

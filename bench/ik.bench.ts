@@ -60,32 +60,44 @@ function body(): Tree {
   return { name: 'branched body (20 bones, 4 goals)', parents, offsets, goals: [lhand, rhand, lfoot, rfoot] };
 }
 
-/** Targets for the tree's goals from random per-joint rotations (each joint turns its children). */
-function targets(tree: Tree, count: number, seed: number, maxAngle: number): V3[][] {
-  const rand = rng(seed);
+/** Where the tree's goal joints are when joint j turns by `angle(j)` about `axis(j)` (each joint turns its children). */
+function pose(tree: Tree, axis: (j: number) => Vector3, angle: (j: number) => number): V3[] {
   const n = tree.parents.length;
   const world = Array.from({ length: n }, () => new Quaternion());
   const pos = Array.from({ length: n }, () => new Vector3());
   const local = new Quaternion();
-  const axis = new Vector3();
+  for (let j = 0; j < n; j++) {
+    local.setFromAxisAngle(axis(j), angle(j));
+    const p = tree.parents[j];
+    if (p < 0) {
+      pos[j].set(...tree.offsets[j]);
+      world[j].copy(local);
+    } else {
+      pos[j].set(...tree.offsets[j]).applyQuaternion(world[p]).add(pos[p]);
+      world[j].copy(world[p]).multiply(local);
+    }
+  }
+  return tree.goals.map((g): V3 => [pos[g].x, pos[g].y, pos[g].z]);
+}
+
+/** Random unit axes, one per joint. */
+function axes(n: number, rand: () => number): Vector3[] {
+  return Array.from({ length: n }, () => {
+    const z = 2 * rand() - 1;
+    const phi = 2 * Math.PI * rand();
+    const r = Math.sqrt(1 - z * z);
+    return new Vector3(r * Math.cos(phi), z, r * Math.sin(phi));
+  });
+}
+
+/** Targets for the tree's goals from random poses: random axes, angles uniform in [0, maxAngle]. */
+function targets(tree: Tree, count: number, seed: number, maxAngle: number): V3[][] {
+  const rand = rng(seed);
   const out: V3[][] = [];
   for (let t = 0; t < count; t++) {
-    for (let j = 0; j < n; j++) {
-      const z = 2 * rand() - 1;
-      const phi = 2 * Math.PI * rand();
-      const r = Math.sqrt(1 - z * z);
-      axis.set(r * Math.cos(phi), z, r * Math.sin(phi));
-      local.setFromAxisAngle(axis, maxAngle * rand());
-      const p = tree.parents[j];
-      if (p < 0) {
-        pos[j].set(...tree.offsets[j]);
-        world[j].copy(local);
-      } else {
-        pos[j].set(...tree.offsets[j]).applyQuaternion(world[p]).add(pos[p]);
-        world[j].copy(world[p]).multiply(local);
-      }
-    }
-    out.push(tree.goals.map((g): V3 => [pos[g].x, pos[g].y, pos[g].z]));
+    const ax = axes(tree.parents.length, rand);
+    const angles = ax.map(() => maxAngle * rand());
+    out.push(pose(tree, (j) => ax[j], (j) => angles[j]));
   }
   return out;
 }
@@ -115,17 +127,21 @@ function measure(sets: V3[][], solve: (t: V3[]) => number): Result {
 }
 
 /** Our rig; `steps` collects the iterations of each solve. */
-function ours(tree: Tree, steps: number[]): (t: V3[]) => number {
+/** The tree as a skeleton document (joints `j0`…). */
+function docOf(tree: Tree): SkeletonDocument {
   const rest: V3[] = [];
   tree.parents.forEach((p, j) => {
     const o = tree.offsets[j];
     rest.push(p < 0 ? [...o] : [rest[p][0] + o[0], rest[p][1] + o[1], rest[p][2] + o[2]]);
   });
-  const doc: SkeletonDocument = {
+  return {
     joints: rest.map((position, j) => ({ name: `j${j}`, position })),
     bones: tree.parents.flatMap((p, j) => (p < 0 ? [] : [[`j${p}`, `j${j}`] as const])),
   };
-  const rig = Rig.fromJSON(doc);
+}
+
+function ours(tree: Tree, steps: number[]): (t: V3[]) => number {
+  const rig = Rig.fromJSON(docOf(tree));
   const names = tree.goals.map((g) => `j${g}`);
   const p = rig.positions();
   return (t) => {
@@ -257,7 +273,39 @@ export default async function run(): Promise<BenchSection> {
     `${TARGETS} targets per skeleton from random poses (seeded), each solve from the rest pose until every goal is within ${TOLERANCE * 1000} mm or ${MAX_ITERATIONS} iterations (CCD: ${MAX_ITERATIONS} \`update()\` calls of 1 iteration; closed-chain-ik: \`maxIterations = ${MAX_ITERATIONS}\`, no SVD). Time per solve includes resetting the pose and setting the targets; ${WARMUP} warm-up solves first.`,
     'Skeg: default settings (damping 0.3·|e|, rest pull 0.05), `solve({ maxSteps: 100, tolerance: 1e-3 })`, step angle 0.5 rad. CCD turns each joint (all its children together); Skeg and closed-chain-ik have a 3-DoF joint per bone (the same for chains).',
   );
+  // Interactive dragging: one elementary step per frame while the goals follow a smoothly
+  // moving pose of the same skeleton (so they stay reachable together).
+  const dragRows: (string | number)[][] = [];
+  for (const tree of [chain(20), body()]) {
+    const rand = rng(7);
+    const ax = axes(tree.parents.length, rand);
+    const phase = ax.map(() => 2 * Math.PI * rand());
+    const rig = Rig.fromJSON(docOf(tree));
+    const times: number[] = [];
+    let worst = 0;
+    const errors: number[] = [];
+    const frames = 3000;
+    for (let f = 0; f < frames + 100; f++) {
+      const a = f * 0.01;
+      const goalsNow = pose(tree, (j) => ax[j], (j) => 0.5 * Math.sin(a + phase[j]));
+      for (let g = 0; g < tree.goals.length; g++) rig.setGoal(`j${tree.goals[g]}`, goalsNow[g]);
+      if (f === 0) rig.solve({ maxSteps: Infinity }); // grab: start from a solved pose
+      const t0 = performance.now();
+      const r = rig.step();
+      if (f >= 100) {
+        times.push(performance.now() - t0);
+        worst = Math.max(worst, r.maxRotation);
+        errors.push(r.error);
+      }
+    }
+    const s = summarize(times);
+    const e = summarize(errors);
+    dragRows.push([tree.name, frames, us(s.median), us(s.p95), worst.toFixed(3), (e.median * 1000).toFixed(2), (e.p95 * 1000).toFixed(2)]);
+    rig.dispose();
+  }
   const markdown =
-    table(['skeleton', 'solver', 'success (≤ 1 mm)', 'median µs', 'p95 µs', 'median error mm', 'median vs Skeg'], rows) + '\n\n' + notes.join('\n\n');
+    table(['skeleton', 'solver', 'success (≤ 1 mm)', 'median µs', 'p95 µs', 'median error mm', 'median vs Skeg'], rows) + '\n\n' + notes.join('\n\n') +
+    '\n\nDragging: `step()` once per frame (default 0.1 rad step angle) while the goals follow a smoothly moving pose of the skeleton (joints swinging ±0.5 rad, 0.01 rad per frame); time per step, the largest joint rotation seen, and how far the goals lag behind their moving targets.\n\n' +
+    table(['skeleton', 'frames', 'median µs per step', 'p95 µs', 'largest joint turn per step (rad)', 'median lag mm', 'p95 lag mm'], dragRows);
   return { title: 'IK: cold solves to 1 mm', markdown };
 }

@@ -29,7 +29,7 @@ afterAll(async () => {
   await server?.close();
 });
 
-async function open(query = '', width = 900, height = 820): Promise<Page> {
+async function open(query = '', width = 560, height = 380): Promise<Page> {
   const page = await browser.newPage(width, height);
   await page.goto(server.url + query, { waitUntil: 'load' });
   await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
@@ -61,16 +61,24 @@ function pose(page: Page, goals: Record<string, [number, number, number]>) {
     for (const [name, target] of Object.entries(g)) rig.setGoal(name, target);
     const r = rig.solve({ maxSteps: 200, tolerance: 1e-5 });
     rig.clearGoals();
-    window.skeg!.viewer.update(0);
     return r;
   }, goals);
+}
+
+/** Drops a file on the canvas (a synthetic drop event carrying a DataTransfer, as a browser sends). */
+function drop(page: Page, name: string, text: string) {
+  return page.evaluate(({ name, text }) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], name, { type: 'application/json' }));
+    window.skeg!.viewer.canvas.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, { name, text });
 }
 
 const maxDiff = (a: number[], b: number[]) => a.reduce((m, x, i) => Math.max(m, Math.abs(x - b[i]!)), 0);
 
 describe('record, export, import', () => {
   it('records a second of the canvas to a WebM file with a visible indicator', async () => {
-    const page = await open('', 720, 480);
+    const page = await open();
     // No skip: a browser without MediaRecorder fails here.
     expect(await page.evaluate(() => typeof MediaRecorder)).toBe('function');
     await page.keyboard.press('KeyV');
@@ -99,9 +107,10 @@ describe('record, export, import', () => {
     await pose(page, { flipperL: [0.36, 0.7, 0.12] });
     await frames(page, 1);
     const expected = await page.evaluate(() => ({ triangles: window.skeg!.viewer.character!.body.triangleCount, vertices: window.skeg!.viewer.character!.body.vertexCount }));
-    const file = await downloaded(page, () => page.getByText('export body .glb').click());
+    // The panel's button (clicked in the page: at this size the panel runs past the bottom).
+    const file = await downloaded(page, () => page.evaluate(() => [...document.querySelectorAll<HTMLButtonElement>('.lil-gui button')].find((b) => b.textContent === 'export body .glb')!.click()));
     expect(file.name).toMatch(new RegExp(`^skeg-penguin-${STAMP}\\.glb$`));
-    const buffer = file.bytes.buffer.slice(file.bytes.byteOffset, file.bytes.byteOffset + file.bytes.length);
+    const buffer = new Uint8Array(file.bytes).buffer;
     const gltf = await new Promise<GLTF>((resolve, reject) => new GLTFLoader().parse(buffer, '', resolve, reject));
     const meshes: Mesh[] = [];
     gltf.scene.traverse((o) => { if ((o as Mesh).isMesh) meshes.push(o as Mesh); });
@@ -121,6 +130,7 @@ describe('record, export, import', () => {
     const page = await open('?mode=interactive');
     await pose(page, { flipperL: [0.36, 0.7, 0.12], head: [0.06, 0.83, 0.05] });
     await page.evaluate(() => window.skeg!.viewer.setRoot('hip'));
+    await frames(page, 1);
     const posed = await scene(page);
     const skeleton = await downloaded(page, () => page.evaluate(() => window.skeg!.io.exportSkeleton()));
     expect(skeleton.name).toMatch(new RegExp(`^skeg-penguin-skeleton-${STAMP}\\.json$`));
@@ -143,25 +153,22 @@ describe('record, export, import', () => {
     expect(maxDiff(back.positions, posed.positions)).toBeLessThan(1e-5);
     expect(await page.evaluate(() => window.skeg!.viewer.character!.gait !== null)).toBe(true);
 
-    await page.evaluate(async ({ name, text }) => {
-      const dt = new DataTransfer();
-      dt.items.add(new File([text], name, { type: 'application/json' }));
-      window.skeg!.viewer.canvas.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
-    }, { name: character.name, text: character.bytes.toString('utf8') });
+    await drop(page, character.name, character.bytes.toString('utf8'));
     await page.waitForFunction(() => window.skeg!.io.lastImport?.kind === 'character', null, { timeout: 30_000 });
     await frames(page, 1);
     const dropped = await scene(page);
     console.log(`posed character re-import: max joint difference ${maxDiff(dropped.positions, posed.positions).toExponential(2)} m, triangles ${dropped.triangles} (posed ${posed.triangles})`);
     expect(maxDiff(dropped.positions, posed.positions)).toBeLessThan(1e-5);
     // The body moved with its bones: the same surface, give or take the lattice.
-    expect(Math.abs(dropped.triangles - posed.triangles) / posed.triangles).toBeLessThan(0.03);
+    expect(Math.abs(dropped.triangles - posed.triangles) / posed.triangles).toBeLessThan(0.01);
     expect(browser.errors).toEqual([]);
     await page.close();
   });
 
   it('shows a clear message for each bad file and leaves the scene unchanged', async () => {
-    const page = await open('?mode=interactive', 900, 600);
+    const page = await open('?mode=interactive', 720, 480);
     await pose(page, { flipperR: [-0.34, 0.66, 0.1] });
+    await frames(page, 1);
     const before = await scene(page);
     const expected: Record<string, RegExp> = {
       'cycle.json': /^cycle\.json: skeleton: the bones form a cycle through 'flipperL' → .* → 'flipperL'/,
@@ -187,13 +194,7 @@ describe('record, export, import', () => {
     for (const [name, pattern] of Object.entries(expected)) {
       const text = readFileSync(join(BAD, name), 'utf8');
       if (k++ % 2 === 0) await page.setInputFiles('#import-file', { name, mimeType: 'application/json', buffer: Buffer.from(text) });
-      else {
-        await page.evaluate(({ name, text }) => {
-          const dt = new DataTransfer();
-          dt.items.add(new File([text], name, { type: 'application/json' }));
-          window.skeg!.viewer.canvas.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
-        }, { name, text });
-      }
+      else await drop(page, name, text);
       await expectShown(pattern);
       if (name === 'unknown-parent.json') await page.screenshot({ path: join(OUTPUT_DIR, 'io-import-error.png') });
     }
@@ -212,14 +213,14 @@ describe('record, export, import', () => {
     const compact = Buffer.from(`{"joints": [${'{},'.repeat(999_999)}{}], "bones": []}`);
     await page.setInputFiles('#import-file', { name: 'million-compact.json', mimeType: 'application/json', buffer: compact });
     await expectShown(/^million-compact\.json: skeleton: 1,000,000 joints; the limit is 10,000$/);
-    console.log(`10⁶ joints: both refused in ${Date.now() - t0} ms`);
+    console.log(`10⁶ joints: both files generated and refused in ${Date.now() - t0} ms`);
     console.log(`import errors shown:\n  ${shown.join('\n  ')}`);
     expect(browser.errors).toEqual([]);
     await page.close();
   });
 
   it('plays saved keyframes back by IK, reaching each saved pose within 1 mm', async () => {
-    const page = await open('?mode=interactive', 720, 480);
+    const page = await open('?mode=interactive');
     await pose(page, { flipperL: [0.36, 0.7, 0.12] });
     await page.keyboard.press('KeyJ');
     await pose(page, { flipperL: [0.3, 0.45, -0.1], flipperR: [-0.35, 0.72, 0.1], head: [0.05, 0.83, 0.04] });
@@ -227,14 +228,16 @@ describe('record, export, import', () => {
     await pose(page, { flipperR: [-0.29, 0.42, 0.02], beak: [0.0, 0.78, 0.17] });
     await page.evaluate(() => window.skeg!.io.saveKeyframe());
     expect(await page.evaluate(() => window.skeg!.io.timeline.count)).toBe(3);
-    expect(await page.getByText('3 saved').count() + (await page.locator('input[value="3 saved"]').count())).toBeGreaterThan(0);
+    await page.waitForFunction(() => [...document.querySelectorAll('.lil-gui input')].some((i) => (i as HTMLInputElement).value === '3 saved'), null, { timeout: 10_000 });
     const saved = await page.evaluate(() => [0, 1, 2].map((i) => Array.from(window.skeg!.io.timeline.keyframe(i))));
     await page.evaluate(() => window.skeg!.viewer.reset());
     await page.evaluate(() => window.skeg!.io.playKeyframes(0.6));
     expect(await page.evaluate(() => window.skeg!.io.timeline.playing)).toBe(true);
     await page.waitForFunction(() => window.skeg!.io.timeline.current >= 1, null, { timeout: 30_000 });
     await page.screenshot({ path: join(OUTPUT_DIR, 'io-keyframes-playing.png') });
+    const tPlay = Date.now();
     await page.waitForFunction(() => !window.skeg!.io.timeline.playing, null, { timeout: 60_000 });
+    console.log(`playback took ${Date.now() - tPlay} ms, fps ${await page.evaluate(() => window.skeg!.viewer.times.fps.toFixed(1))}`);
     const reached = await page.evaluate(() => [...window.skeg!.io.timeline.reached]);
     console.log(`keyframes reached within ${reached.map((d) => `${(d * 1000).toFixed(4)} mm`).join(', ')}`);
     expect(reached.length).toBe(3);

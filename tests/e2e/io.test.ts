@@ -198,12 +198,10 @@ describe('record, export, import', () => {
       await expectShown(pattern);
       if (name === 'unknown-parent.json') await page.screenshot({ path: join(OUTPUT_DIR, 'io-import-error.png') });
     }
-    // 10⁶ joints, written out (≈ 45 MB): refused by size before reading, dropped on the canvas.
+    // 10⁶ joints written out (≈ 40 MB), dropped on the canvas: refused by size before reading.
     const t0 = Date.now();
     await page.evaluate(() => {
-      const joints = Array.from({ length: 1_000_000 }, (_, i) => `{"name": "j${i}", "position": [0, ${i * 1e-3}, 0]}`);
-      const bones = Array.from({ length: 999_999 }, (_, i) => `["j${i}", "j${i + 1}"]`);
-      const text = `{"joints": [${joints.join(',')}], "bones": [${bones.join(',')}]}`;
+      const text = `{"joints": [${'{"name": "j", "position": [0, 0, 0]}, '.repeat(999_999)}{"name": "j", "position": [0, 0, 0]}], "bones": []}`;
       const dt = new DataTransfer();
       dt.items.add(new File([text], 'million.json', { type: 'application/json' }));
       window.skeg!.viewer.canvas.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));

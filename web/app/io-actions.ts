@@ -4,8 +4,8 @@
 // recording indicator; exposed to the browser tests as `window.skeg.io`.
 
 import {
-  CanvasRecorder, KEY_BINDINGS, PoseTimeline, download, exportBodyGlb, exportFileName, formatElapsed, importFile,
-  posedCharacter, posedSkeleton, toJsonText, type ImportPlan, type KeyAction, type Viewer,
+  CanvasRecorder, ImportError, KEY_BINDINGS, PoseTimeline, applyImport, download, exportBodyGlb, exportFileName, formatElapsed,
+  planImport, posedCharacter, readImportFile, posedSkeleton, toJsonText, type ImportPlan, type KeyAction, type Viewer,
 } from '../src/index.js';
 
 export interface IoActionsOptions {
@@ -18,8 +18,6 @@ export interface IoActionsOptions {
   indicatorTime: HTMLElement;
   /** The hidden file input of the import picker. */
   picker: HTMLInputElement;
-  /** Called after a successful import (e.g. to leave the built-in character list). */
-  onImported?(plan: ImportPlan): void;
 }
 
 export type IoActions = ReturnType<typeof createIoActions>;
@@ -79,8 +77,9 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
   async function exportGlb(): Promise<ArrayBuffer> {
     const c = character();
     if (!viewer.settings.showBody) {
-      const { cellSize, iso } = viewer.settings;
-      c.polygonize({ iso, cellSize: cellSize > 0 ? cellSize : undefined });
+      // The viewer meshes only a shown body: mesh it as the viewer would.
+      const { cellSize, resolution, iso } = viewer.settings;
+      c.polygonize({ iso, cellSize: cellSize > 0 ? cellSize : undefined, resolution: cellSize <= 0 && resolution > 0 ? resolution : undefined });
     }
     const bytes = await exportBodyGlb(c.body, c.name);
     const name = exportFileName(c.name, 'glb');
@@ -109,15 +108,16 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
 
   /** Imports one file; on error shows the message and resolves with null (the scene is unchanged). */
   async function importOne(file: File): Promise<ImportPlan | null> {
-    timeline.stop();
     try {
-      const plan = await importFile(viewer, file);
+      const plan = planImport(file.name, await readImportFile(file), viewer.character?.document ?? null);
+      // Only a good file stops a playback: a bad one changes nothing.
+      timeline.stop();
+      applyImport(viewer, plan);
       lastImport = plan;
       options.showNote(`imported ${plan.note}`);
-      options.onImported?.(plan);
       return plan;
     } catch (e) {
-      fail(e);
+      fail(e instanceof ImportError ? e : new ImportError(file.name, e instanceof Error ? e.message : String(e)));
       return null;
     }
   }

@@ -164,7 +164,7 @@ function fitPose(rest: SkeletonDocument, posed: SkeletonDocument, rotations: Flo
   }
 }
 
-/** Every joint name the body's sources (and the gait) refer to exists in the skeleton. */
+/** Every bone the body's sources are bound to exists in the skeleton (either direction). */
 function bodyFits(body: BodyDocument, sk: SkeletonDocument): boolean {
   const bones = new Set(sk.bones.map(([a, b]) => boneKey(a, b)));
   return body.sources.every((s) => !s.bone || bones.has(boneKey(s.bone[0], s.bone[1])));

@@ -164,10 +164,9 @@ fn rejects_bad_gait_settings_and_files() {
     assert!(e.contains("character file"), "{e}");
 }
 
-/// Connected components of the mesh's triangles (through shared vertices), by union-find.
-fn components(c: &Character) -> usize {
-    let n = c.mesh.vertex_count();
-    let mut parent: Vec<usize> = (0..n).collect();
+/// Connected pieces of a set of triangles (through shared vertices), by union-find.
+fn islands(vertex_count: usize, triangles: &[[u32; 3]]) -> usize {
+    let mut parent: Vec<usize> = (0..vertex_count).collect();
     fn find(p: &mut [usize], mut i: usize) -> usize {
         while p[i] != i {
             p[i] = p[p[i]];
@@ -175,16 +174,22 @@ fn components(c: &Character) -> usize {
         }
         i
     }
-    for t in c.mesh.triangles() {
+    for t in triangles {
         for k in 1..3 {
             let (a, b) = (find(&mut parent, t[0] as usize), find(&mut parent, t[k] as usize));
             parent[a] = b;
         }
     }
-    let mut roots: Vec<usize> = c.mesh.triangles().map(|t| find(&mut parent, t[0] as usize)).collect();
+    let mut roots: Vec<usize> = triangles.iter().map(|t| find(&mut parent, t[0] as usize)).collect();
     roots.sort_unstable();
     roots.dedup();
     roots.len()
+}
+
+/// Connected components of the whole body mesh.
+fn components(c: &Character) -> usize {
+    let all: Vec<[u32; 3]> = c.mesh.triangles().collect();
+    islands(c.mesh.vertex_count(), &all)
 }
 
 #[test]
@@ -212,26 +217,8 @@ fn the_penguins_feet_stay_two_components_while_walking() {
 /// Connected pieces of the part of the mesh below height `h` (triangles with all vertices
 /// below h): the soles of the feet.
 fn ground_islands(c: &Character, h: f32) -> usize {
-    let n = c.mesh.vertex_count();
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn find(p: &mut [usize], mut i: usize) -> usize {
-        while p[i] != i {
-            p[i] = p[p[i]];
-            i = p[i];
-        }
-        i
-    }
     let low: Vec<[u32; 3]> = c.mesh.triangles().filter(|t| t.iter().all(|&v| c.mesh.position(v as usize)[1] < h)).collect();
-    for t in &low {
-        for k in 1..3 {
-            let (a, b) = (find(&mut parent, t[0] as usize), find(&mut parent, t[k] as usize));
-            parent[a] = b;
-        }
-    }
-    let mut roots: Vec<usize> = low.iter().map(|t| find(&mut parent, t[0] as usize)).collect();
-    roots.sort_unstable();
-    roots.dedup();
-    roots.len()
+    islands(c.mesh.vertex_count(), &low)
 }
 
 #[test]

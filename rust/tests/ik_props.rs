@@ -13,6 +13,7 @@ struct Tree {
     parents: Vec<usize>,
     offsets: Vec<[f64; 3]>,
     cones: Vec<Option<f64>>,
+    twists: Vec<Option<f64>>,
 }
 
 fn tree(max_joints: usize, with_limits: bool) -> impl Strategy<Value = Tree> {
@@ -26,10 +27,12 @@ fn tree(max_joints: usize, with_limits: bool) -> impl Strategy<Value = Tree> {
             n - 1,
         );
         let cones = prop::collection::vec(prop_oneof![3 => Just(None), 1 => (0.2..1.5f64).prop_map(Some)], n);
-        (parents, offsets, cones).prop_map(move |(parents, offsets, cones)| Tree {
+        let twists = prop::collection::vec(prop_oneof![3 => Just(None), 1 => (0.0..1.0f64).prop_map(Some)], n);
+        (parents, offsets, cones, twists).prop_map(move |(parents, offsets, cones, twists)| Tree {
             parents,
             offsets,
-            cones: if with_limits { cones } else { vec![None; cones.len()] },
+            cones: if with_limits { cones } else { vec![None; n] },
+            twists: if with_limits { twists } else { vec![None; n] },
         })
     })
 }
@@ -42,7 +45,11 @@ fn build(t: &Tree) -> Rig {
     }
     let joints: Vec<String> = (0..n)
         .map(|i| {
-            let limit = t.cones[i].map(|c| format!(r#","limit":{{"cone":{c}}}"#)).unwrap_or_default();
+            let parts: Vec<String> = [t.cones[i].map(|c| format!(r#""cone":{c}"#)), t.twists[i].map(|w| format!(r#""twist":{w}"#))]
+                .into_iter()
+                .flatten()
+                .collect();
+            let limit = if parts.is_empty() { String::new() } else { format!(r#","limit":{{{}}}"#, parts.join(",")) };
             format!(r#"{{"name":"j{i}","position":[{},{},{}]{limit}}}"#, pos[i].x, pos[i].y, pos[i].z)
         })
         .collect();
@@ -174,7 +181,7 @@ proptest! {
     }
 
     #[test]
-    fn cone_limits_hold_through_steps_and_solves(t in tree(60, true), specs in goals()) {
+    fn joint_limits_hold_through_steps_and_solves(t in tree(60, true), specs in goals()) {
         let mut rig = build(&t);
         set_goals(&mut rig, &specs);
         for k in 0..300 {
@@ -197,6 +204,14 @@ proptest! {
                 let reference = if pb == Skeleton::NONE { offset } else { rot[pb as usize] * offset };
                 let angle = (p[j] - p[pj]).normalize().dot(reference.normalize()).clamp(-1.0, 1.0).acos();
                 prop_assert!(angle <= limit.cone_angle() + 1e-6, "bone {} at {} rad, limit {}", b, angle, limit.cone_angle());
+                if let Some(max) = limit.twist_angle() {
+                    // Twist of the bone about its rest direction, relative to the bone before it.
+                    let base = if pb == Skeleton::NONE { DQuat::IDENTITY } else { rot[pb as usize] };
+                    let q = base.inverse() * rot[b];
+                    let q = if q.w < 0.0 { -q } else { q };
+                    let twist = 2.0 * DVec3::new(q.x, q.y, q.z).dot(offset.normalize()).abs().atan2(q.w);
+                    prop_assert!(twist <= max + 1e-6, "bone {} twisted {} rad, limit {}", b, twist, max);
+                }
             }
         }
         check_rigid(&rig)?;

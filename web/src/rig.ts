@@ -13,8 +13,11 @@ export interface JointDocument {
   name: string;
   /** Rest position, metres, model space (y up). */
   position: readonly [number, number, number];
-  /** Optional limit: `cone` = largest angle (radians) between a bone pivoting here and its reference direction. */
-  limit?: { cone: number };
+  /**
+   * Optional limit on the bones pivoting here (radians): `cone` = largest angle between a bone
+   * and its reference direction (swing), `twist` = largest roll about the bone itself (±).
+   */
+  limit?: { cone?: number; twist?: number };
 }
 
 /** The JSON skeleton document (README, "Skeleton file format"). */

@@ -44,10 +44,17 @@ pub(crate) fn apply(skeleton: &Skeleton, rotations: &mut [DQuat], positions: &mu
         let mut r = (a * rotations[b]).normalize();
         let offset = rest[j] - rest[p];
         if let Some(limit) = skeleton.limit(p) {
-            let reference = if p == root { offset } else { rotations[parent_bones[p] as usize] * offset };
-            if let Some(corr) = cone_correction(r * offset, reference, limit.cos_sin()) {
+            let base = if p == root { DQuat::IDENTITY } else { rotations[parent_bones[p] as usize] };
+            if let Some(corr) = cone_correction(r * offset, base * offset, limit.cos_sin()) {
                 r = (corr * r).normalize();
                 a = corr * a;
+            }
+            if let Some(half) = limit.half_twist_cos_sin() {
+                if let Some(clamped) = twist_clamp(base.inverse() * r, offset.normalize(), half) {
+                    let target = (base * clamped).normalize();
+                    a = target * r.inverse() * a;
+                    r = target;
+                }
             }
         }
         acc[j] = a;
@@ -84,6 +91,31 @@ fn cone_correction(current: DVec3, reference: DVec3, (cos, sin): (f64, f64)) -> 
     Some(DQuat::from_rotation_arc(c, target))
 }
 
+/// The relative rotation `q` (rest frame) with its twist about the rest direction `d` clamped
+/// to ±twist (given as cos and sin of twist / 2), or `None` when within the limit.
+/// Swing-twist decomposition q = swing · twist, twist = normalise(w, (v·d) d).
+fn twist_clamp(q: DQuat, d: DVec3, (cos_half, sin_half): (f64, f64)) -> Option<DQuat> {
+    let q = if q.w < 0.0 { -q } else { q };
+    let along = DVec3::new(q.x, q.y, q.z).dot(d);
+    let norm = (q.w * q.w + along * along).sqrt();
+    if norm < 1e-12 || q.w / norm >= cos_half - 1e-12 {
+        return None;
+    }
+    let twist = DQuat::from_xyzw(d.x * along / norm, d.y * along / norm, d.z * along / norm, q.w / norm);
+    let swing = q * twist.inverse();
+    let s = sin_half * along.signum();
+    let limited = DQuat::from_xyzw(d.x * s, d.y * s, d.z * s, cos_half);
+    Some((swing * limited).normalize())
+}
+
+/// The twist angle of relative rotation `q` about rest direction `d`, radians in [0, π].
+#[cfg(test)]
+pub(crate) fn twist_angle(q: DQuat, d: DVec3) -> f64 {
+    let q = if q.w < 0.0 { -q } else { q };
+    let along = DVec3::new(q.x, q.y, q.z).dot(d);
+    2.0 * along.abs().atan2(q.w)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -96,6 +128,21 @@ mod tests {
         assert!(angle <= 0.1 && angle > 0.0999, "{angle}");
         let v = rotation_vector_approx(q);
         assert!(v.distance(DVec3::new(0.0, 0.0, 0.1)) < 1e-3);
+    }
+
+    #[test]
+    fn twist_clamp_keeps_the_swing_and_limits_the_twist() {
+        let d = DVec3::new(0.0, 1.0, 0.0);
+        let swing = DQuat::from_rotation_x(0.4);
+        let q = swing * DQuat::from_rotation_y(0.9);
+        let (s, c) = (0.3f64 * 0.5).sin_cos();
+        let limited = twist_clamp(q, d, (c, s)).unwrap();
+        assert!((twist_angle(limited, d) - 0.3).abs() < 1e-12);
+        // The bone's direction is unchanged: only its roll about itself was clamped.
+        assert!((limited * d).distance(q * d) < 1e-12);
+        assert!(twist_clamp(swing * DQuat::from_rotation_y(-0.2), d, (c, s)).is_none());
+        let neg = twist_clamp(swing * DQuat::from_rotation_y(-0.9), d, (c, s)).unwrap();
+        assert!((twist_angle(neg, d) - 0.3).abs() < 1e-12);
     }
 
     #[test]

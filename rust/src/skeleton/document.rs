@@ -39,6 +39,10 @@ pub struct JointDoc {
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct LimitDoc {
-    /// Cone half-angle in radians, in (0, π]: see [`JointLimit`](super::JointLimit).
-    pub cone: f64,
+    /// Swing: cone half-angle in radians, in (0, π]: see [`JointLimit`](super::JointLimit).
+    #[serde(default)]
+    pub cone: Option<f64>,
+    /// Twist about the bone, ± radians, in [0, π].
+    #[serde(default)]
+    pub twist: Option<f64>,
 }

@@ -158,6 +158,13 @@ fn rejects_empty_and_absurd_sizes() {
 fn rejects_bad_limits_and_bad_json() {
     let e = err(&doc(r#"{"name":"a","position":[0,0,0],"limit":{"cone":-1}},{"name":"b","position":[0,1,0]}"#, r#"["a","b"]"#));
     assert!(e.to_string().starts_with("joint 'a' has an invalid limit: cone must be an angle in (0, π]"), "{e}");
+    let e = err(&doc(r#"{"name":"a","position":[0,0,0],"limit":{}},{"name":"b","position":[0,1,0]}"#, r#"["a","b"]"#));
+    assert!(e.to_string().ends_with("a limit needs \"cone\" and/or \"twist\" (radians)"), "{e}");
+    let e = err(&doc(r#"{"name":"a","position":[0,0,0],"limit":{"twist":4}},{"name":"b","position":[0,1,0]}"#, r#"["a","b"]"#));
+    assert!(e.to_string().contains("twist must be an angle in [0, π]"), "{e}");
+    let s = Skeleton::from_json(&doc(r#"{"name":"a","position":[0,0,0],"limit":{"twist":0.5}},{"name":"b","position":[0,1,0]}"#, r#"["a","b"]"#)).unwrap();
+    assert_eq!(s.limit(0).unwrap().twist_angle(), Some(0.5));
+    assert_eq!(s.limit(0).unwrap().cone_angle(), std::f64::consts::PI);
     let e = err(r#"{"joints":[{"name":"a","positon":[0,0,0]}],"bones":[]}"#);
     assert!(matches!(e, SkeletonError::Json(ref m) if m.contains("unknown field `positon`")), "{e}");
     let e = err("{\"joints\": [");

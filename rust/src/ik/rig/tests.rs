@@ -266,6 +266,28 @@ fn cone_limit_holds() {
 }
 
 #[test]
+fn twist_limit_holds_while_an_off_axis_child_is_dragged() {
+    // An L-shaped limb: reaching with the foot twists the shin about itself unless limited.
+    let json = r#"{"joints":[{"name":"hip","position":[0,1,0],"limit":{"twist":0.2}},{"name":"knee","position":[0,0.5,0]},{"name":"toe","position":[0,0.5,0.3]}],"bones":[["hip","knee"],["knee","toe"]]}"#;
+    let run = |json: &str| {
+        let mut rig = Rig::from_json(json).unwrap();
+        rig.set_settings(SolverSettings { rest_gain: 0.0, ..rig.settings() }).unwrap();
+        rig.set_goal(Goal::reach(2, DVec3::new(0.35, 0.55, 0.0))).unwrap();
+        let mut worst = 0.0f64;
+        for _ in 0..300 {
+            rig.step();
+            worst = worst.max(pose::twist_angle(rig.bone_rotations_f64()[0], DVec3::NEG_Y));
+        }
+        assert_rigid(&rig);
+        (worst, rig.error())
+    };
+    let (limited, _) = run(json);
+    assert!(limited <= 0.2 + 1e-9, "twist {limited}");
+    let (free, error) = run(&json.replace(r#","limit":{"twist":0.2}"#, ""));
+    assert!(free > 0.3 && error < 1e-3, "without the limit the shin twists ({free}) and the toe arrives ({error})");
+}
+
+#[test]
 fn rest_pull_keeps_a_redundant_chain_near_rest() {
     let bend = |rig: &Rig| -> f64 {
         rig.bone_rotations_f64().windows(2).map(|w| (w[0].inverse() * w[1]).to_axis_angle().1.abs()).sum()

@@ -1,7 +1,8 @@
 // The metaball body through the real release WASM build: counts, closed meshes read from
 // views, placement along a rig's bones, separate feet, overflow, and precise errors.
 import { beforeAll, describe, expect, it } from 'vitest';
-import { Body, type BodyDocument, type RigLike } from '../../web/src/index.js';
+// Imported from its module: the public entry also loads the custom element, which needs a DOM.
+import { Body, type BodyDocument, type RigLike } from '../../web/src/body.js';
 import { loadSkeg } from '../support/wasm-node.js';
 
 beforeAll(loadSkeg);

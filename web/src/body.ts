@@ -86,8 +86,9 @@ export interface BodyDocument {
   kernel?: KernelName;
 }
 
-function valueOf<T>(v: T | (() => T)): T {
-  return typeof v === 'function' ? (v as () => T)() : v;
+/** A property's value, or the result of calling it as a method of `owner`. */
+function valueOf<T>(owner: object, v: T | (() => T)): T {
+  return typeof v === 'function' ? (v as () => T).call(owner) : v;
 }
 
 function flatBones(bones: ArrayLike<number> | readonly (readonly [number, number])[]): Uint32Array {
@@ -140,8 +141,8 @@ export class Body {
    */
   static forRig(rig: RigLike, doc: BodyDocument | string, options: BodyOptions = {}): Body {
     wasmExports();
-    const names = [...valueOf(rig.jointNames)];
-    const rest = rig.restPositions === undefined ? rig.positions() : valueOf(rig.restPositions);
+    const names = [...valueOf(rig, rig.jointNames)];
+    const rest = rig.restPositions === undefined ? rig.positions() : valueOf(rig, rig.restPositions);
     const raw = RawBody.fromDoc(
       typeof doc === 'string' ? doc : JSON.stringify(doc),
       names,

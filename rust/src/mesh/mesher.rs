@@ -43,62 +43,84 @@ impl Grid {
     }
 }
 
-/// Stamped open-addressing map from a global edge id to a vertex index; "clearing" is a
-/// stamp increment.
-#[derive(Debug, Default, Clone)]
+/// Open-addressing map from a global edge id to a vertex index, for edges on brick faces
+/// (shared by two bricks). It starts small (cache-resident) and doubles when half full; it
+/// is emptied by clearing only the slots used (an insert list), never the whole table.
+#[derive(Debug, Clone)]
 struct EdgeHash {
+    /// `key << 32 | vertex`, or `EMPTY`.
     slots: Vec<u64>,
-    values: Vec<u32>,
-    stamp: u32,
+    used: Vec<u32>,
+}
+
+const EMPTY: u64 = u64::MAX;
+
+impl Default for EdgeHash {
+    fn default() -> Self {
+        EdgeHash { slots: vec![EMPTY; 1 << 14], used: Vec::new() }
+    }
 }
 
 impl EdgeHash {
-    fn begin(&mut self, max_vertices: usize) {
-        let want = (2 * max_vertices).next_power_of_two().max(1024);
-        if self.slots.len() < want {
-            self.slots = vec![0; want];
-            self.values = vec![0; want];
-            self.stamp = 0;
+    fn begin(&mut self) {
+        for &i in &self.used {
+            self.slots[i as usize] = EMPTY;
         }
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.slots.fill(0);
-            self.stamp = 1;
-        }
+        self.used.clear();
     }
 
     #[inline]
-    fn slot(&self, key: u32) -> usize {
-        (key.wrapping_mul(0x9E37_79B1) as usize ^ (key as usize >> 15)) & (self.slots.len() - 1)
+    fn slot(key: u32, mask: usize) -> usize {
+        (key.wrapping_mul(0x9E37_79B1) >> 7) as usize & mask
     }
 
     #[inline]
     fn get(&self, key: u32) -> Option<u32> {
         let mask = self.slots.len() - 1;
-        let mut i = self.slot(key);
+        let mut i = Self::slot(key, mask);
         loop {
             let s = self.slots[i];
-            if (s >> 32) as u32 != self.stamp {
+            if s == EMPTY {
                 return None;
             }
-            if s as u32 == key {
-                return Some(self.values[i]);
+            if (s >> 32) as u32 == key {
+                return Some(s as u32);
             }
             i = (i + 1) & mask;
         }
     }
 
-    /// Inserts a key known to be absent. The table holds at most half its size (one entry per
-    /// vertex, at most `max_vertices`), so probing ends.
+    /// Inserts a key known to be absent; doubles the table (re-inserting) when half full.
     #[inline]
     fn insert(&mut self, key: u32, value: u32) {
+        if 2 * (self.used.len() + 1) > self.slots.len() {
+            self.grow();
+        }
         let mask = self.slots.len() - 1;
-        let mut i = self.slot(key);
-        while (self.slots[i] >> 32) as u32 == self.stamp {
+        let mut i = Self::slot(key, mask);
+        while self.slots[i] != EMPTY {
             i = (i + 1) & mask;
         }
-        self.slots[i] = (self.stamp as u64) << 32 | key as u64;
-        self.values[i] = value;
+        self.slots[i] = (key as u64) << 32 | value as u64;
+        self.used.push(i as u32);
+    }
+
+    #[cold]
+    fn grow(&mut self) {
+        let n = 2 * self.slots.len().max(1 << 13);
+        let old = std::mem::replace(&mut self.slots, vec![EMPTY; n]);
+        let entries: Vec<u64> = self.used.iter().map(|&i| old[i as usize]).collect();
+        self.used.clear();
+        self.used.reserve(self.slots.len() / 2);
+        let mask = self.slots.len() - 1;
+        for e in entries {
+            let mut i = Self::slot((e >> 32) as u32, mask);
+            while self.slots[i] != EMPTY {
+                i = (i + 1) & mask;
+            }
+            self.slots[i] = e;
+            self.used.push(i as u32);
+        }
     }
 }
 
@@ -106,7 +128,8 @@ impl EdgeHash {
 #[derive(Clone)]
 struct BrickScratch {
     value: Vec<f32>,
-    inside: Vec<u8>,
+    /// Bit i of row j + 8k: point (i, j, k) is inside.
+    rows: [u8; P * P],
     acc: Vec<f32>,
     edge_vertex: Vec<u32>,
     edge_stamp: Vec<u32>,
@@ -117,7 +140,7 @@ impl Default for BrickScratch {
     fn default() -> Self {
         BrickScratch {
             value: vec![0.0; PTS],
-            inside: vec![0; PTS],
+            rows: [0; P * P],
             acc: vec![0.0; PTS * MAX_GROUPS],
             edge_vertex: vec![0; PTS * 3],
             edge_stamp: vec![0; PTS * 3],
@@ -142,6 +165,7 @@ impl BrickScratch {
 #[derive(Default, Clone)]
 pub struct Mesher {
     profiles: Vec<Profile>,
+    colors: Vec<[f32; 3]>,
     support: Vec<(Vec3, Vec3)>,
     brick_range: Vec<[u16; 6]>,
     brick_start: Vec<u32>,
@@ -180,7 +204,7 @@ impl Mesher {
             ..MeshStats::default()
         };
         self.bin(&grid);
-        self.hash.begin(out.max_vertices());
+        self.hash.begin();
         let mut brick = self.brick.take().unwrap_or_default();
         let iso = settings.iso;
         let [nbx, nby, nbz] = grid.bricks;
@@ -203,7 +227,7 @@ impl Mesher {
                     }
                     stats.bricks_evaluated += 1;
                     evaluate(field, &self.profiles, &self.support, list, &grid, g0, &mut brick);
-                    if !march(field, &self.profiles, list, &grid, g0, ncell, iso, &mut brick, &mut self.hash, out) {
+                    if !march(field, &self.profiles, &self.colors, list, &grid, g0, ncell, iso, &mut brick, &mut self.hash, out) {
                         out.overflow = true;
                         break 'all;
                     }
@@ -220,9 +244,11 @@ impl Mesher {
     fn prepare(&mut self, field: &Field) {
         self.profiles.clear();
         self.support.clear();
-        for s in field.sources() {
+        self.colors.clear();
+        for (i, s) in field.sources().iter().enumerate() {
             self.profiles.push(s.profile());
             self.support.push(s.support_bounds());
+            self.colors.push(field.source_color(i));
         }
     }
 
@@ -550,38 +576,44 @@ fn accumulate(out: &mut [f32], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[
 /// Emits the brick's cells. False when the buffers are full (the cell in progress is
 /// dropped whole, so the output stays a valid mesh).
 #[allow(clippy::too_many_arguments)]
-fn march(field: &Field, profiles: &[Profile], list: &[u32], grid: &Grid, g0: [usize; 3], ncell: [usize; 3], iso: f32, brick: &mut BrickScratch, hash: &mut EdgeHash, out: &mut MeshBuffers) -> bool {
+fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, g0: [usize; 3], ncell: [usize; 3], iso: f32, brick: &mut BrickScratch, hash: &mut EdgeHash, out: &mut MeshBuffers) -> bool {
     let isos = F4::splat(iso);
     let mut count = 0u32;
-    for q in (0..PTS).step_by(4) {
-        let m = F4::load(&brick.value[q..]).gt_mask(isos);
-        for l in 0..4 {
-            brick.inside[q + l] = (m >> l & 1) as u8;
-        }
-        count += m.count_ones();
+    for r in 0..P * P {
+        let lo = F4::load(&brick.value[P * r..]).gt_mask(isos);
+        let hi = F4::load(&brick.value[P * r + 4..]).gt_mask(isos);
+        let bits = (lo | hi << 4) as u8;
+        brick.rows[r] = bits;
+        count += bits.count_ones();
     }
     if count == 0 || count == PTS as u32 {
         return true;
     }
     brick.next_brick();
     let table = case_table();
-    let ctx = VertexCtx { field, profiles, list, grid, g0, iso };
+    let group = field.sources()[list[0] as usize].group;
+    let single = list.iter().all(|&i| field.sources()[i as usize].group == group);
+    let first = colors[list[0] as usize];
+    let uniform = list.iter().all(|&i| colors[i as usize] == first).then_some(first);
+    let ctx = VertexCtx { field, profiles, colors, list, grid, g0, iso, single, uniform };
+    // Points 0 ..= nx of a row matter; cell i spans points i and i + 1.
+    let point_mask = ((1u32 << (ncell[0] + 1)) - 1) as u8;
+    let cell_mask = ((1u32 << ncell[0]) - 1) as u8;
     for k in 0..ncell[2] {
         for j in 0..ncell[1] {
-            for i in 0..ncell[0] {
+            let r = j + P * k;
+            let (r00, r10, r01, r11) = (brick.rows[r], brick.rows[r + 1], brick.rows[r + P], brick.rows[r + P + 1]);
+            let all = r00 & r10 & r01 & r11 & point_mask;
+            let any = (r00 | r10 | r01 | r11) & point_mask;
+            // A cell is mixed when its corner columns differ among the 4 rows, or one column
+            // is all inside and the next all outside.
+            let diff = all ^ any;
+            let mut mixed = (diff | diff >> 1 | (all ^ all >> 1)) & cell_mask;
+            while mixed != 0 {
+                let i = mixed.trailing_zeros() as usize;
+                mixed &= mixed - 1;
+                let case = ((r00 >> i) & 3 | ((r10 >> i) & 3) << 2 | ((r01 >> i) & 3) << 4 | ((r11 >> i) & 3) << 6) as usize;
                 let c = i + P * j + P * P * k;
-                let ins = &brick.inside;
-                let case = (ins[c]
-                    | ins[c + 1] << 1
-                    | ins[c + P] << 2
-                    | ins[c + P + 1] << 3
-                    | ins[c + P * P] << 4
-                    | ins[c + P * P + 1] << 5
-                    | ins[c + P * P + P] << 6
-                    | ins[c + P * P + P + 1] << 7) as usize;
-                if case == 0 || case == 255 {
-                    continue;
-                }
                 let nt = table.tri_count[case] as usize;
                 if out.triangle_count + nt > out.max_triangles() {
                     return false;
@@ -610,6 +642,11 @@ fn march(field: &Field, profiles: &[Profile], list: &[u32], grid: &Grid, g0: [us
 struct VertexCtx<'a> {
     field: &'a Field,
     profiles: &'a [Profile],
+    colors: &'a [[f32; 3]],
+    /// All the brick's sources are in one group: F is their plain sum.
+    single: bool,
+    /// All the brick's sources have this colour.
+    uniform: Option<[f32; 3]>,
     list: &'a [u32],
     grid: &'a Grid,
     g0: [usize; 3],
@@ -641,21 +678,51 @@ fn vertex(ctx: &VertexCtx, c: usize, e: usize, brick: &mut BrickScratch, hash: &
     let t = ((ctx.iso - v0) / (v1 - v0)).clamp(T_MARGIN, 1.0 - T_MARGIN);
     let mut p = ctx.grid.point(g);
     p[axis] += t * ctx.grid.h;
-    let s = ctx.field.sample_subset(p, ctx.list, ctx.profiles);
-    let len = s.gradient.length();
+    let (gradient, color) = if ctx.single {
+        sample_sum(ctx, p)
+    } else {
+        let s = ctx.field.sample_subset(p, ctx.list, ctx.profiles);
+        (s.gradient, s.color)
+    };
+    let len = gradient.length();
     let n = if len > 0.0 && len.is_finite() {
-        -s.gradient / len
+        -gradient / len
     } else {
         // Flat field: point from the inside corner towards the outside one.
         let mut n = Vec3::ZERO;
         n[axis] = if v1 > v0 { -1.0 } else { 1.0 };
         n
     };
-    let v = out.push_vertex(p.to_array(), n.to_array(), s.color)?;
+    let v = out.push_vertex(p.to_array(), n.to_array(), color)?;
     brick.edge_stamp[slot] = brick.stamp;
     brick.edge_vertex[slot] = v;
     if on_face {
         hash.insert(key, v);
     }
     Some(v)
+}
+
+/// Gradient and colour at `p` when the brick's sources all blend (one group): a plain sum,
+/// the same as [`Field::sample_subset`] gives there.
+#[inline]
+fn sample_sum(ctx: &VertexCtx, p: Vec3) -> (Vec3, [f32; 3]) {
+    let mut grad = Vec3::ZERO;
+    let (mut w, mut c) = (0.0f32, Vec3::ZERO);
+    let sources = ctx.field.sources();
+    for &i in ctx.list {
+        let i = i as usize;
+        let d = p - sources[i].shape.nearest(p);
+        let (v, slope) = ctx.profiles[i].value_slope(d.length_squared());
+        grad += d * (2.0 * slope);
+        if ctx.uniform.is_none() && v > 0.0 {
+            w += v;
+            c += Vec3::from(ctx.colors[i]) * v;
+        }
+    }
+    let color = match ctx.uniform {
+        Some(u) => u,
+        None if w > 0.0 => (c / w).to_array(),
+        None => ctx.field.groups()[sources[ctx.list[0] as usize].group as usize].color,
+    };
+    (grad, color)
 }

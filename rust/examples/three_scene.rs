@@ -1,0 +1,43 @@
+//! Native timing of the mesher on three.js' moving-ball scene (`cargo run --release --example three_scene`),
+//! for profiling without WASM; the comparison with three.js is bench/metaballs.bench.ts.
+use glam::Vec3;
+use skeg::field::{Field, Source};
+use skeg::mesh::{MeshBuffers, MeshSettings, Mesher, Resolution};
+use std::time::Instant;
+
+fn ball(i: usize, t: f32) -> Vec3 {
+    let i = i as f32;
+    Vec3::new(
+        (i + 1.26 * t * (1.03 + 0.5 * (0.21 * i).cos())).sin() * 0.27 + 0.5,
+        (i + 1.12 * t * (1.22 + 0.1424 * i).cos()).cos().abs() * 0.77,
+        (i + 1.32 * t * 0.1 * (0.92 + 0.53 * i).sin()).cos() * 0.27 + 0.5,
+    )
+}
+
+fn main() {
+    let mut out = MeshBuffers::new(400_000, 800_000).unwrap();
+    let mut mesher = Mesher::new();
+    let mut field = Field::new();
+    for n in [10usize, 30] {
+        for res in [28u32, 64, 128] {
+            let s = 1.2 / (((n as f32).sqrt() - 1.0) / 4.0 + 1.0);
+            let lo = 1.0 / res as f32;
+            let hi = (res - 2) as f32 / res as f32;
+            let settings = MeshSettings { iso: 80.0, resolution: Resolution::Cells(res - 3), bounds: Some((Vec3::splat(lo), Vec3::splat(hi))) };
+            let frames = 200;
+            let mut times = Vec::new();
+            let mut stats = Default::default();
+            for f in 0..frames {
+                field.clear();
+                for i in 0..n {
+                    field.add(Source::three_ball(ball(i, f as f32 / 120.0), s, 12.0)).unwrap();
+                }
+                let t0 = Instant::now();
+                stats = mesher.polygonize(&field, &settings, &mut out).unwrap();
+                times.push(t0.elapsed().as_secs_f64() * 1e3);
+            }
+            times.sort_by(f64::total_cmp);
+            println!("{res}³/{n}: min {:.3} median {:.3} ms, {} tris, bricks {} touched {} evaluated {}", times[0], times[frames / 2], stats.triangles, stats.bricks, stats.bricks_touched, stats.bricks_evaluated);
+        }
+    }
+}

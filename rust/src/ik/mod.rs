@@ -1,8 +1,8 @@
 //! Inverse kinematics: goals on named joints, solved together by damped least squares.
 //!
 //! - [`goal`]: what a goal is (target, axis subset, weight, equality or inequality);
-//! - [`solver`] (private): one iteration, J Jᵀ in 3 × 3 blocks, nalgebra Cholesky;
-//! - [`pose`] (private): applying rotations from the root, joint limits, forward pass;
+//! - `solver` (private): one iteration, J Jᵀ in 3 × 3 blocks, nalgebra Cholesky;
+//! - `pose` (private): applying rotations from the root, joint limits, forward pass;
 //! - [`Rig`]: skeleton + pose + goals + reused workspace, with `step` and `solve`.
 //!
 //! Model space, metres, radians.

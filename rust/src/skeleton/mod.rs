@@ -189,7 +189,7 @@ impl Skeleton {
     /// [`SkeletonError::PositionsLength`] / [`SkeletonError::AdjacencySize`] for mismatched
     /// buffers, otherwise the validation errors of [`Skeleton::from_document`].
     pub fn from_adjacency(adjacency: &[u8], positions: &[f32]) -> Result<Self, SkeletonError> {
-        if positions.len() % 3 != 0 {
+        if !positions.len().is_multiple_of(3) {
             return Err(SkeletonError::PositionsLength { len: positions.len() });
         }
         let n = positions.len() / 3;

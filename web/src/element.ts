@@ -46,11 +46,14 @@ function boolAttr(value: string | null, absent: boolean): boolean {
   return value === null ? absent : !BOOLEAN_FALSE.has(value.trim().toLowerCase());
 }
 
+/** HTMLElement, or a stand-in where there is no DOM (Node imports the library for tests). */
+const ElementBase = (typeof HTMLElement === 'undefined' ? class {} : HTMLElement) as typeof HTMLElement;
+
 /**
  * `<skeg-viewer character="penguin" mode="walk" resolution="48" auto-walk controls="on"
  * background="#fff">`. See README, "Embedding".
  */
-export class SkegViewerElement extends HTMLElement {
+export class SkegViewerElement extends ElementBase {
   static readonly observedAttributes = ['character', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background'];
 
   private viewer: Viewer | null = null;

@@ -8,6 +8,7 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launch, nonBackgroundPixels, OUTPUT_DIR, type Browser } from '../support/browser.js';
 import { serveStatic, type StaticServer } from '../support/static-server.js';
+import { openApp, waitFrames } from '../support/app-page.js';
 
 const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
 let server: StaticServer;
@@ -23,18 +24,8 @@ afterAll(async () => {
   await server?.close();
 });
 
-async function open(query = '', width = 720, height = 480): Promise<Page> {
-  const page = await browser.newPage(width, height);
-  await page.goto(server.url + query, { waitUntil: 'load' });
-  await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
-  return page;
-}
-
-/** Waits until the viewer has drawn `n` more frames. */
-async function frames(page: Page, n: number): Promise<void> {
-  const start = await page.evaluate(() => window.skeg!.viewer.frames);
-  await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, start + n, { timeout: 60_000 });
-}
+const open = (query = '', width = 720, height = 480): Promise<Page> => openApp(browser, server, query, width, height);
+const frames = waitFrames;
 
 function gaitState(page: Page) {
   return page.evaluate(() => window.skeg!.viewer.character!.state()!);

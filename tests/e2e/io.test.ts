@@ -12,6 +12,7 @@ import { GLTFLoader, type GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js'
 import type { BufferGeometry, Mesh } from 'three';
 import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
 import { serveStatic, type StaticServer } from '../support/static-server.js';
+import { openApp, waitFrames } from '../support/app-page.js';
 
 const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
 const BAD = fileURLToPath(new URL('../fixtures/bad', import.meta.url));
@@ -29,17 +30,8 @@ afterAll(async () => {
   await server?.close();
 });
 
-async function open(query = '', width = 560, height = 380): Promise<Page> {
-  const page = await browser.newPage(width, height);
-  await page.goto(server.url + query, { waitUntil: 'load' });
-  await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
-  return page;
-}
-
-async function frames(page: Page, n: number): Promise<void> {
-  const start = await page.evaluate(() => window.skeg!.viewer.frames);
-  await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, start + n, { timeout: 60_000 });
-}
+const open = (query = '', width = 560, height = 380): Promise<Page> => openApp(browser, server, query, width, height);
+const frames = waitFrames;
 
 async function downloaded(page: Page, action: () => Promise<unknown>): Promise<{ name: string; bytes: Buffer }> {
   const [download] = await Promise.all([page.waitForEvent('download', { timeout: 30_000 }), action()]) as [Download, unknown];

@@ -15,7 +15,8 @@ const KERNELS = ['file', 'polynomial', 'inverseSquare', 'three'] as const;
 function number(v: string, lo: number, hi: number): number | undefined {
   if (!/^-?\d+(\.\d+)?([eE]-?\d+)?$/.test(v.trim())) return undefined;
   const n = Number(v);
-  return Number.isFinite(n) && n >= lo && n <= hi ? n : undefined;
+  // + 0 turns "-0" into 0, so that a parsed state equals its formatted-and-reparsed self.
+  return Number.isFinite(n) && n >= lo && n <= hi ? n + 0 : undefined;
 }
 
 function flag(v: string): boolean | undefined {

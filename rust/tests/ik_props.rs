@@ -93,12 +93,12 @@ fn check_rigid(rig: &Rig) -> Result<(), TestCaseError> {
         let [a, c] = s.bone(b);
         let len = p[a].distance(p[c]);
         prop_assert!((len - s.bone_length(b)).abs() <= 1e-5 * s.bone_length(b), "bone {} length {} vs {}", b, len, s.bone_length(b));
-        let f32_len = {
-            let q = rig.positions();
-            let d = |i: usize| DVec3::new(q[3 * i] as f64, q[3 * i + 1] as f64, q[3 * i + 2] as f64);
-            d(a).distance(d(c))
-        };
-        prop_assert!((f32_len - s.bone_length(b)).abs() <= 1e-5 * s.bone_length(b).max(0.1), "f32 bone {} length {}", b, f32_len);
+        // The f32 buffer adds only rounding: half an ulp per coordinate of each end.
+        let q = rig.positions();
+        let d = |i: usize| DVec3::new(q[3 * i] as f64, q[3 * i + 1] as f64, q[3 * i + 2] as f64);
+        let rounding = 2.0 * f32::EPSILON as f64 * (p[a].length() + p[c].length());
+        let f32_len = d(a).distance(d(c));
+        prop_assert!((f32_len - s.bone_length(b)).abs() <= 1e-5 * s.bone_length(b) + rounding, "f32 bone {} length {}", b, f32_len);
     }
     Ok(())
 }

@@ -591,11 +591,17 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
     }
     brick.next_brick();
     let table = case_table();
-    let group = field.sources()[list[0] as usize].group;
-    let single = list.iter().all(|&i| field.sources()[i as usize].group == group);
     let first = colors[list[0] as usize];
     let uniform = list.iter().all(|&i| colors[i as usize] == first).then_some(first);
-    let ctx = VertexCtx { field, profiles, colors, list, grid, g0, iso, single, uniform };
+    let mut ctx = VertexCtx { field, profiles, colors, list, grid, g0, iso, single: true, uniform, slots: SlotMap::default() };
+    let mut present = 0u32;
+    for &i in list {
+        present |= 1 << field.sources()[i as usize].group;
+    }
+    if present.count_ones() > 1 {
+        ctx.single = false;
+        ctx.slots = SlotMap::new(field, present);
+    }
     // Points 0 ..= nx of a row matter; cell i spans points i and i + 1.
     let point_mask = ((1u32 << (ncell[0] + 1)) - 1) as u8;
     let cell_mask = ((1u32 << ncell[0]) - 1) as u8;
@@ -647,6 +653,8 @@ struct VertexCtx<'a> {
     single: bool,
     /// All the brick's sources have this colour.
     uniform: Option<[f32; 3]>,
+    /// Groups present in the brick, when several.
+    slots: SlotMap,
     list: &'a [u32],
     grid: &'a Grid,
     g0: [usize; 3],
@@ -680,6 +688,8 @@ fn vertex(ctx: &VertexCtx, c: usize, e: usize, brick: &mut BrickScratch, hash: &
     p[axis] += t * ctx.grid.h;
     let (gradient, color) = if ctx.single {
         sample_sum(ctx, p)
+    } else if ctx.slots.n > 0 {
+        sample_slots(ctx, p)
     } else {
         let s = ctx.field.sample_subset(p, ctx.list, ctx.profiles);
         (s.gradient, s.color)
@@ -725,4 +735,106 @@ fn sample_sum(ctx: &VertexCtx, p: Vec3) -> (Vec3, [f32; 3]) {
         None => ctx.field.groups()[sources[ctx.list[0] as usize].group as usize].color,
     };
     (grad, color)
+}
+
+/// Slots for the groups present in a brick (up to [`SLOTS`]) and the blend sets over them.
+#[derive(Default, Clone, Copy)]
+struct SlotMap {
+    /// Number of slots in use; 0: too many groups, use the general sampler.
+    n: usize,
+    slot: [u8; MAX_GROUPS],
+    /// Distinct blend sets restricted to the present groups, as slot masks.
+    sets: [u8; 16],
+    nsets: usize,
+}
+
+const SLOTS: usize = 8;
+
+impl SlotMap {
+    fn new(field: &Field, present: u32) -> SlotMap {
+        let mut m = SlotMap::default();
+        if present.count_ones() as usize > SLOTS {
+            return m;
+        }
+        let mut bits = present;
+        while bits != 0 {
+            let g = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            m.slot[g] = m.n as u8;
+            m.n += 1;
+        }
+        for &set in field.blend_sets() {
+            let mut g = set & present;
+            if g == 0 {
+                continue;
+            }
+            let mut sm = 0u8;
+            while g != 0 {
+                sm |= 1 << m.slot[g.trailing_zeros() as usize];
+                g &= g - 1;
+            }
+            if !m.sets[..m.nsets].contains(&sm) {
+                if m.nsets == m.sets.len() {
+                    m.n = 0; // unusual blend graph: fall back to the general sampler
+                    return m;
+                }
+                m.sets[m.nsets] = sm;
+                m.nsets += 1;
+            }
+        }
+        m
+    }
+}
+
+/// Gradient and colour at `p` for a brick with a few groups: per-slot sums, then the blend
+/// set with the largest sum wins (as [`Field::sample_subset`], without its 32-group scratch).
+#[inline]
+fn sample_slots(ctx: &VertexCtx, p: Vec3) -> (Vec3, [f32; 3]) {
+    let m = &ctx.slots;
+    let mut value = [0f32; SLOTS];
+    let mut grad = [Vec3::ZERO; SLOTS];
+    let mut w = [0f32; SLOTS];
+    let mut c = [Vec3::ZERO; SLOTS];
+    let sources = ctx.field.sources();
+    for &i in ctx.list {
+        let i = i as usize;
+        let s = &sources[i];
+        let k = m.slot[s.group as usize] as usize;
+        let d = p - s.shape.nearest(p);
+        let (v, slope) = ctx.profiles[i].value_slope(d.length_squared());
+        value[k] += v;
+        grad[k] += d * (2.0 * slope);
+        if v > 0.0 {
+            w[k] += v;
+            c[k] += Vec3::from(ctx.colors[i]) * v;
+        }
+    }
+    let (mut best, mut best_set) = (f32::NEG_INFINITY, 0u8);
+    for &set in &m.sets[..m.nsets] {
+        let mut v = 0.0;
+        let mut b = set;
+        while b != 0 {
+            v += value[b.trailing_zeros() as usize];
+            b &= b - 1;
+        }
+        if v > best {
+            best = v;
+            best_set = set;
+        }
+    }
+    let (mut g, mut ws, mut cs) = (Vec3::ZERO, 0.0, Vec3::ZERO);
+    let mut b = best_set;
+    while b != 0 {
+        let k = b.trailing_zeros() as usize;
+        g += grad[k];
+        ws += w[k];
+        cs += c[k];
+        b &= b - 1;
+    }
+    let color = match ctx.uniform {
+        Some(u) => u,
+        None if ws > 0.0 => (cs / ws).to_array(),
+        None => ctx.field.groups()[sources[ctx.list[0] as usize].group as usize].color,
+    };
+    (g, color)
 }

@@ -155,7 +155,7 @@ impl BodyDoc {
         if rest_positions.len() != 3 * n {
             return err(format!("rest positions hold {} numbers, expected 3 per joint ({})", rest_positions.len(), 3 * n));
         }
-        if bones.len() % 2 != 0 {
+        if !bones.len().is_multiple_of(2) {
             return err(format!("the bone list holds {} indices, expected pairs", bones.len()));
         }
         if let Some(&j) = bones.iter().find(|&&j| j as usize >= n) {
@@ -365,7 +365,7 @@ mod tests {
         for j in 0..4 {
             pos[3 * j + 1] += 0.1;
         }
-        let mut rot = vec![0.0, 0.0, 0.0, 1.0].repeat(3);
+        let mut rot = [0.0, 0.0, 0.0, 1.0].repeat(3);
         let q = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
         rot[8..12].copy_from_slice(&q.to_array());
         binding.place(&mut field, &pos, &rot).unwrap();
@@ -408,7 +408,7 @@ mod tests {
         let (names, bones, rest) = rig();
         let (mut field, binding) = BodyDoc::from_json(DOC).unwrap().bind(&names, &bones, &rest).unwrap();
         let before = field.clone();
-        let rot = vec![0.0, 0.0, 0.0, 1.0].repeat(3);
+        let rot = [0.0, 0.0, 0.0, 1.0].repeat(3);
         assert!(binding.place(&mut field, &rest[..9], &rot).unwrap_err().0.contains("expected 3 per joint"));
         let mut bad = rest.clone();
         bad[4] = f32::NAN;

@@ -1,6 +1,8 @@
 //! `F4`: four f32 lanes. On wasm32 with simd128 it is a `v128` (core::arch::wasm32); elsewhere
 //! a plain array that LLVM may vectorise on its own. The field evaluator is written once
 //! against it, so both paths compute bit-identical values (no fused multiply-add on either).
+//! Methods are named like the operators but stay inherent: `F4` is an internal lane type.
+#![allow(clippy::should_implement_trait)]
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 mod imp {

@@ -521,6 +521,7 @@ struct RowRange {
 
 /// Adds `kernel(d²)` to `out` over the reached rows; d² from the ball centre or capsule axis.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // j, k index the value rows as well as ys, zs
 fn accumulate(out: &mut [f32], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, kernel: impl Fn(F4) -> F4) {
     let halves = [rows.x.0, rows.x.1];
     match shape {

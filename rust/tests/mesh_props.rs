@@ -380,3 +380,31 @@ proptest! {
         for e in t.euler() { prop_assert_eq!(e, 2, "euler {:?}", t.euler()); }
     }
 }
+
+#[test]
+fn vertex_normals_equal_the_reference_gradient_for_every_kernel() {
+    // Bricks of same-kernel balls take the 4-sources-per-lane gradient; it must agree with
+    // Field::sample (the scalar reference) at every vertex.
+    for kernel in [Kernel::Polynomial, Kernel::InverseSquare, Kernel::Three] {
+        let mut f = Field::new();
+        for i in 0..7 {
+            let c = Vec3::new(0.5 + 0.12 * (i as f32 * 1.7).sin(), 0.5 + 0.1 * (i as f32 * 2.3).cos(), 0.5 + 0.03 * i as f32);
+            let s = if i == 6 { -0.3 } else { 0.5 };
+            f.add(match kernel {
+                Kernel::Three => Source::three_ball(c, s, 12.0),
+                Kernel::InverseSquare => Source { kernel, ..Source::ball(c, 0.02 * s, 0.35) },
+                Kernel::Polynomial => Source::ball(c, s * 2.0, 0.3),
+            })
+            .unwrap();
+        }
+        let iso = match kernel { Kernel::Three => 80.0, Kernel::InverseSquare => 0.5, Kernel::Polynomial => 0.5 };
+        let m = polygonize(&f, MeshSettings::new(iso, Resolution::CellSize(0.01)));
+        assert!(m.vertex_count() > 500, "{kernel:?}");
+        let mut worst = 0.0f32;
+        for i in 0..m.vertex_count() {
+            let reference = -f.sample(p(&m, i as u32)).gradient.normalize();
+            worst = worst.max(Vec3::from(m.normal(i)).angle_between(reference).to_degrees());
+        }
+        assert!(worst < 0.05, "{kernel:?}: {worst}°");
+    }
+}

@@ -70,6 +70,11 @@ mod imp {
         pub fn gt_mask(self, t: F4) -> u32 {
             i32x4_bitmask(f32x4_gt(self.0, t.0)) as u32
         }
+        /// Sum of the 4 lanes.
+        #[inline(always)]
+        pub fn sum(self) -> f32 {
+            (f32x4_extract_lane::<0>(self.0) + f32x4_extract_lane::<1>(self.0)) + (f32x4_extract_lane::<2>(self.0) + f32x4_extract_lane::<3>(self.0))
+        }
     }
 }
 
@@ -141,6 +146,10 @@ mod imp {
         pub fn gt_mask(self, t: F4) -> u32 {
             (0..4).fold(0, |m, i| m | ((self.0[i] > t.0[i]) as u32) << i)
         }
+        #[inline(always)]
+        pub fn sum(self) -> f32 {
+            (self.0[0] + self.0[1]) + (self.0[2] + self.0[3])
+        }
     }
 }
 
@@ -158,6 +167,7 @@ mod tests {
         a.mul(b).sub(F4::splat(1.0)).div(b).max(F4::splat(1.0)).store(&mut out);
         assert_eq!(out, [1.0, 1.5, 2.5, 3.5]);
         assert_eq!(a.gt_mask(F4::splat(2.5)), 0b1100);
+        assert_eq!(a.sum(), 10.0);
         a.keep_lt(a, F4::splat(3.0)).store(&mut out);
         assert_eq!(out, [1.0, 2.0, 0.0, 0.0]);
     }

@@ -172,6 +172,8 @@ pub struct Mesher {
     brick_list: Vec<u32>,
     hash: EdgeHash,
     brick: Option<Box<BrickScratch>>,
+    /// Ball sources of the current brick as structure-of-arrays lanes (see [`BallLanes`]).
+    lanes: Vec<[F4; LANE_FIELDS]>,
 }
 
 impl std::fmt::Debug for Mesher {
@@ -227,7 +229,7 @@ impl Mesher {
                     }
                     stats.bricks_evaluated += 1;
                     evaluate(field, &self.profiles, &self.support, list, &grid, g0, &mut brick);
-                    if !march(field, &self.profiles, &self.colors, list, &grid, g0, ncell, iso, &mut brick, &mut self.hash, out) {
+                    if !march(field, &self.profiles, &self.colors, list, &grid, g0, ncell, iso, &mut brick, &mut self.lanes, &mut self.hash, out) {
                         out.overflow = true;
                         break 'all;
                     }
@@ -577,7 +579,7 @@ fn accumulate(out: &mut [f32], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[
 /// Emits the brick's cells. False when the buffers are full (the cell in progress is
 /// dropped whole, so the output stays a valid mesh).
 #[allow(clippy::too_many_arguments)]
-fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, g0: [usize; 3], ncell: [usize; 3], iso: f32, brick: &mut BrickScratch, hash: &mut EdgeHash, out: &mut MeshBuffers) -> bool {
+fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, g0: [usize; 3], ncell: [usize; 3], iso: f32, brick: &mut BrickScratch, lanes: &mut Vec<[F4; LANE_FIELDS]>, hash: &mut EdgeHash, out: &mut MeshBuffers) -> bool {
     let isos = F4::splat(iso);
     let mut count = 0u32;
     for r in 0..P * P {
@@ -594,7 +596,7 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
     let table = case_table();
     let first = colors[list[0] as usize];
     let uniform = list.iter().all(|&i| colors[i as usize] == first).then_some(first);
-    let mut ctx = VertexCtx { field, profiles, colors, list, grid, g0, iso, single: true, uniform, slots: SlotMap::default() };
+    let mut ctx = VertexCtx { field, profiles, colors, list, grid, g0, iso, single: true, uniform, slots: SlotMap::default(), balls: None };
     let mut present = 0u32;
     for &i in list {
         present |= 1 << field.sources()[i as usize].group;
@@ -602,6 +604,8 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
     if present.count_ones() > 1 {
         ctx.single = false;
         ctx.slots = SlotMap::new(field, present);
+    } else if uniform.is_some() {
+        ctx.balls = BallLanes::new(field, profiles, list, lanes);
     }
     // Points 0 ..= nx of a row matter; cell i spans points i and i + 1.
     let point_mask = ((1u32 << (ncell[0] + 1)) - 1) as u8;
@@ -656,6 +660,8 @@ struct VertexCtx<'a> {
     uniform: Option<[f32; 3]>,
     /// Groups present in the brick, when several.
     slots: SlotMap,
+    /// The brick's sources as lanes of 4 (one group, balls of one kernel, one colour).
+    balls: Option<BallLanes<'a>>,
     list: &'a [u32],
     grid: &'a Grid,
     g0: [usize; 3],
@@ -687,7 +693,9 @@ fn vertex(ctx: &VertexCtx, c: usize, e: usize, brick: &mut BrickScratch, hash: &
     let t = ((ctx.iso - v0) / (v1 - v0)).clamp(T_MARGIN, 1.0 - T_MARGIN);
     let mut p = ctx.grid.point(g);
     p[axis] += t * ctx.grid.h;
-    let (gradient, color) = if ctx.single {
+    let (gradient, color) = if let Some(b) = &ctx.balls {
+        (b.gradient(p), ctx.uniform.unwrap_or(crate::field::DEFAULT_COLOR))
+    } else if ctx.single {
         sample_sum(ctx, p)
     } else if ctx.slots.n > 0 {
         sample_slots(ctx, p)
@@ -838,4 +846,82 @@ fn sample_slots(ctx: &VertexCtx, p: Vec3) -> (Vec3, [f32; 3]) {
         None => ctx.field.groups()[sources[ctx.list[0] as usize].group as usize].color,
     };
     (g, color)
+}
+
+/// Fields of one lane group: centre x, y, z, then the kernel constants.
+const LANE_FIELDS: usize = 9;
+
+/// A brick's ball sources, 4 per lane group (padded with far-away zero balls), for the
+/// gradient at vertices: 4 sources per step instead of 1.
+#[derive(Clone, Copy)]
+struct BallLanes<'a> {
+    kind: Kernel,
+    lanes: &'a [[F4; LANE_FIELDS]],
+}
+
+impl<'a> BallLanes<'a> {
+    /// Lanes when every source of `list` is a ball with the same kernel.
+    fn new(field: &Field, profiles: &[Profile], list: &[u32], store: &'a mut Vec<[F4; LANE_FIELDS]>) -> Option<BallLanes<'a>> {
+        let kind = field.sources()[list[0] as usize].kernel;
+        if !list.iter().all(|&i| {
+            let s = &field.sources()[i as usize];
+            s.kernel == kind && matches!(s.shape, Shape::Ball(_))
+        }) {
+            return None;
+        }
+        store.clear();
+        for chunk in list.chunks(4) {
+            let mut f = [[0f32; 4]; LANE_FIELDS];
+            for l in 0..4 {
+                let (c, p) = match chunk.get(l) {
+                    Some(&i) => match field.sources()[i as usize].shape {
+                        Shape::Ball(c) => (c, profiles[i as usize]),
+                        Shape::Capsule(..) => unreachable!(),
+                    },
+                    // Far away: d² is huge, every kernel gives exactly 0 there.
+                    None => (Vec3::splat(1e18), Profile::new(kind, 1.0, 1.0, 1.0)),
+                };
+                let vals = [c.x, c.y, c.z, p.s, p.a, p.b, p.sign, p.inv_r2, p.eps];
+                for (k, v) in vals.into_iter().enumerate() {
+                    f[k][l] = v;
+                }
+            }
+            store.push(f.map(|v| F4::new(v[0], v[1], v[2], v[3])));
+        }
+        Some(BallLanes { kind, lanes: store })
+    }
+
+    /// ∇F at `p`: Σ 2 (p − c) · dv/d(d²) over the balls.
+    #[inline]
+    fn gradient(&self, p: Vec3) -> Vec3 {
+        let (px, py, pz) = (F4::splat(p.x), F4::splat(p.y), F4::splat(p.z));
+        let zero = F4::splat(0.0);
+        let (mut gx, mut gy, mut gz) = (zero, zero, zero);
+        for l in self.lanes {
+            let (dx, dy, dz) = (px.sub(l[0]), py.sub(l[1]), pz.sub(l[2]));
+            let d2 = dx.mul(dx).add(dy.mul(dy)).add(dz.mul(dz));
+            let slope = match self.kind {
+                Kernel::Polynomial => {
+                    let t = F4::splat(1.0).sub(d2.mul(l[7]));
+                    // −3 s / R² · t², where t > 0
+                    F4::splat(-3.0).mul(l[3]).mul(l[7]).mul(t).mul(t).keep_lt(zero, t)
+                }
+                Kernel::InverseSquare => {
+                    // −s / d⁴ inside the support (1/R² > 1/d² ⇔ d² < R²... as d² · (1/R²) < 1), above the floor
+                    let inside = d2.mul(l[7]);
+                    zero.sub(l[3]).div(d2.mul(d2)).keep_lt(inside, F4::splat(1.0)).keep_lt(l[8], d2)
+                }
+                Kernel::Three => {
+                    let q = F4::splat(1.0).div(l[8].add(d2));
+                    let v = l[4].mul(q).sub(l[5]);
+                    zero.sub(l[6]).mul(l[4]).mul(q).mul(q).keep_lt(zero, v)
+                }
+            };
+            let s2 = slope.add(slope);
+            gx = gx.add(dx.mul(s2));
+            gy = gy.add(dy.mul(s2));
+            gz = gz.add(dz.mul(s2));
+        }
+        Vec3::new(gx.sum(), gy.sum(), gz.sum())
+    }
 }

@@ -55,6 +55,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
   skel.add(model, 'showSkeleton').name('show skeleton').onChange((v: boolean) => push({ showSkeleton: v }));
   skel.add(model, 'solverSteps', 1, 30, 1).name('IK steps / frame').onChange((v: number) => push({ solverSteps: v }));
   skel.add(model, 'damping', 0.01, 2, 0.01).name('damping gain').onFinishChange((v: number) => push({ damping: v }));
+  skel.close();
   const walk = gui.addFolder('Walk');
   walk.add(model, 'follow').name('camera follows').onChange((v: boolean) => push({ follow: v }));
   walk.add(model, 'step').name('one step (Space)');
@@ -66,6 +67,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     file.add(f, 'exportSkeleton').name('export skeleton + pose .json');
     file.add(f, 'exportCharacter').name('export posed character .json');
     file.add(f, 'importFile').name('import skeleton / character…');
+    file.close();
   }
   if (options.keyframes) {
     const k = options.keyframes;
@@ -75,9 +77,12 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     frames.add(k, 'save').name('save pose (J)');
     frames.add(k, 'play').name('play (P)');
     frames.add(k, 'clear').name('clear');
+    frames.close();
   }
   gui.add(model, 'reset').name('reset pose (R)');
   gui.add(model, 'help').name('help (?)');
+  // Small screens: the panel starts folded so the character stays visible.
+  if (globalThis.innerWidth !== undefined && globalThis.innerWidth < 640) gui.close();
   return {
     gui,
     refresh() {

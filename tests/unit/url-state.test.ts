@@ -26,7 +26,7 @@ const VALUES = [
   '1e9', '50', '50.4', '50.5', '0.2', '0.2000001', '-0', ' 0.5', '0.5 ', '0.5\n', 'walk', 'interactive', 'Walk', 'penguin', 'barbapapa', 'noseguy',
   'file', 'polynomial', 'inverseSquare', 'three', '<script>', '%', '%zz', '%00', '%E2%82%AC', '%ED%A0%80', '&', '=', '==', '+', '☃', '\u0000', '\ud800',
 ];
-const ALPHABET = 'abc019.-+eE%&=?#/ ;:,\u00e9\u2603\ud83d\ude00\ud800\u0000\n\t"\'<>[]{}';
+const ALPHABET = [...'abc019.-+eE%&=?#/ ;:,\u00e9\u2603\ud83d\ude00\ud800\u0000\n\t"\'<>[]{}'];
 
 /** encodeURIComponent, or the raw text for lone surrogates (which it cannot encode). */
 function encode(s: string): string {

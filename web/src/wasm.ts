@@ -3,6 +3,7 @@
 // memory grows) or when the Rust side moved or resized the buffer.
 
 import initBindings, { initSync, skegStart, skegVersion, type InitOutput } from '../../rust/pkg/skeg.js';
+import { guardTraps } from './wasm-traps.js';
 
 /** What `init` accepts: the module's bytes, a compiled module, or where to fetch it. */
 export type WasmSource = BufferSource | WebAssembly.Module | string | URL | Response | Promise<Response>;
@@ -13,6 +14,7 @@ let pending: Promise<InitOutput> | null = null;
 function started(out: InitOutput): InitOutput {
   output = out;
   skegStart();
+  guardTraps(); // a Rust panic reaches callers as an Error that names the call (wasm-traps.ts)
   return out;
 }
 

@@ -37,7 +37,9 @@ pub struct RawBody {
 }
 
 impl RawBody {
-    fn with_field(field: Field, max_vertices: u32, max_triangles: u32) -> Result<RawBody, JsError> {
+    fn with_field(field: Field, max_vertices: f64, max_triangles: f64) -> Result<RawBody, JsError> {
+        let max = MeshBuffers::MAX_CAPACITY as u32;
+        let (max_vertices, max_triangles) = (super::whole("maxVertices", max_vertices, max)?, super::whole("maxTriangles", max_triangles, max)?);
         let mv = if max_vertices == 0 { DEFAULT_MAX_VERTICES } else { max_vertices };
         let mt = if max_triangles == 0 { DEFAULT_MAX_TRIANGLES } else { max_triangles };
         Ok(RawBody {
@@ -56,7 +58,8 @@ impl RawBody {
     }
 
     fn color(r: f32, g: f32, b: f32) -> Result<Option<[f32; 3]>, JsError> {
-        if r.is_nan() || r < 0.0 {
+        // A finite negative red means "no colour of its own"; NaN is an error, not a default.
+        if r < 0.0 && r.is_finite() {
             return Ok(None);
         }
         if !(g.is_finite() && b.is_finite() && r.is_finite()) {
@@ -65,7 +68,22 @@ impl RawBody {
         Ok(Some([r, g, b]))
     }
 
-    fn kernel(code: u32) -> Result<Kernel, JsError> {
+    #[allow(clippy::too_many_arguments)]
+    fn add_source(&mut self, shape: Shape, strength: f32, radius: f32, subtract: f32, group: u32, kernel: f64, rgb: [f32; 3]) -> Result<u32, JsError> {
+        let source = Source {
+            shape,
+            kernel: RawBody::kernel(kernel)?,
+            strength,
+            radius,
+            subtract,
+            group: u8::try_from(group).unwrap_or(u8::MAX),
+            color: RawBody::color(rgb[0], rgb[1], rgb[2])?,
+        };
+        self.field.add(source).map(|i| i as u32).map_err(|e| js(e.0))
+    }
+
+    fn kernel(code: f64) -> Result<Kernel, JsError> {
+        let code = super::whole("kernel code", code, u32::MAX)?;
         Kernel::from_code(code).ok_or_else(|| js(format!("unknown kernel code {code} (0 polynomial, 1 inverseSquare, 2 three)")))
     }
 }
@@ -78,7 +96,7 @@ impl RawBody {
     /// # Errors
     /// A capacity above 16 777 216.
     #[wasm_bindgen(constructor)]
-    pub fn new(max_vertices: u32, max_triangles: u32) -> Result<RawBody, JsError> {
+    pub fn new(max_vertices: f64, max_triangles: f64) -> Result<RawBody, JsError> {
         RawBody::with_field(Field::new(), max_vertices, max_triangles)
     }
 
@@ -88,7 +106,7 @@ impl RawBody {
     /// # Errors
     /// The document's parse or binding error, e.g. "source 3: bone hip–toe does not exist".
     #[wasm_bindgen(js_name = fromDoc)]
-    pub fn from_doc(doc_json: &str, joint_names: Vec<String>, bones: &[u32], rest_positions: &[f32], max_vertices: u32, max_triangles: u32) -> Result<RawBody, JsError> {
+    pub fn from_doc(doc_json: &str, joint_names: Vec<String>, bones: &[u32], rest_positions: &[f32], max_vertices: f64, max_triangles: f64) -> Result<RawBody, JsError> {
         let doc = BodyDoc::from_json(doc_json).map_err(|e| js(e.0))?;
         let (field, binding) = doc.bind(&joint_names, bones, rest_positions).map_err(|e| js(e.0))?;
         let mut body = RawBody::with_field(field, max_vertices, max_triangles)?;
@@ -135,7 +153,8 @@ impl RawBody {
 
     /// Makes groups `a` and `b` blend (sum) with each other.
     #[wasm_bindgen(js_name = setBlend)]
-    pub fn set_blend(&mut self, a: u32, b: u32) -> Result<(), JsError> {
+    pub fn set_blend(&mut self, a: f64, b: f64) -> Result<(), JsError> {
+        let (a, b) = (super::whole("group", a, u32::MAX)?, super::whole("group", b, u32::MAX)?);
         let (a, b) = (u8::try_from(a).unwrap_or(u8::MAX), u8::try_from(b).unwrap_or(u8::MAX));
         self.field.set_blend(a, b).map_err(|e| js(e.0))
     }
@@ -164,33 +183,17 @@ impl RawBody {
     /// NaN or infinite numbers, zero strength, negative radius, unknown group or kernel.
     #[wasm_bindgen(js_name = addBall)]
     #[allow(clippy::too_many_arguments)]
-    pub fn add_ball(&mut self, x: f32, y: f32, z: f32, strength: f32, radius: f32, subtract: f32, group: u32, kernel: u32, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
-        let source = Source {
-            shape: Shape::Ball(Vec3::new(x, y, z)),
-            kernel: RawBody::kernel(kernel)?,
-            strength,
-            radius,
-            subtract,
-            group: u8::try_from(group).unwrap_or(u8::MAX),
-            color: RawBody::color(r, g, b)?,
-        };
-        self.field.add(source).map(|i| i as u32).map_err(|e| js(e.0))
+    pub fn add_ball(&mut self, x: f32, y: f32, z: f32, strength: f32, radius: f32, subtract: f32, group: f64, kernel: f64, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
+        let group = super::whole("group", group, u32::MAX)?;
+        self.add_source(Shape::Ball(Vec3::new(x, y, z)), strength, radius, subtract, group, kernel, [r, g, b])
     }
 
     /// Adds a capsule from (ax, ay, az) to (bx, by, bz); other arguments as `addBall`.
     #[wasm_bindgen(js_name = addCapsule)]
     #[allow(clippy::too_many_arguments)]
-    pub fn add_capsule(&mut self, ax: f32, ay: f32, az: f32, bx: f32, by: f32, bz: f32, strength: f32, radius: f32, subtract: f32, group: u32, kernel: u32, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
-        let source = Source {
-            shape: Shape::Capsule(Vec3::new(ax, ay, az), Vec3::new(bx, by, bz)),
-            kernel: RawBody::kernel(kernel)?,
-            strength,
-            radius,
-            subtract,
-            group: u8::try_from(group).unwrap_or(u8::MAX),
-            color: RawBody::color(r, g, b)?,
-        };
-        self.field.add(source).map(|i| i as u32).map_err(|e| js(e.0))
+    pub fn add_capsule(&mut self, ax: f32, ay: f32, az: f32, bx: f32, by: f32, bz: f32, strength: f32, radius: f32, subtract: f32, group: f64, kernel: f64, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
+        let group = super::whole("group", group, u32::MAX)?;
+        self.add_source(Shape::Capsule(Vec3::new(ax, ay, az), Vec3::new(bx, by, bz)), strength, radius, subtract, group, kernel, [r, g, b])
     }
 
     /// True when the body follows a rig (made by `fromDoc`, not cleared since).
@@ -262,13 +265,17 @@ impl RawBody {
         self.bounds = None;
     }
 
-    /// Polygonises the field. `iso` ≤ 0 or NaN: the body's (0.5, or the document's);
+    /// Polygonises the field. `iso` ≤ 0: the body's (0.5, or the document's); NaN is refused;
     /// `cell_size` > 0 wins over `resolution` (cells along the longest side); both 0: the
     /// document's cell size, else its resolution (64). Returns the triangle count.
     ///
     /// # Errors
-    /// Bad numbers or a grid too large (the mesh is then empty).
-    pub fn polygonize(&mut self, iso: f32, cell_size: f32, resolution: u32) -> Result<u32, JsError> {
+    /// Bad numbers (the last mesh stays) or a grid too large (the mesh is then empty).
+    pub fn polygonize(&mut self, iso: f32, cell_size: f32, resolution: f64) -> Result<u32, JsError> {
+        let resolution = super::whole("resolution", resolution, u32::MAX)?;
+        if iso.is_nan() || cell_size.is_nan() {
+            return Err(js(format!("iso and cell size must be numbers (0: the body's), got {iso} and {cell_size}")));
+        }
         let iso = if iso > 0.0 { iso } else if iso.is_nan() || iso == 0.0 { self.iso } else { iso };
         let res = if cell_size > 0.0 || cell_size.is_infinite() {
             Resolution::CellSize(cell_size)
@@ -283,6 +290,8 @@ impl RawBody {
             return Err(js(format!("cell size must be a positive finite number of metres, got {cell_size}")));
         }
         let settings = MeshSettings { iso, resolution: res, bounds: self.bounds };
+        // Refused settings leave the last mesh as it was.
+        settings.validate().map_err(js)?;
         match self.mesher.polygonize(&self.field, &settings, &mut self.out) {
             Ok(s) => {
                 self.stats = s;

@@ -96,8 +96,9 @@ impl RawRig {
     /// Unknown joint, bad axes or kind, non-finite target, bad weight, too many goals.
     #[wasm_bindgen(js_name = setGoal)]
     #[allow(clippy::too_many_arguments)]
-    pub fn set_goal(&mut self, name: &str, x: f64, y: f64, z: f64, axes: u32, weight: f64, kind: u32) -> Result<u32, JsError> {
+    pub fn set_goal(&mut self, name: &str, x: f64, y: f64, z: f64, axes: f64, weight: f64, kind: f64) -> Result<u32, JsError> {
         let joint = self.joint(name)?;
+        let (axes, kind) = (super::whole("axes", axes, u32::MAX)?, super::whole("goal kind", kind, u32::MAX)?);
         let axes = u8::try_from(axes)
             .ok()
             .and_then(Axes::from_bits)
@@ -117,8 +118,8 @@ impl RawRig {
     /// # Errors
     /// Unknown goal or non-finite target.
     #[wasm_bindgen(js_name = setGoalTarget)]
-    pub fn set_goal_target(&mut self, id: u32, x: f64, y: f64, z: f64) -> Result<(), JsError> {
-        self.inner.set_goal_target(GoalId(id), DVec3::new(x, y, z)).map_err(js)
+    pub fn set_goal_target(&mut self, id: f64, x: f64, y: f64, z: f64) -> Result<(), JsError> {
+        self.inner.set_goal_target(GoalId(super::whole("goal id", id, u32::MAX)?), DVec3::new(x, y, z)).map_err(js)
     }
 
     /// Removes a goal.
@@ -126,8 +127,8 @@ impl RawRig {
     /// # Errors
     /// Unknown goal.
     #[wasm_bindgen(js_name = removeGoal)]
-    pub fn remove_goal(&mut self, id: u32) -> Result<(), JsError> {
-        self.inner.remove_goal(GoalId(id)).map_err(js)
+    pub fn remove_goal(&mut self, id: f64) -> Result<(), JsError> {
+        self.inner.remove_goal(GoalId(super::whole("goal id", id, u32::MAX)?)).map_err(js)
     }
 
     #[wasm_bindgen(js_name = clearGoals)]

@@ -165,6 +165,8 @@ export class Viewer {
   private lastTime = -1;
   private readonly followOffset = new Vector3();
   private disposed = false;
+  /** The last mesh-step error reported ('' after a good mesh). */
+  private meshError = '';
 
   constructor(container: HTMLElement, settings: Partial<ViewerSettings> = {}, readonly callbacks: ViewerCallbacks = {}, background?: string) {
     this.settings = { ...DEFAULT_SETTINGS, ...settings };
@@ -560,11 +562,19 @@ export class Viewer {
     const t1 = performance.now();
     let triangles = 0;
     if (this.settings.showBody && this.bodyMesh) {
-      const { cellSize, resolution, iso } = this.settings;
-      const r = c.polygonize({ iso, cellSize: cellSize > 0 ? cellSize : undefined, resolution: cellSize <= 0 && resolution > 0 ? resolution : undefined });
-      triangles = r.triangles;
-      const b = c.body;
-      this.bodyMesh.update(b.positions(), b.normals(), b.indices(), r.vertices, r.triangles, b.colors());
+      try {
+        const { cellSize, resolution, iso } = this.settings;
+        const r = c.polygonize({ iso, cellSize: cellSize > 0 ? cellSize : undefined, resolution: cellSize <= 0 && resolution > 0 ? resolution : undefined });
+        triangles = r.triangles;
+        const b = c.body;
+        this.bodyMesh.update(b.positions(), b.normals(), b.indices(), r.vertices, r.triangles, b.colors());
+        this.meshError = '';
+      } catch (e) {
+        // The mesh keeps its last good frame and the loop goes on; one report per new message.
+        const message = `${e instanceof Error ? e.message : String(e)}; the viewer keeps the last good frame`;
+        if (message !== this.meshError) this.callbacks.onError?.(message);
+        this.meshError = message;
+      }
     }
     if (this.bodyObject) this.bodyObject.visible = this.settings.showBody;
     const t2 = performance.now();

@@ -1,0 +1,301 @@
+// Bad input at the WASM boundary, through the real release build: every exported method of
+// RawRig / RawBody / RawGait, called through the TS wrappers (Rig, Body, Gait, Character) and
+// directly on the raw classes, with NaN, ±Infinity, negative / fractional / huge indices and
+// wrong lengths. Each call must throw an Error (never a trap) with a message that names the
+// problem, and leave the object as it was (positions bit-identical before and after).
+// Then the trap path: a deliberate Rust panic (debugPanic) surfaces as a clear Error, and what
+// stays usable afterwards is measured.
+import { readFileSync } from 'node:fs';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { debugPanic, RawBody, RawGait, RawRig } from '../../rust/pkg/skeg.js';
+import { Body } from '../../web/src/body.js';
+import { Character } from '../../web/src/character.js';
+import { Gait } from '../../web/src/gait.js';
+import { Rig, rawRigOf } from '../../web/src/rig.js';
+import { wasmMemory } from '../../web/src/wasm.js';
+import { loadSkeg } from '../support/wasm-node.js';
+
+beforeAll(loadSkeg);
+
+const read = (name: string) => readFileSync(new URL(`../../public/characters/${name}.json`, import.meta.url), 'utf8');
+const PENGUIN = JSON.parse(read('penguin'));
+const NON_FINITE = [NaN, Infinity, -Infinity];
+const BAD_INDICES = [NaN, Infinity, -Infinity, -1, 1.5, 2 ** 32, 1e20];
+
+/** Runs `f`, which must throw an Error (not a trap) whose message matches `pattern`. */
+function rejects(f: () => unknown, pattern: RegExp, what: string): string {
+  let caught: unknown = null;
+  try {
+    f();
+  } catch (e) {
+    caught = e;
+  }
+  if (caught === null) throw new Error(`${what}: did not throw`);
+  expect(caught, what).toBeInstanceOf(Error);
+  expect(caught, what).not.toBeInstanceOf(WebAssembly.RuntimeError);
+  const message = (caught as Error).message;
+  expect(message, what).toMatch(pattern);
+  return message;
+}
+
+interface RigState {
+  positions: number[];
+  rotations: number[];
+  goals: number;
+  root: string;
+  settings: string;
+}
+
+function rigState(rig: Rig): RigState {
+  return { positions: Array.from(rig.positions()), rotations: Array.from(rig.boneRotations()), goals: rig.goalCount, root: rig.root, settings: JSON.stringify(rig.settings) };
+}
+
+/** A rig posed away from rest, with one goal (id returned), so that "unchanged" means something. */
+function posedRig(): { rig: Rig; goal: number } {
+  const rig = Rig.fromJSON(PENGUIN.skeleton);
+  const goal = rig.setGoal('flipperL', [0.35, 0.6, 0.1]);
+  rig.solve({ maxSteps: 5 });
+  return { rig, goal };
+}
+
+describe('Rig and RawRig reject bad numbers and indices, and change nothing', () => {
+  it('through the Rig wrapper', () => {
+    const { rig, goal } = posedRig();
+    const before = rigState(rig);
+    let calls = 0;
+    const no = (f: () => unknown, pattern: RegExp, what: string) => {
+      rejects(f, pattern, what);
+      expect(rigState(rig), what).toEqual(before);
+      calls++;
+    };
+    for (const v of NON_FINITE) {
+      no(() => rig.setGoal('head', [v, 0.8, 0]), /finite|NaN|infinite/i, `setGoal target ${v}`);
+      no(() => rig.setGoal('head', [0, 0.8, 0], { weight: v }), /weight/i, `setGoal weight ${v}`);
+      no(() => rig.setGoalTarget(goal, [0, v, 0]), /finite|NaN|infinite/i, `setGoalTarget ${v}`);
+      no(() => rig.solve({ tolerance: v }), /tolerance/i, `solve tolerance ${v}`);
+      no(() => rig.solve({ stepAngle: v }), /step_?angle/i, `solve stepAngle ${v}`);
+      no(() => rig.translate([0, 0, v]), /finite|NaN|infinite/i, `translate ${v}`);
+      no(() => rig.setPose(rig.boneRotations().slice(), [v, 0, 0]), /finite|NaN|infinite|root/i, `setPose root ${v}`);
+      const rotations = Array.from(rig.boneRotations());
+      rotations[5] = v;
+      no(() => rig.setPose(rotations, [0.11, 0, 0.03]), /finite|NaN|infinite|rotation/i, `setPose rotation ${v}`);
+      for (const key of ['stepAngle', 'targetStep', 'dampingGain', 'dampingMin', 'restGain'] as const) {
+        no(() => rig.setSettings({ [key]: v }), /./, `setSettings ${key} ${v}`);
+      }
+    }
+    for (const id of BAD_INDICES) {
+      no(() => rig.setGoalTarget(id, [0, 0.5, 0]), /goal/i, `setGoalTarget id ${id}`);
+      no(() => rig.removeGoal(id), /goal/i, `removeGoal id ${id}`);
+    }
+    for (const steps of [NaN, -1, 1.5, -Infinity, 2 ** 33]) no(() => rig.solve({ maxSteps: steps }), /maxSteps/, `solve maxSteps ${steps}`);
+    no(() => rig.removeGoal(goal + 1), /goal/i, 'removeGoal of an unknown id');
+    no(() => rig.setGoal('nope', [0, 0, 0]), /nope/, 'setGoal unknown joint');
+    no(() => rig.setGoal('head', [0, 0, 0], { weight: 0 }), /weight/, 'setGoal weight 0');
+    no(() => rig.setGoal('head', [0, 0, 0], { weight: -1 }), /weight/, 'setGoal weight -1');
+    no(() => rig.setGoal('head', [0, 0, 0], { axes: '' }), /axes/, 'setGoal no axes');
+    no(() => rig.setGoal('head', [0, 0, 0], { axes: 'w' }), /axes/, 'setGoal axis w');
+    no(() => rig.setGoal('head', [0, 0, 0], { kind: 'sideways' as never }), /kind/, 'setGoal kind');
+    no(() => rig.setGoal('head', [0, 0] as never), /target/, 'setGoal 2-vector');
+    no(() => rig.setRoot('nope'), /nope/, 'setRoot unknown');
+    no(() => rig.setPose([0, 0, 0, 1], [0, 0, 0]), /rotation|length|expected/i, 'setPose too short');
+    no(() => rig.setPose(new Array(4 * rig.boneCount + 4).fill(0), [0, 0, 0]), /rotation|length|expected/i, 'setPose too long');
+    no(() => rig.jointPosition('nope'), /nope/, 'jointPosition unknown');
+    expect(calls).toBeGreaterThan(60);
+    rig.dispose();
+    rejects(() => rig.positions(), /disposed/, 'positions after dispose');
+    rejects(() => rig.step(), /disposed/, 'step after dispose');
+  });
+
+  it('on the raw class directly (numbers wasm-bindgen would otherwise coerce)', () => {
+    const { rig, goal } = posedRig();
+    const raw = rawRigOf(rig);
+    const before = rigState(rig);
+    const no = (f: () => unknown, pattern: RegExp, what: string) => {
+      rejects(f, pattern, what);
+      expect(rigState(rig), what).toEqual(before);
+    };
+    for (const v of BAD_INDICES) {
+      // NaN would have become goal 0 (and 1.5 goal 1) through a u32 parameter: removed silently.
+      no(() => raw.removeGoal(v), /goal id must be a whole number|goal/, `removeGoal(${v})`);
+      no(() => raw.setGoalTarget(v, 0, 0.5, 0), /goal/, `setGoalTarget(${v})`);
+      no(() => raw.setGoal('head', 0, 0.8, 0, v, 1, 0), /axes/, `setGoal axes ${v}`);
+      no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, v), /kind/, `setGoal kind ${v}`);
+    }
+    for (const v of [0, 8, 255]) no(() => raw.setGoal('head', 0, 0.8, 0, v, 1, 0), /axes/, `setGoal axes ${v}`);
+    no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, 3), /kind/, 'setGoal kind 3');
+    for (const v of NON_FINITE) {
+      no(() => raw.setGoal('head', v, 0.8, 0, 7, 1, 0), /./, `raw setGoal x ${v}`);
+      no(() => raw.setGoalTarget(goal, 0, 0, v), /./, `raw setGoalTarget z ${v}`);
+      no(() => raw.solve(10, v, 0.5), /tolerance/i, `raw solve tolerance ${v}`);
+      no(() => raw.solve(v === Infinity ? NaN : v, 1e-3, 0.5), /maxSteps/, `raw solve maxSteps ${v}`);
+      no(() => raw.setSettings(v, 0.4, 0.3, 1e-3, 0.05), /./, `raw setSettings ${v}`);
+      no(() => raw.translate(v, 0, 0), /./, `raw translate ${v}`);
+      no(() => raw.setPose(new Float32Array(raw.boneRotationsLen()).fill(v), 0, 0, 0), /./, `raw setPose rotations ${v}`);
+    }
+    no(() => raw.setPose(new Float32Array(3), 0, 0, 0), /./, 'raw setPose wrong length');
+    no(() => raw.setRoot(''), /./, 'raw setRoot empty name');
+    rejects(() => RawRig.fromJSON('{'), /./, 'fromJSON truncated');
+    rejects(() => RawRig.fromJSON('{"joints": [{"name": "a", "position": [0, 0, 1e999]}], "bones": []}'), /./, 'fromJSON 1e999');
+    rejects(() => RawRig.fromAdjacency(new Uint8Array(5), new Float32Array(6)), /./, 'fromAdjacency wrong matrix size');
+    rejects(() => RawRig.fromAdjacency(new Uint8Array([0, 1, 1, 0]), new Float32Array([0, 0, 0, NaN, 1, 0])), /./, 'fromAdjacency NaN');
+    rejects(() => Rig.fromAdjacency([[0, 1], [1, 0]], [[0, 0, 0], [0, 1]]), /3 coordinates/, 'fromAdjacency short position');
+    rig.dispose();
+  });
+});
+
+describe('Body and RawBody reject bad numbers and indices, and change nothing', () => {
+  function boundBody(): { rig: Rig; body: Body } {
+    const rig = Rig.fromJSON(PENGUIN.skeleton);
+    const body = Body.forRig(rig, PENGUIN.body, { maxVertices: 1 << 15, maxTriangles: 1 << 16 });
+    body.polygonize({ resolution: 24 });
+    return { rig, body };
+  }
+
+  function bodyState(body: Body) {
+    const v = body.vertexCount;
+    return { sources: body.sourceCount, vertices: v, triangles: body.triangleCount, positions: Array.from(body.positions().subarray(0, 3 * v)) };
+  }
+
+  it('through the Body wrapper and the raw class', () => {
+    const { rig, body } = boundBody();
+    const before = bodyState(body);
+    const raw = (body as unknown as { raw: RawBody }).raw;
+    const no = (f: () => unknown, pattern: RegExp, what: string) => {
+      rejects(f, pattern, what);
+      expect(bodyState(body), what).toEqual(before);
+    };
+    for (const v of NON_FINITE) {
+      no(() => body.addBall(v, 0, 0, 1, { radius: 0.1 }), /finite|NaN|infinite/i, `addBall x ${v}`);
+      no(() => body.addBall(0, 0, 0, v, { radius: 0.1 }), /strength|finite/i, `addBall strength ${v}`);
+      no(() => body.addBall(0, 0, 0, 1, { radius: v }), /radius/i, `addBall radius ${v}`);
+      no(() => body.addCapsule([0, 0, 0], [0, v, 0], 1, { radius: 0.1 }), /finite|NaN|infinite/i, `addCapsule ${v}`);
+      no(() => body.addGroup('g' + String(v), { color: [v, 0, 0] }), /colour|finite/i, `addGroup colour ${v}`);
+      no(() => body.setBounds([v, 0, 0], [1, 1, 1]), /finite|box/i, `setBounds ${v}`);
+      no(() => body.polygonize({ iso: v, resolution: 24 }), /iso/i, `polygonize iso ${v}`);
+      no(() => body.polygonize({ cellSize: v }), /cell/i, `polygonize cellSize ${v}`);
+      const p = Array.from(rig.positions());
+      p[4] = v;
+      no(() => body.place(p, rig.boneRotations()), /NaN|infinite/i, `place position ${v}`);
+    }
+    for (const v of BAD_INDICES) {
+      no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, group: v }), /group/i, `addBall group ${v}`);
+      no(() => raw.addBall(0, 0, 0, 1, 0.1, 0, 0, v, -1, 0, 0), /kernel/i, `raw addBall kernel ${v}`);
+      no(() => raw.addCapsule(0, 0, 0, 0, 1, 0, 1, 0.1, 0, v, 0, -1, 0, 0), /group/i, `raw addCapsule group ${v}`);
+      no(() => body.setBlend(v, 0), /group/i, `setBlend ${v}`);
+      no(() => raw.polygonize(0.5, 0, v), /resolution/i, `raw polygonize resolution ${v}`);
+      rejects(() => new Body({ maxVertices: v }), /maxVertices/, `new Body maxVertices ${v}`);
+      rejects(() => new RawBody(1024, v), /maxTriangles/, `new RawBody maxTriangles ${v}`);
+    }
+    no(() => body.addBall(0, 0, 0, 0, { radius: 0.1 }), /strength/i, 'addBall strength 0');
+    no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, group: 'nope' }), /nope/, 'addBall unknown group');
+    no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, kernel: 'cubic' as never }), /kernel/, 'addBall unknown kernel');
+    no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, color: 'red' }), /colour/, 'addBall colour name');
+    no(() => body.addGroup('body'), /twice|declared/, 'addGroup repeated name');
+    no(() => body.setBounds([1, 1, 1], [0, 0, 0]), /below/, 'setBounds min > max');
+    no(() => body.polygonize({ resolution: 1e6 }), /./, 'polygonize resolution 1e6');
+    no(() => body.polygonize({ cellSize: -0.01 }), /cell/, 'polygonize cellSize < 0');
+    no(() => body.place(rig.positions().subarray(0, 6), rig.boneRotations()), /position numbers/, 'place short positions');
+    no(() => raw.place(new Float32Array(3), new Float32Array(4)), /expected/, 'raw place wrong lengths');
+    rejects(() => RawBody.fromDoc('{"sources": []}', ['a', 'b'], new Uint32Array([0, 5]), new Float32Array(6), 0, 0), /joint 5/, 'fromDoc bone index out of range');
+    rejects(() => RawBody.fromDoc('{"sources": []}', ['a'], new Uint32Array(), new Float32Array(2), 0, 0), /rest positions/, 'fromDoc short rest positions');
+    rejects(() => RawBody.fromDoc('{"sources": [], "iso": -1}', ['a'], new Uint32Array(), new Float32Array(3), 0, 0), /iso/, 'fromDoc iso -1');
+    rejects(() => new Body({ maxVertices: 2 ** 25 }), /maxVertices/, 'new Body above the capacity limit');
+    // A grid too large is found while meshing: refused, and (as documented) the mesh is then empty.
+    rejects(() => body.polygonize({ cellSize: 1e-6 }), /./, 'polygonize cellSize 1e-6');
+    expect(body.vertexCount).toBe(0);
+    expect(body.polygonize({ resolution: 24 }).vertices).toBe(before.vertices);
+    body.dispose();
+    rig.dispose();
+  });
+});
+
+describe('Gait, RawGait and Character reject bad input, and change nothing', () => {
+  it('through the wrappers and the raw class', () => {
+    const c = Character.fromJSON(read('penguin'));
+    c.walk();
+    c.tick(0.2);
+    const gait = c.gait!;
+    const raw = (gait as unknown as { raw: RawGait }).raw;
+    const state = () => ({ rig: rigState(c.rig), gait: Array.from(gait.stateBuffer()), stride: gait.stride });
+    const before = state();
+    const no = (f: () => unknown, pattern: RegExp, what: string) => {
+      rejects(f, pattern, what);
+      expect(state(), what).toEqual(before);
+    };
+    for (const v of NON_FINITE) {
+      no(() => c.turn(v), /turn angle/, `turn ${v}`);
+      no(() => (gait.stride = v), /stride/, `stride ${v}`);
+      no(() => gait.setStepSeconds(v), /stepSeconds/, `setStepSeconds ${v}`);
+      rejects(() => new Gait(Rig.fromJSON(PENGUIN.skeleton), { ...PENGUIN.gait, lift: v }), /lift/, `new Gait lift ${v}`);
+    }
+    no(() => c.turn(100), /turn angle/, 'turn 100 rad');
+    no(() => (gait.stride = -1), /stride/, 'stride -1');
+    no(() => gait.setStepSeconds(0), /stepSeconds/, 'setStepSeconds 0');
+    // tick(dt) takes the loop's dt: NaN, ±Infinity and negative are documented as no time.
+    for (const dt of [NaN, -Infinity, -1, 0]) {
+      c.tick(dt);
+      expect(state(), `tick(${dt})`).toEqual(before);
+    }
+    const other = Rig.fromJSON({ joints: [{ name: 'a', position: [0, 0, 0] }, { name: 'b', position: [0, 1, 0] }], bones: [['a', 'b']] });
+    no(() => raw.walk(rawRigOf(other)), /rig of 14 joints, not 2/, 'raw walk on another rig');
+    no(() => raw.tick(rawRigOf(other), 0.1), /rig of 14 joints/, 'raw tick on another rig');
+    no(() => raw.turn(rawRigOf(c.rig), NaN), /turn angle/, 'raw turn NaN');
+    rejects(() => new RawGait(rawRigOf(other), '{"leftFoot": "a", "rightFoot": "b", "head": "c"}'), /head joint 'c'/, 'raw gait unknown head');
+    rejects(() => new RawGait(rawRigOf(other), '{"leftFoot": "a", "rightFoot": "a", "head": "b"}'), /two roles/, 'raw gait same joint twice');
+    rejects(() => new RawGait(rawRigOf(other), '{"leftFoot": "a"'), /gait/, 'raw gait truncated JSON');
+    rejects(() => Character.fromJSON(read('penguin').replace('"stride": 0.14', '"stride": 1e999')), /number out of range|stride/, 'character stride 1e999');
+    rejects(() => Character.fromJSON('{"name": "x", "skeleton": {"joints": [], "bones": []}, "body": {"sources": []}}'), /^skeleton: /, 'character empty skeleton');
+    other.dispose();
+    c.dispose();
+  });
+});
+
+describe('a Rust panic (trap) inside WASM', () => {
+  it('surfaces as an Error naming the call, and the module stays usable for new and untouched objects', () => {
+    const control = Character.fromJSON(read('penguin'));
+    const bystander = Rig.fromJSON(PENGUIN.skeleton); // exists during the traps, not involved
+    const victim = Rig.fromJSON(PENGUIN.skeleton);
+    const bytes = wasmMemory().buffer.byteLength;
+
+    // Through a guarded method: the trap becomes an Error with a clear message.
+    const message = rejects(() => rawRigOf(victim).debugPanic(), /^internal error in the Skeg WASM module \(RuntimeError: unreachable\) during RawRig\.debugPanic$/, 'trap in a method');
+    expect(message).not.toContain('wasm-function');
+    // The object whose method trapped stays borrowed by wasm-bindgen: every later call on it
+    // is refused with an Error (never a second trap); it cannot even be freed.
+    rejects(() => victim.step(), /recursive use of an object|unsafe aliasing/, 'the trapped object afterwards');
+    rejects(() => victim.positions(), /recursive use of an object|unsafe aliasing/, 'the trapped object afterwards');
+    // The free test hook is not wrapped: it shows the bare trap.
+    expect(() => debugPanic('bare')).toThrow(WebAssembly.RuntimeError);
+
+    // Many traps in a row (each one leaves the frames of its panic on the shadow stack).
+    for (let k = 0; k < 1000; k++) {
+      try {
+        debugPanic(`trap ${k}`);
+      } catch (e) {
+        if (!(e instanceof WebAssembly.RuntimeError)) throw e;
+      }
+    }
+
+    // Objects made before the traps and untouched by them still work, and give the same numbers.
+    bystander.setGoal('flipperL', [0.35, 0.6, 0.1]);
+    const check = Rig.fromJSON(PENGUIN.skeleton);
+    check.setGoal('flipperL', [0.35, 0.6, 0.1]);
+    expect(bystander.solve({ maxSteps: 20 })).toEqual(check.solve({ maxSteps: 20 }));
+    expect(Array.from(bystander.positions())).toEqual(Array.from(check.positions()));
+    // New objects after the traps walk and mesh bit-identically to one made before them.
+    const fresh = Character.fromJSON(read('penguin'));
+    for (const c of [control, fresh]) {
+      for (let k = 0; k < 3; k++) {
+        c.walk();
+        c.gait!.finish();
+      }
+    }
+    expect(Array.from(fresh.rig.positions())).toEqual(Array.from(control.rig.positions()));
+    const [a, b] = [fresh.polygonize(), control.polygonize()];
+    expect(a).toEqual(b);
+    expect(a.triangles).toBeGreaterThan(1000);
+    expect(Array.from(fresh.body.positions().subarray(0, 3 * a.vertices))).toEqual(Array.from(control.body.positions().subarray(0, 3 * b.vertices)));
+    console.log(`after 1 guarded + 1001 bare traps: new and untouched objects bit-identical; memory ${bytes} → ${wasmMemory().buffer.byteLength} bytes`);
+    for (const o of [control, fresh, bystander, check]) o.dispose();
+  });
+});

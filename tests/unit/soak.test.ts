@@ -1,0 +1,136 @@
+// Soak through the real WASM build in Node: 10 000 walk steps of a character (back and forth,
+// so it stays near the origin where f32 views keep 1e-7 m) and 100 000 drag frames of a rig (a
+// goal moved along a path that leaves the skeleton's reach, one solve step per frame).
+// Bone lengths, rails, the fixed root and WASM memory (memory.buffer.byteLength constant
+// after warm-up) are checked along the way. SOAK_SCALE multiplies the counts (long run).
+import { readFileSync } from 'node:fs';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { Character } from '../../web/src/character.js';
+import { Rig } from '../../web/src/rig.js';
+import { wasmMemory } from '../../web/src/wasm.js';
+import { loadSkeg } from '../support/wasm-node.js';
+
+beforeAll(loadSkeg);
+
+const SCALE = Number(process.env.SOAK_SCALE ?? 1);
+const WALK_STEPS = 10_000 * SCALE;
+const DRAG_FRAMES = 100_000 * SCALE;
+const read = (name: string) => readFileSync(new URL(`../../public/characters/${name}.json`, import.meta.url), 'utf8');
+
+function boneLengths(positions: Float32Array, bones: Uint32Array): number[] {
+  const out: number[] = [];
+  for (let i = 0; i < bones.length; i += 2) {
+    const [a, b] = [bones[i]!, bones[i + 1]!];
+    out.push(Math.hypot(positions[3 * a]! - positions[3 * b]!, positions[3 * a + 1]! - positions[3 * b + 1]!, positions[3 * a + 2]! - positions[3 * b + 2]!));
+  }
+  return out;
+}
+
+/** Largest relative change of a bone length. */
+function worstBone(rest: number[], positions: Float32Array, bones: Uint32Array): number {
+  return boneLengths(positions, bones).reduce((m, l, i) => Math.max(m, Math.abs(l - rest[i]!) / rest[i]!), 0);
+}
+
+describe('soak through WASM', () => {
+  it(`walks ${WALK_STEPS} steps back and forth: bones rigid to 1e-5, feet on their rails to 1e-4, no sinking, memory flat`, () => {
+    const c = Character.fromJSON(read('penguin'));
+    const gait = c.gait!;
+    const [footL, footR] = gait.joints();
+    const rest = boneLengths(c.rig.positions(), c.rig.bones());
+    let worst = 0;
+    let worstRail = 0;
+    let bytesAfterWarmUp = 0;
+    let headBand = [Infinity, -Infinity];
+    const legHeights: number[] = [];
+    let maxRadius = 0;
+    let n = 0;
+    // 50 steps ahead, turn about (π, in 30° turning steps on the spot), 50 steps back, ...:
+    // it stays within metres of the origin, where f32 views keep 1e-7 m. (Queued presses
+    // and turns during steps are left out: combined over thousands of steps they let the walker
+    // sink and leave its rails, a known gait bug, see README "Guarantees".)
+    while (gait.stateBuffer()[3]! < WALK_STEPS) {
+      n++;
+      const straight = n % 50 >= 25; // the turning steps, and the steps that bring the feet back onto the new rails, are not
+      if (n % 50 === 0) c.turn(Math.PI);
+      c.walk();
+      gait.finish();
+      const p = c.rig.positions();
+      const s = gait.stateBuffer();
+      if (straight) {
+        // Distance of each foot from its rail (a point and the common direction), horizontally.
+        for (const [foot, o] of [[footL, 13], [footR, 16]] as const) {
+          const [dx, dz] = [p[3 * foot]! - s[o]!, p[3 * foot + 2]! - s[o + 2]!];
+          worstRail = Math.max(worstRail, Math.abs(dx * s[21]! - dz * s[19]!));
+        }
+      }
+      if (n % 20 === 0) {
+        worst = Math.max(worst, worstBone(rest, p, c.rig.bones()));
+        if (n > 100) headBand = [Math.min(headBand[0]!, s[9]!), Math.max(headBand[1]!, s[9]!)];
+        // The head's height at the same point of every second leg (same direction, same foot).
+        if (n % 100 === 40) legHeights.push(s[9]!);
+        maxRadius = Math.max(maxRadius, Math.hypot(s[8]!, s[10]!));
+        if (!p.every(Number.isFinite)) throw new Error(`press ${n}: a joint position is not finite`);
+      }
+      if (n % 1000 === 0) c.polygonize();
+      if (n === 200) bytesAfterWarmUp = wasmMemory().buffer.byteLength;
+    }
+    const s = c.state()!;
+    const mesh = c.polygonize();
+    console.log(`walk soak: ${s.steps} steps (${n} presses), worst bone ${worst.toExponential(2)} (relative), worst straight-step rail distance ${worstRail.toExponential(2)} m, head height ${headBand[0]!.toFixed(4)} … ${headBand[1]!.toFixed(4)} m after the first turn, within ${maxRadius.toFixed(2)} m of the origin, memory ${bytesAfterWarmUp} → ${wasmMemory().buffer.byteLength} bytes, ${mesh.triangles} triangles`);
+    expect(s.steps).toBeGreaterThanOrEqual(WALK_STEPS);
+    expect(s.phase).toBe('standing');
+    expect(worst).toBeLessThan(1e-5);
+    expect(worstRail).toBeLessThan(1e-4);
+    // No drift: leg after leg, the head is back at the same height (1 mm), and never low.
+    const drift = Math.max(...legHeights) - Math.min(...legHeights);
+    console.log(`walk soak: head height at the same point of ${legHeights.length} legs spreads ${drift.toExponential(2)} m`);
+    expect(drift).toBeLessThan(1e-3);
+    expect(headBand[0]!).toBeGreaterThan(0.8);
+    expect(maxRadius).toBeLessThan(20);
+    expect(mesh.triangles).toBeGreaterThan(1000);
+    expect(wasmMemory().buffer.byteLength).toBe(bytesAfterWarmUp);
+    c.dispose();
+  });
+
+  it(`drags a joint for ${DRAG_FRAMES} frames, in and out of reach: bones rigid to 1e-5, root fixed, memory flat`, () => {
+    const character = JSON.parse(read('penguin'));
+    const rig = Rig.fromJSON(character.skeleton);
+    const bones = rig.bones().slice();
+    const rest = boneLengths(rig.positions(), bones);
+    const root = rig.jointIndex(rig.root);
+    const rootAt = Array.from(rig.positions().subarray(3 * root, 3 * root + 3));
+    const pin = rig.setGoal('footR', rig.jointPosition('footR'), { weight: 4 });
+    const id = rig.setGoal('flipperL', rig.jointPosition('flipperL'));
+    let worst = 0;
+    let bytesAfterWarmUp = 0;
+    let minError = Infinity;
+    let maxError = 0;
+    for (let f = 1; f <= DRAG_FRAMES; f++) {
+      // A loop of 10 s at 60 Hz whose far side is 1.6 m from the hip: beyond the arm's reach.
+      const t = (f / 600) * 2 * Math.PI;
+      rig.setGoalTarget(id, [0.3 + 0.9 * Math.sin(t), 0.6 + 0.7 * Math.sin(2 * t), 0.6 * Math.cos(t)]);
+      const { error } = rig.step();
+      if (f % 200 === 0) {
+        const p = rig.positions();
+        worst = Math.max(worst, worstBone(rest, p, bones));
+        if (!p.every(Number.isFinite)) throw new Error(`frame ${f}: a joint position is not finite`);
+        for (let k = 0; k < 3; k++) if (p[3 * root + k] !== rootAt[k]) throw new Error(`frame ${f}: the root moved`);
+        minError = Math.min(minError, error);
+        maxError = Math.max(maxError, error);
+      }
+      if (f === 1000) bytesAfterWarmUp = wasmMemory().buffer.byteLength;
+    }
+    console.log(`drag soak: ${DRAG_FRAMES} frames, worst bone ${worst.toExponential(2)} (relative), goal error ${minError.toExponential(2)} … ${maxError.toFixed(3)} m, memory ${bytesAfterWarmUp} → ${wasmMemory().buffer.byteLength} bytes`);
+    expect(worst).toBeLessThan(1e-5);
+    // It follows when it can (cm, one step per frame) and stretches towards the target when it cannot (≫ cm).
+    expect(minError).toBeLessThan(0.02);
+    expect(maxError).toBeGreaterThan(0.3);
+    expect(wasmMemory().buffer.byteLength).toBe(bytesAfterWarmUp);
+    // Back to a reachable target: it converges again after the long run.
+    rig.setGoalTarget(id, rig.jointPosition('flipperL'));
+    rig.removeGoal(pin);
+    rig.setGoalTarget(id, [0.3, 0.45, 0.1]);
+    expect(rig.solve({ maxSteps: 200 }).status).toBe('converged');
+    rig.dispose();
+  });
+});

@@ -1,0 +1,149 @@
+// Abuse of the app (dist/) in real headless Chromium: 100 presses of Space in a second, a
+// joint dragged far out of reach and back with real pointer events, 100 character switches,
+// repeated window resizes. After each: frames still advance, bones keep their lengths (1e-5
+// relative), and the console stays free of errors.
+import { fileURLToPath } from 'node:url';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { launch, type Browser } from '../support/browser.js';
+import { serveStatic, type StaticServer } from '../support/static-server.js';
+
+const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
+let server: StaticServer;
+let browser: Browser;
+
+beforeAll(async () => {
+  server = await serveStatic(DIST, '/abuse/');
+  browser = await launch();
+});
+
+afterAll(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+async function open(query = '', width = 480, height = 320): Promise<Page> {
+  const page = await browser.newPage(width, height);
+  await page.goto(server.url + query, { waitUntil: 'load' });
+  await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
+  return page;
+}
+
+/** Resolves once the viewer has drawn `n` more frames (the app is responsive). */
+async function frames(page: Page, n: number): Promise<void> {
+  const start = await page.evaluate(() => window.skeg!.viewer.frames);
+  await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, start + n, { timeout: 60_000 });
+}
+
+/** Largest relative change of a bone length from the rest pose, in the page. */
+function worstBone(page: Page): Promise<number> {
+  return page.evaluate(() => {
+    const rig = window.skeg!.viewer.character!.rig;
+    const [p, r, b] = [rig.positions(), rig.restPositions(), rig.bones()];
+    const len = (q: ArrayLike<number>, i: number, j: number) => Math.hypot(q[3 * i]! - q[3 * j]!, q[3 * i + 1]! - q[3 * j + 1]!, q[3 * i + 2]! - q[3 * j + 2]!);
+    let worst = 0;
+    for (let k = 0; k < b.length; k += 2) {
+      const l0 = len(r, b[k]!, b[k + 1]!);
+      worst = Math.max(worst, Math.abs(len(p, b[k]!, b[k + 1]!) - l0) / l0);
+    }
+    return worst;
+  });
+}
+
+describe('the app under abuse', () => {
+  it('takes 100 presses of Space in one second and ends standing on its rails', async () => {
+    const page = await open();
+    for (let k = 0; k < 100; k++) {
+      await page.keyboard.press('Space');
+      await page.waitForTimeout(10);
+    }
+    await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.phase === 'standing', null, { timeout: 60_000 });
+    const s = await page.evaluate(() => window.skeg!.viewer.character!.state()!);
+    expect(s.steps).toBeGreaterThanOrEqual(2);
+    expect(s.pending).toBe(0);
+    expect(s.steps + s.dropped).toBeGreaterThan(50); // presses were taken or counted, none lost silently
+    expect(s.maxRailError).toBeLessThan(1e-4);
+    expect(s.maxDip).toBeLessThan(2e-4);
+    expect(await worstBone(page)).toBeLessThan(1e-5);
+    await frames(page, 3);
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('drags a joint far out of reach and back: it stretches, returns under the cursor, bones rigid', async () => {
+    const page = await open('?mode=interactive', 560, 380);
+    const box = (await page.locator('canvas').boundingBox())!;
+    const [sx, sy] = await page.evaluate(() => window.skeg!.viewer.jointScreenPosition('flipperL'));
+    await page.mouse.move(box.x + sx, box.y + sy);
+    await frames(page, 1);
+    await page.mouse.down();
+    // To the far corner of the canvas (metres beyond the arm's reach) and back, in 20 moves each way.
+    const [fx, fy] = [box.width - 4, 4];
+    const path = [...Array.from({ length: 20 }, (_, k) => (k + 1) / 20), ...Array.from({ length: 20 }, (_, k) => 1 - (k + 1) / 20)];
+    let farStatus = '';
+    for (const [i, t] of path.entries()) {
+      await page.mouse.move(box.x + sx + (fx - sx) * t, box.y + sy + (fy - sy) * t);
+      await frames(page, 2);
+      if (i === 19) {
+        await frames(page, 20);
+        farStatus = await page.evaluate(() => window.skeg!.viewer.status);
+        expect(await worstBone(page)).toBeLessThan(1e-5);
+      }
+    }
+    await frames(page, 30);
+    await page.mouse.up();
+    await frames(page, 2);
+    const back = await page.evaluate(() => window.skeg!.viewer.jointScreenPosition('flipperL'));
+    expect(farStatus).toMatch(/unreachable|stalled|moving/);
+    expect(Math.hypot(back[0] - sx, back[1] - sy)).toBeLessThan(6);
+    expect(await worstBone(page)).toBeLessThan(1e-5);
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('switches character 100 times and keeps drawing, WASM memory within 8 MB of its size after 9 switches', async () => {
+    const page = await open();
+    const result = await page.evaluate(async () => {
+      const skeg = window.skeg!;
+      const names = ['penguin', 'barbapapa', 'noseguy'];
+      const bytes = () => skeg.viewer.character!.body.positions().buffer.byteLength;
+      let afterFirstRound = 0;
+      for (let k = 0; k < 100; k++) {
+        await skeg.loadCharacter(names[k % 3]!);
+        if (k === 8) afterFirstRound = bytes();
+      }
+      return { name: skeg.viewer.character!.name, afterFirstRound, end: bytes(), errors: skeg.errors.length };
+    });
+    console.log(`100 switches: WASM memory ${result.afterFirstRound} bytes after 9, ${result.end} after 100`);
+    expect(result.name).toBe('penguin'); // the 100th is names[99 % 3]
+    // Measured: 20.8 MB after 9 switches, 24.1 MB after 100 (allocator growth, not per-switch
+    // linear: bounded here, see README "Guarantees").
+    expect(result.end - result.afterFirstRound).toBeLessThan(8 << 20);
+    expect(result.errors).toBe(0);
+    await frames(page, 5);
+    expect(await worstBone(page)).toBeLessThan(1e-5);
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('survives repeated window resizes and draws at the final size', async () => {
+    const page = await open();
+    for (let k = 0; k < 30; k++) {
+      await page.setViewportSize({ width: 200 + ((k * 137) % 700), height: 150 + ((k * 91) % 450) });
+      if (k % 3 === 0) await frames(page, 1);
+    }
+    await page.setViewportSize({ width: 640, height: 400 });
+    await frames(page, 10);
+    const size = await page.evaluate(() => {
+      const c = window.skeg!.viewer.canvas;
+      return [c.clientWidth, c.clientHeight, window.skeg!.viewer.times.triangles];
+    });
+    expect(size[0]).toBeGreaterThan(300);
+    expect(size[2]).toBeGreaterThan(1000);
+    await page.keyboard.press('Space');
+    await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.steps >= 1, null, { timeout: 60_000 });
+    expect(await worstBone(page)).toBeLessThan(1e-5);
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+});

@@ -1,0 +1,135 @@
+// Browser soak of the app (dist/) in real headless Chromium: thousands of frames driven from
+// page.evaluate (viewer.update(1/60) in a loop, the rAF loop stopped, so it runs as fast as the
+// machine allows), walking then dragging; WASM memory (memory.buffer.byteLength) must not grow
+// after warm-up, the JS heap (CDP Runtime.getHeapUsage after a forced GC) must stay within a
+// small bound, and bones keep their lengths. SOAK_FRAMES sets the count (long run).
+import { fileURLToPath } from 'node:url';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { launch, type Browser } from '../support/browser.js';
+import { serveStatic, type StaticServer } from '../support/static-server.js';
+
+const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
+const FRAMES = Number(process.env.SOAK_FRAMES ?? 1500);
+let server: StaticServer;
+let browser: Browser;
+
+beforeAll(async () => {
+  server = await serveStatic(DIST, '/soak/');
+  browser = await launch();
+});
+
+afterAll(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+/** Drives `n` frames of 1/60 s in the page; in interactive mode a goal follows a loop out of reach and back. */
+function drive(page: Page, n: number, from: number): Promise<number> {
+  return page.evaluate(
+    ({ n, from }) => {
+      const v = window.skeg!.viewer;
+      const rig = v.character!.rig;
+      const goal = v.settings.mode === 'interactive' ? rig.setGoal('flipperL', rig.jointPosition('flipperL')) : -1;
+      for (let f = from; f < from + n; f++) {
+        if (goal >= 0) {
+          const t = (f / 600) * 2 * Math.PI;
+          rig.setGoalTarget(goal, [0.3 + 0.9 * Math.sin(t), 0.6 + 0.7 * Math.sin(2 * t), 0.6 * Math.cos(t)]);
+        }
+        v.update(1 / 60);
+      }
+      if (goal >= 0) rig.removeGoal(goal);
+      return v.frames;
+    },
+    { n, from },
+  );
+}
+
+async function memory(page: Page, cdp: Awaited<ReturnType<Browser['context']['newCDPSession']>>) {
+  await cdp.send('HeapProfiler.collectGarbage');
+  const heap = await cdp.send('Runtime.getHeapUsage');
+  const wasm = await page.evaluate(() => window.skeg!.viewer.character!.body.positions().buffer.byteLength);
+  return { heap: heap.usedSize, wasm };
+}
+
+describe('browser soak', () => {
+  it(`draws ${FRAMES} frames walking and ${FRAMES} dragging with WASM memory flat and the JS heap bounded`, async () => {
+    const page = await browser.newPage(400, 300);
+    await page.goto(server.url + '?mode=walk', { waitUntil: 'load' });
+    await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
+    const cdp = await page.context().newCDPSession(page);
+    await page.evaluate(() => {
+      const v = window.skeg!.viewer;
+      v.stop();
+      v.applySettings({ autoWalk: true });
+    });
+    await drive(page, 300, 0); // warm-up: buffers, views, shaders
+    const start = await memory(page, cdp);
+    const frames0 = await page.evaluate(() => window.skeg!.viewer.frames);
+    for (let done = 0; done < FRAMES; done += 500) await drive(page, Math.min(500, FRAMES - done), done);
+    const walked = await memory(page, cdp);
+    const steps = await page.evaluate(() => window.skeg!.viewer.character!.state()!.steps);
+    await page.evaluate(() => window.skeg!.viewer.applySettings({ mode: 'interactive', autoWalk: false }));
+    await drive(page, 300, 0);
+    const dragStart = await memory(page, cdp);
+    for (let done = 0; done < FRAMES; done += 500) await drive(page, Math.min(500, FRAMES - done), done);
+    const dragged = await memory(page, cdp);
+    const result = await page.evaluate(() => {
+      const v = window.skeg!.viewer;
+      const rig = v.character!.rig;
+      const [p, r, b] = [rig.positions(), rig.restPositions(), rig.bones()];
+      const len = (q: ArrayLike<number>, i: number, j: number) => Math.hypot(q[3 * i]! - q[3 * j]!, q[3 * i + 1]! - q[3 * j + 1]!, q[3 * i + 2]! - q[3 * j + 2]!);
+      let worst = 0;
+      for (let k = 0; k < b.length; k += 2) worst = Math.max(worst, Math.abs(len(p, b[k]!, b[k + 1]!) - len(r, b[k]!, b[k + 1]!)) / len(r, b[k]!, b[k + 1]!));
+      return { frames: v.frames, worst, triangles: v.times.triangles, errors: window.skeg!.errors.length };
+    });
+    console.log(`browser soak: ${result.frames - frames0} frames (${steps} walk steps), WASM ${start.wasm} → ${walked.wasm} → ${dragged.wasm} bytes, JS heap ${(start.heap / 1e6).toFixed(2)} → ${(walked.heap / 1e6).toFixed(2)} MB walking, ${(dragStart.heap / 1e6).toFixed(2)} → ${(dragged.heap / 1e6).toFixed(2)} MB dragging, worst bone ${result.worst.toExponential(2)}`);
+    expect(result.frames - frames0).toBeGreaterThanOrEqual(2 * FRAMES + 300);
+    expect(steps).toBeGreaterThan(FRAMES / 60 / 0.8);
+    expect(walked.wasm).toBe(start.wasm);
+    expect(dragged.wasm).toBe(dragStart.wasm);
+    expect(walked.heap - start.heap).toBeLessThan(2e6);
+    expect(dragged.heap - dragStart.heap).toBeLessThan(2e6);
+    expect(result.worst).toBeLessThan(1e-5);
+    expect(result.triangles).toBeGreaterThan(1000);
+    expect(result.errors).toBe(0);
+    // The app is still live: restarted, its own loop draws again.
+    await page.evaluate(() => window.skeg!.viewer.start());
+    const f = result.frames;
+    await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, f + 5, { timeout: 30_000 });
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  }, 300_000);
+
+  it('reports a Rust panic during the mesh step and keeps drawing', async () => {
+    const page = await browser.newPage(320, 240);
+    await page.goto(server.url, { waitUntil: 'load' });
+    await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
+    const report = await page.evaluate(() => {
+      const v = window.skeg!.viewer;
+      const c = v.character!;
+      const RigClass = c.rig.constructor as unknown as { fromJSON(d: unknown): typeof c.rig; rawOf(r: typeof c.rig): { debugPanic(): void } };
+      const original = c.polygonize;
+      // A throwaway rig panics inside WASM (a real trap) in place of the mesh step, for 3 frames.
+      let left = 3;
+      c.polygonize = function (this: typeof c, ...args: Parameters<typeof original>) {
+        if (left-- > 0) RigClass.rawOf(RigClass.fromJSON(c.document.skeleton)).debugPanic();
+        return original.apply(this, args);
+      };
+      const before = v.frames;
+      return { before, triangles: v.times.triangles };
+    });
+    const start = report.before;
+    await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, start + 10, { timeout: 90_000 });
+    const after = await page.evaluate(() => ({ errors: window.skeg!.errors.slice(), shown: document.getElementById('error')!.textContent, triangles: window.skeg!.viewer.times.triangles }));
+    // One report for three failing frames, with a message that says what happened.
+    expect(after.errors).toEqual(['internal error in the Skeg WASM module (RuntimeError: unreachable) during RawRig.debugPanic; the viewer keeps the last good frame']);
+    expect(after.shown).toContain('internal error in the Skeg WASM module');
+    expect(after.triangles).toBeGreaterThan(1000); // meshing again after the traps
+    // The module stays usable: switching character builds new WASM objects that draw.
+    await page.evaluate(() => window.skeg!.loadCharacter('barbapapa'));
+    await page.waitForFunction(() => window.skeg!.viewer.character!.name === 'barbapapa' && window.skeg!.viewer.times.triangles > 1000, null, { timeout: 60_000 });
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  }, 180_000);
+});

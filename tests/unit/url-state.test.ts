@@ -4,21 +4,10 @@
 import { describe, expect, it } from 'vitest';
 import { CHARACTER_NAMES, DEFAULT_SETTINGS, type ViewerSettings } from '../../web/src/viewer/viewer.js';
 import { formatUrlState, parseUrlState } from '../../web/src/ui/url-state.js';
+import { rng } from '../../bench/stats.js'; // seeded mulberry32: a failure names a reproducible case
 
 const CASES = Number(process.env.FUZZ_CASES ?? 3000);
 const SEED = Number(process.env.FUZZ_SEED ?? 0x5eed);
-
-/** mulberry32: a small seeded PRNG, so a failure names a reproducible case index. */
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 const KEYS = ['character', 'mode', 'cell', 'iso', 'kernel', 'skeleton', 'body', 'wire', 'steps', 'damping', 'follow', 'x', '', 'ISO', 'iso[]', '__proto__', 'constructor'];
 const VALUES = [

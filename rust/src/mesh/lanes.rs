@@ -70,6 +70,10 @@ mod imp {
         pub fn gt_mask(self, t: F4) -> u32 {
             i32x4_bitmask(f32x4_gt(self.0, t.0)) as u32
         }
+        #[inline(always)]
+        pub fn sqrt(self) -> F4 {
+            F4(f32x4_sqrt(self.0))
+        }
         /// Sum of the 4 lanes.
         #[inline(always)]
         pub fn sum(self) -> f32 {
@@ -138,6 +142,10 @@ mod imp {
             lanes!(self, o, |x, y| if y < x { y } else { x })
         }
         #[inline(always)]
+        pub fn sqrt(self) -> F4 {
+            F4(self.0.map(f32::sqrt))
+        }
+        #[inline(always)]
         pub fn keep_lt(self, a: F4, b: F4) -> F4 {
             let (s, a, b) = (self.0, a.0, b.0);
             F4([0, 1, 2, 3].map(|i| if a[i] < b[i] { s[i] } else { 0.0 }))
@@ -168,6 +176,8 @@ mod tests {
         assert_eq!(out, [1.0, 1.5, 2.5, 3.5]);
         assert_eq!(a.gt_mask(F4::splat(2.5)), 0b1100);
         assert_eq!(a.sum(), 10.0);
+        a.mul(a).sqrt().store(&mut out);
+        assert_eq!(out, [1.0, 2.0, 3.0, 4.0]);
         a.keep_lt(a, F4::splat(3.0)).store(&mut out);
         assert_eq!(out, [1.0, 2.0, 0.0, 0.0]);
     }

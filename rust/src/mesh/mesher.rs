@@ -134,7 +134,17 @@ struct BrickScratch {
     edge_vertex: Vec<u32>,
     edge_stamp: Vec<u32>,
     stamp: u32,
+    /// Vertices made in this brick whose normal is still to compute (the ball-lanes path,
+    /// 4 vertices per step at the end of the brick): index, position x, y, z, and the
+    /// flat-field fallback (axis · 2 + 1 when the inside corner is the upper one).
+    pend_v: Vec<u32>,
+    pend_p: [Vec<f32>; 3],
+    pend_f: Vec<u8>,
+    pend_n: usize,
 }
+
+/// Most vertices a brick makes (3 edges per point), plus a lane group of padding.
+const PEND: usize = 3 * PTS + 4;
 
 impl Default for BrickScratch {
     fn default() -> Self {
@@ -145,12 +155,17 @@ impl Default for BrickScratch {
             edge_vertex: vec![0; PTS * 3],
             edge_stamp: vec![0; PTS * 3],
             stamp: 0,
+            pend_v: vec![0; PEND],
+            pend_p: [vec![0.0; PEND], vec![0.0; PEND], vec![0.0; PEND]],
+            pend_f: vec![0; PEND],
+            pend_n: 0,
         }
     }
 }
 
 impl BrickScratch {
     fn next_brick(&mut self) {
+        self.pend_n = 0;
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
             self.edge_stamp.fill(0);
@@ -170,6 +185,8 @@ pub struct Mesher {
     brick_range: Vec<[u16; 6]>,
     brick_start: Vec<u32>,
     brick_list: Vec<u32>,
+    /// The current brick's sources that reach it (see [`may_cross`]).
+    active: Vec<u32>,
     hash: EdgeHash,
     brick: Option<Box<BrickScratch>>,
     /// Ball sources of the current brick as structure-of-arrays lanes (see [`BallLanes`]).
@@ -221,12 +238,12 @@ impl Mesher {
                     stats.bricks_touched += 1;
                     let g0 = [bi * B, bj * B, bk * B];
                     let ncell = [0, 1, 2].map(|a| B.min(grid.cells[a] as usize - g0[a]));
-                    let list = &self.brick_list[s0..s1];
                     let lo = grid.point(g0);
                     let hi = grid.point([g0[0] + ncell[0], g0[1] + ncell[1], g0[2] + ncell[2]]);
-                    if !may_cross(field, &self.profiles, list, lo, hi, iso) {
+                    if !may_cross(field, &self.profiles, &self.brick_list[s0..s1], lo, hi, iso, &mut self.active) {
                         continue;
                     }
+                    let list = &self.active[..];
                     stats.bricks_evaluated += 1;
                     evaluate(field, &self.profiles, &self.support, list, &grid, g0, &mut brick);
                     if !march(field, &self.profiles, &self.colors, list, &grid, g0, ncell, iso, &mut brick, &mut self.lanes, &mut self.hash, out) {
@@ -378,11 +395,18 @@ fn grow<T>(v: &mut Vec<T>, n: usize) {
 }
 
 /// Whether the surface may cross the brick box [lo, hi]: an interval bound on F from each
-/// source's nearest and farthest distance to the box.
-fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Vec3, iso: f32) -> bool {
+/// source's nearest and farthest distance to the box. `active` receives the sources of `list`
+/// that reach the box: those whose support the box's nearest point is inside (with a margin
+/// far above rounding). The others add exact zeros to F and its gradient at every point of
+/// the brick, so leaving them out changes nothing; only when the brick has several groups and
+/// a negative source (a group's sum may then be below 0, and a group of zeros would raise the
+/// max) are they all kept.
+fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Vec3, iso: f32, active: &mut Vec<u32>) -> bool {
     let mut up = [0f32; MAX_GROUPS];
     let mut down = [0f32; MAX_GROUPS];
     let mut present = 0u32;
+    let mut negative = false;
+    active.clear();
     let center = (lo + hi) * 0.5;
     let half_diag = (hi - lo).length() * 0.5;
     for &i in list {
@@ -400,6 +424,10 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Ve
                 (near * near, (d + half_diag) * (d + half_diag))
             }
         };
+        if near2 * (1.0 - 1e-4) < p.r2 {
+            active.push(i);
+        }
+        negative |= s.strength < 0.0;
         let (vn, vf) = (p.value(near2), p.value(far2));
         let g = s.group as usize;
         present |= 1 << g;
@@ -422,9 +450,13 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Ve
         fmax = fmax.max(u);
         fmin = fmin.max(d);
     }
+    if negative && present.count_ones() > 1 {
+        active.clear();
+        active.extend_from_slice(list);
+    }
     // Rounding slack: the bound must never skip a brick the exact evaluation would mesh.
     let slack = 1e-4 * iso;
-    fmax > iso - slack && fmin <= iso + slack
+    fmax > iso - slack && fmin <= iso + slack && !active.is_empty()
 }
 
 /// Fills `brick.value` with F at the brick's 8³ points.
@@ -627,6 +659,7 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
                 let c = i + P * j + P * P * k;
                 let nt = table.tri_count[case] as usize;
                 if out.triangle_count + nt > out.max_triangles() {
+                    flush(&ctx, brick, out);
                     return false;
                 }
                 let mut vid = [0u32; 12];
@@ -636,7 +669,10 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
                     m &= m - 1;
                     match vertex(&ctx, c, e, brick, hash, out) {
                         Some(v) => vid[e] = v,
-                        None => return false,
+                        None => {
+                            flush(&ctx, brick, out);
+                            return false;
+                        }
                     }
                 }
                 let t0 = 3 * out.triangle_count;
@@ -647,7 +683,81 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
             }
         }
     }
+    flush(&ctx, brick, out);
     true
+}
+
+/// Normals of the brick's pending vertices, 4 vertices per step over the brick's balls.
+fn flush(ctx: &VertexCtx, brick: &mut BrickScratch, out: &mut MeshBuffers) {
+    let Some(b) = &ctx.balls else { return };
+    match b.kind {
+        Kernel::Polynomial => flush_kernel::<0>(b.lanes, brick, out),
+        Kernel::InverseSquare => flush_kernel::<1>(b.lanes, brick, out),
+        Kernel::Three => flush_kernel::<2>(b.lanes, brick, out),
+    }
+    brick.pend_n = 0;
+}
+
+#[inline(always)]
+fn flush_kernel<const K: u8>(sources: &[[F4; LANE_FIELDS]], brick: &mut BrickScratch, out: &mut MeshBuffers) {
+    let n = brick.pend_n;
+    let zero = F4::splat(0.0);
+    let [xs, ys, zs] = &brick.pend_p;
+    let normals = &mut out.normals;
+    for q in (0..n).step_by(4) {
+        let (px, py, pz) = (F4::load(&xs[q..]), F4::load(&ys[q..]), F4::load(&zs[q..]));
+        let (mut gx, mut gy, mut gz) = (zero, zero, zero);
+        for l in sources {
+            let (dx, dy, dz) = (px.sub(l[0]), py.sub(l[1]), pz.sub(l[2]));
+            let d2 = dx.mul(dx).add(dy.mul(dy)).add(dz.mul(dz));
+            let s2 = slope2::<K>(d2, l);
+            gx = gx.add(dx.mul(s2));
+            gy = gy.add(dy.mul(s2));
+            gz = gz.add(dz.mul(s2));
+        }
+        let len = gx.mul(gx).add(gy.mul(gy)).add(gz.mul(gz)).sqrt();
+        let (mut nx, mut ny, mut nz, mut ls) = ([0f32; 4], [0f32; 4], [0f32; 4], [0f32; 4]);
+        zero.sub(gx).div(len).store(&mut nx);
+        zero.sub(gy).div(len).store(&mut ny);
+        zero.sub(gz).div(len).store(&mut nz);
+        len.store(&mut ls);
+        for k in 0..(n - q).min(4) {
+            let mut nv = [nx[k], ny[k], nz[k]];
+            if !(ls[k] > 0.0 && ls[k].is_finite()) {
+                // Flat field: point from the inside corner towards the outside one.
+                let f = brick.pend_f[q + k];
+                nv = [0.0; 3];
+                nv[(f >> 1) as usize] = if f & 1 == 1 { -1.0 } else { 1.0 };
+            }
+            let v = brick.pend_v[q + k] as usize;
+            normals[3 * v..3 * v + 3].copy_from_slice(&nv);
+        }
+    }
+}
+
+/// 2 · dv/d(d²) for 4 points from one ball's splatted constants (K: 0 polynomial,
+/// 1 inverse square, 2 three).
+#[inline(always)]
+fn slope2<const K: u8>(d2: F4, l: &[F4; LANE_FIELDS]) -> F4 {
+    let zero = F4::splat(0.0);
+    let slope = match K {
+        0 => {
+            let t = F4::splat(1.0).sub(d2.mul(l[7]));
+            // −3 s / R² · t², where t > 0
+            F4::splat(-3.0).mul(l[3]).mul(l[7]).mul(t).mul(t).keep_lt(zero, t)
+        }
+        1 => {
+            // −s / d⁴ inside the support (d² · (1/R²) < 1), above the floor
+            let inside = d2.mul(l[7]);
+            zero.sub(l[3]).div(d2.mul(d2)).keep_lt(inside, F4::splat(1.0)).keep_lt(l[8], d2)
+        }
+        _ => {
+            let q = F4::splat(1.0).div(l[8].add(d2));
+            let v = l[4].mul(q).sub(l[5]);
+            zero.sub(l[6]).mul(l[4]).mul(q).mul(q).keep_lt(zero, v)
+        }
+    };
+    slope.add(slope)
 }
 
 struct VertexCtx<'a> {
@@ -693,9 +803,25 @@ fn vertex(ctx: &VertexCtx, c: usize, e: usize, brick: &mut BrickScratch, hash: &
     let t = ((ctx.iso - v0) / (v1 - v0)).clamp(T_MARGIN, 1.0 - T_MARGIN);
     let mut p = ctx.grid.point(g);
     p[axis] += t * ctx.grid.h;
-    let (gradient, color) = if let Some(b) = &ctx.balls {
-        (b.gradient(p), ctx.uniform.unwrap_or(crate::field::DEFAULT_COLOR))
-    } else if ctx.single {
+    if ctx.balls.is_some() {
+        // The normal comes later, 4 vertices at a time (see `flush`).
+        let color = ctx.uniform.unwrap_or(crate::field::DEFAULT_COLOR);
+        let v = out.push_vertex(p.to_array(), [0.0; 3], color)?;
+        let n = brick.pend_n;
+        brick.pend_v[n] = v;
+        brick.pend_p[0][n] = p.x;
+        brick.pend_p[1][n] = p.y;
+        brick.pend_p[2][n] = p.z;
+        brick.pend_f[n] = (2 * axis) as u8 | (v1 > v0) as u8;
+        brick.pend_n = n + 1;
+        brick.edge_stamp[slot] = brick.stamp;
+        brick.edge_vertex[slot] = v;
+        if on_face {
+            hash.insert(key, v);
+        }
+        return Some(v);
+    }
+    let (gradient, color) = if ctx.single {
         sample_sum(ctx, p)
     } else if ctx.slots.n > 0 {
         sample_slots(ctx, p)
@@ -848,11 +974,11 @@ fn sample_slots(ctx: &VertexCtx, p: Vec3) -> (Vec3, [f32; 3]) {
     (g, color)
 }
 
-/// Fields of one lane group: centre x, y, z, then the kernel constants.
+/// Fields of one ball: centre x, y, z, then the kernel constants (each splat over 4 lanes).
 const LANE_FIELDS: usize = 9;
 
-/// A brick's ball sources, 4 per lane group (padded with far-away zero balls), for the
-/// gradient at vertices: 4 sources per step instead of 1.
+/// A brick's ball sources with their constants splat over 4 lanes, for the gradient at 4
+/// vertices per step (see [`flush`]).
 #[derive(Clone, Copy)]
 struct BallLanes<'a> {
     kind: Kernel,
@@ -870,58 +996,11 @@ impl<'a> BallLanes<'a> {
             return None;
         }
         store.clear();
-        for chunk in list.chunks(4) {
-            let mut f = [[0f32; 4]; LANE_FIELDS];
-            for l in 0..4 {
-                let (c, p) = match chunk.get(l) {
-                    Some(&i) => match field.sources()[i as usize].shape {
-                        Shape::Ball(c) => (c, profiles[i as usize]),
-                        Shape::Capsule(..) => unreachable!(),
-                    },
-                    // Far away: d² is huge, every kernel gives exactly 0 there.
-                    None => (Vec3::splat(1e18), Profile::new(kind, 1.0, 1.0, 1.0)),
-                };
-                let vals = [c.x, c.y, c.z, p.s, p.a, p.b, p.sign, p.inv_r2, p.eps];
-                for (k, v) in vals.into_iter().enumerate() {
-                    f[k][l] = v;
-                }
-            }
-            store.push(f.map(|v| F4::new(v[0], v[1], v[2], v[3])));
+        for &i in list {
+            let Shape::Ball(c) = field.sources()[i as usize].shape else { unreachable!() };
+            let p = profiles[i as usize];
+            store.push([c.x, c.y, c.z, p.s, p.a, p.b, p.sign, p.inv_r2, p.eps].map(F4::splat));
         }
         Some(BallLanes { kind, lanes: store })
-    }
-
-    /// ∇F at `p`: Σ 2 (p − c) · dv/d(d²) over the balls.
-    #[inline]
-    fn gradient(&self, p: Vec3) -> Vec3 {
-        let (px, py, pz) = (F4::splat(p.x), F4::splat(p.y), F4::splat(p.z));
-        let zero = F4::splat(0.0);
-        let (mut gx, mut gy, mut gz) = (zero, zero, zero);
-        for l in self.lanes {
-            let (dx, dy, dz) = (px.sub(l[0]), py.sub(l[1]), pz.sub(l[2]));
-            let d2 = dx.mul(dx).add(dy.mul(dy)).add(dz.mul(dz));
-            let slope = match self.kind {
-                Kernel::Polynomial => {
-                    let t = F4::splat(1.0).sub(d2.mul(l[7]));
-                    // −3 s / R² · t², where t > 0
-                    F4::splat(-3.0).mul(l[3]).mul(l[7]).mul(t).mul(t).keep_lt(zero, t)
-                }
-                Kernel::InverseSquare => {
-                    // −s / d⁴ inside the support (1/R² > 1/d² ⇔ d² < R²... as d² · (1/R²) < 1), above the floor
-                    let inside = d2.mul(l[7]);
-                    zero.sub(l[3]).div(d2.mul(d2)).keep_lt(inside, F4::splat(1.0)).keep_lt(l[8], d2)
-                }
-                Kernel::Three => {
-                    let q = F4::splat(1.0).div(l[8].add(d2));
-                    let v = l[4].mul(q).sub(l[5]);
-                    zero.sub(l[6]).mul(l[4]).mul(q).mul(q).keep_lt(zero, v)
-                }
-            };
-            let s2 = slope.add(slope);
-            gx = gx.add(dx.mul(s2));
-            gy = gy.add(dy.mul(s2));
-            gz = gz.add(dz.mul(s2));
-        }
-        Vec3::new(gx.sum(), gy.sum(), gz.sum())
     }
 }

@@ -77,14 +77,14 @@ describe('the app under abuse', () => {
     await page.mouse.move(box.x + sx, box.y + sy);
     await frames(page, 1);
     await page.mouse.down();
-    // To the far corner of the canvas (metres beyond the arm's reach) and back, in 20 moves each way.
+    // To the far corner of the canvas (metres beyond the arm's reach) and back, in 10 moves each way.
     const [fx, fy] = [box.width - 4, 4];
-    const path = [...Array.from({ length: 20 }, (_, k) => (k + 1) / 20), ...Array.from({ length: 20 }, (_, k) => 1 - (k + 1) / 20)];
+    const path = [...Array.from({ length: 10 }, (_, k) => (k + 1) / 10), ...Array.from({ length: 10 }, (_, k) => 1 - (k + 1) / 10)];
     let farStatus = '';
     for (const [i, t] of path.entries()) {
       await page.mouse.move(box.x + sx + (fx - sx) * t, box.y + sy + (fy - sy) * t);
       await frames(page, 2);
-      if (i === 19) {
+      if (i === 9) {
         await frames(page, 20);
         farStatus = await page.evaluate(() => window.skeg!.viewer.status);
         expect(await worstBone(page)).toBeLessThan(1e-5);

@@ -98,7 +98,7 @@ describe('browser soak', () => {
     await page.close();
   }, 600_000);
 
-  it('reports a Rust panic during the mesh step and keeps drawing', async () => {
+  it('reports a Rust panic in the IK and mesh steps once each and keeps drawing', async () => {
     const page = await browser.newPage(320, 240);
     await page.goto(server.url, { waitUntil: 'load' });
     await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
@@ -106,12 +106,17 @@ describe('browser soak', () => {
       const v = window.skeg!.viewer;
       const c = v.character!;
       const RigClass = c.rig.constructor as unknown as { fromJSON(d: unknown): typeof c.rig; rawOf(r: typeof c.rig): { debugPanic(): void } };
-      const original = c.polygonize;
-      // A throwaway rig panics inside WASM (a real trap) in place of the mesh step, for 3 frames.
-      let left = 3;
-      c.polygonize = function (this: typeof c, ...args: Parameters<typeof original>) {
-        if (left-- > 0) RigClass.rawOf(RigClass.fromJSON(c.document.skeleton)).debugPanic();
-        return original.apply(this, args);
+      const [polygonize, tick] = [c.polygonize, c.tick];
+      const trap = () => RigClass.rawOf(RigClass.fromJSON(c.document.skeleton)).debugPanic();
+      // A throwaway rig panics inside WASM (a real trap) in the IK step and in the mesh step, for 3 frames.
+      let [meshLeft, ikLeft] = [3, 3];
+      c.polygonize = function (this: typeof c, ...args: Parameters<typeof polygonize>) {
+        if (meshLeft-- > 0) trap();
+        return polygonize.apply(this, args);
+      };
+      c.tick = function (this: typeof c, dt: number) {
+        if (ikLeft-- > 0) trap();
+        return tick.call(this, dt);
       };
       const before = v.frames;
       return { before, triangles: v.times.triangles };
@@ -119,8 +124,9 @@ describe('browser soak', () => {
     const start = report.before;
     await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, start + 10, { timeout: 90_000 });
     const after = await page.evaluate(() => ({ errors: window.skeg!.errors.slice(), shown: document.getElementById('error')!.textContent, triangles: window.skeg!.viewer.times.triangles }));
-    // One report for three failing frames, with a message that says what happened.
-    expect(after.errors).toEqual(['internal error in the Skeg WASM module (RuntimeError: unreachable) during RawRig.debugPanic; the viewer keeps the last good frame']);
+    // One report per step for three failing frames, with a message that says what happened.
+    const message = 'internal error in the Skeg WASM module (RuntimeError: unreachable) during RawRig.debugPanic';
+    expect(after.errors).toEqual([message, `${message}; the viewer keeps the last good frame`]);
     expect(after.shown).toContain('internal error in the Skeg WASM module');
     expect(after.triangles).toBeGreaterThan(1000); // meshing again after the traps
     // The module stays usable: switching character builds new WASM objects that draw.

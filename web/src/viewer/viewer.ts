@@ -165,7 +165,8 @@ export class Viewer {
   private lastTime = -1;
   private readonly followOffset = new Vector3();
   private disposed = false;
-  /** The last mesh-step error reported ('' after a good mesh). */
+  /** The last IK-step and mesh-step errors reported ('' after a good step). */
+  private ikError = '';
   private meshError = '';
 
   constructor(container: HTMLElement, settings: Partial<ViewerSettings> = {}, readonly callbacks: ViewerCallbacks = {}, background?: string) {
@@ -556,8 +557,12 @@ export class Viewer {
       } else if (c.rig.goalCount > 0) {
         this.lastSolve = c.rig.solve({ maxSteps: this.settings.solverSteps, tolerance: 1e-4, stepAngle: 0.1 });
       }
+      this.ikError = '';
     } catch (e) {
-      this.callbacks.onError?.(e instanceof Error ? e.message : String(e));
+      // As for the mesh step below: one report per new message, not one per frame.
+      const message = e instanceof Error ? e.message : String(e);
+      if (message !== this.ikError) this.callbacks.onError?.(message);
+      this.ikError = message;
     }
     const t1 = performance.now();
     let triangles = 0;

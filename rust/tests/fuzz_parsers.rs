@@ -16,6 +16,7 @@ use skeg::character::Character;
 use skeg::field::BodyDoc;
 use skeg::gait::{Gait, GaitDoc};
 use skeg::ik::{Axes, Goal, GoalKind, Rig, SolveOptions};
+use skeg::skeleton::Skeleton;
 use skeg::mesh::{MeshBuffers, MeshSettings, Mesher, Resolution};
 use proptest::test_runner::{FileFailurePersistence, TestRunner};
 use std::cell::RefCell;
@@ -93,7 +94,8 @@ fn check_rig(rig: &mut Rig) -> Result<(), TestCaseError> {
     let n = rig.skeleton().joint_count();
     let root = rig.skeleton().root();
     if let Some(j) = (0..n).rev().find(|&j| j != root) {
-        let target = rig.joint_positions()[j] + DVec3::new(0.1, 0.2, -0.1) * scale.min(10.0);
+        // Goals must lie within the skeleton's distance limit from the origin, like its joints.
+        let target = (rig.joint_positions()[j] + DVec3::new(0.1, 0.2, -0.1) * scale.min(10.0)).clamp_length_max(0.999 * Skeleton::MAX_COORDINATE);
         rig.set_goal(Goal { joint: j, target, axes: Axes::XYZ, weight: 1.0, kind: GoalKind::Equality })
             .map_err(|e| TestCaseError::fail(format!("goal on a valid joint refused: {e}")))?;
         let report = rig

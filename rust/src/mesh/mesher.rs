@@ -788,11 +788,16 @@ fn vertex(ctx: &VertexCtx, c: usize, e: usize, brick: &mut BrickScratch, hash: &
         return Some(brick.edge_vertex[slot]);
     }
     let l = [pt % P, pt / P % P, pt / (P * P)];
-    let on_face = (0..3).any(|a| a != axis && (l[a] == 0 || l[a] == P - 1));
+    // Bricks run in x, then y, then z order: an edge on a lower face (a coordinate other than
+    // the edge's own at 0) may have been made by an earlier brick; one on an upper face
+    // (at P − 1) will be wanted by a later one. Only those use the hash.
+    let (a1, a2) = ((axis + 1) % 3, (axis + 2) % 3);
+    let lower = l[a1] == 0 || l[a2] == 0;
+    let upper = l[a1] == P - 1 || l[a2] == P - 1;
     let g = [ctx.g0[0] + l[0], ctx.g0[1] + l[1], ctx.g0[2] + l[2]];
     let cells = ctx.grid.cells;
     let key = ((((g[2] * (cells[1] as usize + 1) + g[1]) * (cells[0] as usize + 1) + g[0]) * 3) + axis) as u32;
-    if on_face {
+    if lower {
         if let Some(v) = hash.get(key) {
             brick.edge_stamp[slot] = brick.stamp;
             brick.edge_vertex[slot] = v;
@@ -816,7 +821,7 @@ fn vertex(ctx: &VertexCtx, c: usize, e: usize, brick: &mut BrickScratch, hash: &
         brick.pend_n = n + 1;
         brick.edge_stamp[slot] = brick.stamp;
         brick.edge_vertex[slot] = v;
-        if on_face {
+        if upper {
             hash.insert(key, v);
         }
         return Some(v);
@@ -841,7 +846,7 @@ fn vertex(ctx: &VertexCtx, c: usize, e: usize, brick: &mut BrickScratch, hash: &
     let v = out.push_vertex(p.to_array(), n.to_array(), color)?;
     brick.edge_stamp[slot] = brick.stamp;
     brick.edge_vertex[slot] = v;
-    if on_face {
+    if upper {
         hash.insert(key, v);
     }
     Some(v)

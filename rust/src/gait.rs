@@ -17,7 +17,7 @@
 //! Heading θ (radians) is measured from +z towards +x: direction d = (sin θ, 0, cos θ),
 //! lateral l = (cos θ, 0, −sin θ). Units: metres, seconds.
 
-use crate::ik::{Axes, Goal, IkError, Rig, SolveOptions};
+use crate::ik::{Axes, Goal, GoalKind, IkError, Rig, SolveOptions, SolveStatus};
 use glam::DVec3;
 use serde::Deserialize;
 use std::f64::consts::PI;
@@ -425,7 +425,17 @@ impl Gait {
                     rig.remove_goal(id)?;
                 }
             }
-            rig.solve(SolveOptions { max_steps: Some(PHASE_FINAL_STEPS), tolerance: PHASE_TOLERANCE, step_angle: 0.5 })?;
+            let exact = SolveOptions { max_steps: Some(PHASE_FINAL_STEPS), tolerance: PHASE_TOLERANCE, step_angle: 0.5 };
+            let report = rig.solve(exact)?;
+            if report.status != SolveStatus::Converged {
+                // The feet must land; the no-dip wish gives way when both cannot hold (a sharp
+                // turn). The dip is measured and reported, never hidden.
+                let id = rig.goals().find(|(_, g)| g.joint == self.head && g.kind == GoalKind::AtLeast).map(|(id, _)| id);
+                if let Some(id) = id {
+                    rig.remove_goal(id)?;
+                    rig.solve(exact)?;
+                }
+            }
         } else {
             rig.solve(SolveOptions { max_steps: Some(TICK_STEPS), tolerance: PHASE_TOLERANCE, step_angle: TICK_STEP_ANGLE })?;
         }
@@ -464,12 +474,19 @@ impl Gait {
 
     /// Plans a step: frame, landing point, head and front targets; installs the goals.
     fn start_step(&mut self, rig: &mut Rig, stride: f64) -> Result<(), GaitError> {
+        // A walking step moves the foot that is behind (the seed's shuffle: back foot to level,
+        // level foot to one stride ahead). After a turn on the spot the alternation can be off
+        // by one; then the other foot supports, or the feet would stride apart.
+        let d_old = direction(self.heading);
+        if stride > 0.0 && (self.planted[1 - self.support] - self.planted[self.support]).dot(d_old) > 1e-9 {
+            self.support = 1 - self.support;
+        }
         let p = rig.joint_positions();
         let moving = 1 - self.support;
         let support_pos = self.planted[self.support];
         let moving_pos = p[self.feet[moving]];
         // Along-coordinate of the moving foot in the old frame, relative to the support foot.
-        let moving_along = (self.planted[moving] - support_pos).dot(direction(self.heading));
+        let moving_along = (self.planted[moving] - support_pos).dot(d_old);
 
         let turn = self.pending_turn.clamp(-self.max_turn_per_step, self.max_turn_per_step);
         let heading = self.heading + turn;
@@ -538,7 +555,12 @@ impl Gait {
             self.max_rail_error = self.max_rail_error.max(self.rail_error(rig, foot));
         }
         self.steps += 1;
-        self.planted[1 - self.support] = self.foot_end;
+        // Plan from where the foot was meant to land (no accumulation of solver tolerance),
+        // unless it did not get there: then from where it is, so no later step builds on a
+        // position the rig does not have.
+        let moving = 1 - self.support;
+        let actual = rig.joint_positions()[self.feet[moving]];
+        self.planted[moving] = if actual.distance(self.foot_end) <= 10.0 * PHASE_TOLERANCE { self.foot_end } else { actual };
         self.support = 1 - self.support;
         rig.clear_goals();
         rig.set_root(self.feet[self.support])?;

@@ -1,7 +1,9 @@
-//! Known gait bug found by the soak (tests/unit/soak.test.ts), kept as ignored regression
-//! tests until the gait is fixed: turning, on the spot or while steps are queued, leaves the
-//! feet off their rails and lowers the head, and the losses add up over many steps until the
-//! walker collapses. Run with `cargo test --test walk_turns -- --ignored`.
+//! Regression tests for a gait bug found by the soak (tests/unit/soak.test.ts): a turn on the
+//! spot flipped which foot moved next, so the following steps strode the feet apart, the final
+//! solves stopped converging and the head sank step after step (0.84 m → 0.11 m in 40 turning
+//! steps). Fixed in rust/src/gait.rs: a walking step always moves the foot that is behind, the
+//! feet win over the no-dip wish when both cannot hold, and a foot that misses its landing point
+//! is planned from where it is.
 
 use skeg::character::Character;
 
@@ -12,7 +14,6 @@ fn head_y(c: &Character) -> f64 {
 }
 
 #[test]
-#[ignore = "known gait bug: turns lower the head for good (measured: head 0.84 m → 0.11 m in 40 steps turning 15° each)"]
 fn turning_before_every_step_keeps_the_head_up() {
     let mut c = Character::from_json(PENGUIN).unwrap();
     let start = head_y(&c);
@@ -29,7 +30,6 @@ fn turning_before_every_step_keeps_the_head_up() {
 }
 
 #[test]
-#[ignore = "known gait bug: turns while a second press is queued (measured: head down to -0.04 m within 2000 presses)"]
 fn turning_with_queued_presses_keeps_the_feet_on_their_rails() {
     let mut c = Character::from_json(PENGUIN).unwrap();
     let start = head_y(&c);

@@ -45,9 +45,8 @@ describe('soak through WASM', () => {
     let maxRadius = 0;
     let n = 0;
     // 50 steps ahead, turn about (π, in 30° turning steps on the spot), 50 steps back, ...:
-    // it stays within metres of the origin, where f32 views keep 1e-7 m. (Queued presses
-    // and turns during steps are left out: combined over thousands of steps they let the walker
-    // sink and leave its rails, a known gait bug, see README "Guarantees".)
+    // it stays within metres of the origin, where f32 views keep 1e-7 m. (Turns mixed with
+    // queued presses are covered by rust/tests/walk_turns.rs.)
     while (gait.stateBuffer()[3]! < WALK_STEPS) {
       n++;
       const straight = n % 50 >= 25; // the turning steps, and the steps that bring the feet back onto the new rails, are not

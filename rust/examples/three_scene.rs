@@ -18,13 +18,18 @@ fn main() {
     let mut out = MeshBuffers::new(400_000, 800_000).unwrap();
     let mut mesher = Mesher::new();
     let mut field = Field::new();
+    // SKEG_ONLY=128/30 runs one configuration; SKEG_FRAMES sets the frame count (profiling).
+    let only = std::env::var("SKEG_ONLY").ok();
+    let frames: usize = std::env::var("SKEG_FRAMES").ok().and_then(|f| f.parse().ok()).unwrap_or(200);
     for n in [10usize, 30] {
         for res in [28u32, 64, 128] {
+            if only.as_ref().is_some_and(|o| *o != format!("{res}/{n}")) {
+                continue;
+            }
             let s = 1.2 / (((n as f32).sqrt() - 1.0) / 4.0 + 1.0);
             let lo = 1.0 / res as f32;
             let hi = (res - 2) as f32 / res as f32;
             let settings = MeshSettings { iso: 80.0, resolution: Resolution::Cells(res - 3), bounds: Some((Vec3::splat(lo), Vec3::splat(hi))) };
-            let frames = 200;
             let mut times = Vec::new();
             let mut stats = Default::default();
             for f in 0..frames {

@@ -497,7 +497,7 @@ fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Vec3)], list:
             continue;
         }
         let rows = RowRange { x: (r[0].0 < 4, r[0].1 >= 4), y: (r[1].0, r[1].1 as usize), z: (r[2].0, r[2].1 as usize) };
-        let out = if single { &mut target[..] } else { &mut target[PTS * slot[s.group as usize] as usize..][..PTS] };
+        let out: &mut [f32; PTS] = if single { &mut target[..PTS] } else { &mut target[PTS * slot[s.group as usize] as usize..][..PTS] }.try_into().expect("a brick of values");
         let p = &profiles[i];
         match (s.kernel, s.shape) {
             (Kernel::Polynomial, shape) => {
@@ -556,15 +556,19 @@ struct RowRange {
 /// Adds `kernel(d²)` to `out` over the reached rows; d² from the ball centre or capsule axis.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // j, k index the value rows as well as ys, zs
-fn accumulate(out: &mut [f32], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, kernel: impl Fn(F4) -> F4) {
+fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, kernel: impl Fn(F4) -> F4) {
     let halves = [rows.x.0, rows.x.1];
     match shape {
         Shape::Ball(c) => {
             let dxs = [xs[0].sub(F4::splat(c.x)), xs[1].sub(F4::splat(c.x))];
             let dx2 = [dxs[0].mul(dxs[0]), dxs[1].mul(dxs[1])];
             for k in rows.z.0..=rows.z.1 {
+                // k, j < P already (the ranges are clamped): the masks change nothing but
+                // let the compiler drop the bounds checks.
+                let k = k & (P - 1);
                 let dz = zs[k] - c.z;
                 for j in rows.y.0..=rows.y.1 {
+                    let j = j & (P - 1);
                     let dy = ys[j] - c.y;
                     let dyz = F4::splat(dy * dy + dz * dz);
                     let row = P * j + P * P * k;
@@ -585,8 +589,12 @@ fn accumulate(out: &mut [f32], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[
             let apx = [xs[0].sub(F4::splat(a.x)), xs[1].sub(F4::splat(a.x))];
             let (zero, one) = (F4::splat(0.0), F4::splat(1.0));
             for k in rows.z.0..=rows.z.1 {
+                // k, j < P already (the ranges are clamped): the masks change nothing but
+                // let the compiler drop the bounds checks.
+                let k = k & (P - 1);
                 let apz = zs[k] - a.z;
                 for j in rows.y.0..=rows.y.1 {
+                    let j = j & (P - 1);
                     let apy = ys[j] - a.y;
                     let dyz = F4::splat(apy * ab.y + apz * ab.z);
                     let (py, pz) = (F4::splat(apy), F4::splat(apz));

@@ -65,8 +65,9 @@ describe('soak through WASM', () => {
       if (n % 20 === 0) {
         worst = Math.max(worst, worstBone(rest, p, c.rig.bones()));
         if (n > 100) headBand = [Math.min(headBand[0]!, s[9]!), Math.max(headBand[1]!, s[9]!)];
-        // The head's height at the same point of every second leg (same direction, same foot).
-        if (n % 100 === 40) legHeights.push(s[9]!);
+        // The head's height whenever the feet stand level (the same stance every time).
+        const along = (p[3 * footL]! - p[3 * footR]!) * s[19]! + (p[3 * footL + 2]! - p[3 * footR + 2]!) * s[21]!;
+        if (straight && Math.abs(along) < 1e-3) legHeights.push(s[9]!);
         maxRadius = Math.max(maxRadius, Math.hypot(s[8]!, s[10]!));
         if (!p.every(Number.isFinite)) throw new Error(`press ${n}: a joint position is not finite`);
       }
@@ -80,9 +81,16 @@ describe('soak through WASM', () => {
     expect(s.phase).toBe('standing');
     expect(worst).toBeLessThan(1e-5);
     expect(worstRail).toBeLessThan(1e-4);
-    // No drift: leg after leg, the head is back at the same height (1 mm), and never low.
-    const drift = Math.max(...legHeights) - Math.min(...legHeights);
-    console.log(`walk soak: head height at the same point of ${legHeights.length} legs spreads ${drift.toExponential(2)} m`);
+    // No drift: stance after stance, the head comes back to the same heights (1 mm), and never low.
+    // The level stances come in a few kinds (which foot, which way), each with its own head
+    // height within a few mm; drift would move that band over time. Compare the band of the
+    // second quarter of the walk with the last quarter's.
+    const q = Math.floor(legHeights.length / 4);
+    const band = (xs: number[]) => [Math.min(...xs), Math.max(...xs)];
+    const [early, late] = [band(legHeights.slice(q, 2 * q)), band(legHeights.slice(3 * q))];
+    const drift = Math.max(Math.abs(late[0]! - early[0]!), Math.abs(late[1]! - early[1]!));
+    console.log(`walk soak: head height in ${legHeights.length} level stances: ${early[0]!.toFixed(4)} … ${early[1]!.toFixed(4)} m in the second quarter, ${late[0]!.toFixed(4)} … ${late[1]!.toFixed(4)} m in the last: drift ${drift.toExponential(2)} m`);
+    expect(legHeights.length).toBeGreaterThan(40);
     expect(drift).toBeLessThan(1e-3);
     expect(headBand[0]!).toBeGreaterThan(0.8);
     expect(maxRadius).toBeLessThan(20);

@@ -25,10 +25,25 @@ for (const file of files) {
   sections.push(section);
 }
 
+/** Which well-kept libraries do the work, and where hand-written code won a measurement. */
+const LIBRARIES = `
+## Libraries, and where hand-written code won
+
+| job | used | why |
+| --- | --- | --- |
+| dense solve in the IK (Cholesky of the m×m JJᵀ + λ²I, m = 3 × goals) | nalgebra | a hand-written Cholesky was 1.6× faster at 3×3 and ~5 % at 12×12, but factorising is ~2 % of an iteration: not worth owning |
+| 3-D math (vectors, quaternions) | glam (DVec3/DQuat in the solver, Vec3A/Vec4 lanes with simd128) | |
+| JSON documents | serde + serde_json | precise error positions (line, column) for the messages |
+| marching cubes | hand-written sparse bricks (rust/src/mesh/) | three.js MarchingCubes is the anchor above (11–29× slower, dense grid, triangle soup); no crate does sparse bricks with blend groups, shared vertices and analytic normals |
+| camera, export, import tests | three.js OrbitControls, GLTFExporter, GLTFLoader | |
+| settings panel | lil-gui | |
+| video | the browser's MediaRecorder over canvas.captureStream() | |
+`;
+
 const machine = `${cpus().length} × ${cpus()[0]?.model ?? 'unknown CPU'}, Node ${process.version}`;
 const header = `# Benchmarks\n\nWritten by \`npm run bench\` on ${new Date().toISOString().slice(0, 10)} (${machine}).\nSingle-threaded; WASM is the release build (simd128). Each anchor runs in the same Node process on the same inputs.\n`;
 if (only.length === 0) {
-  writeFileSync(new URL('../BENCHMARKS.md', import.meta.url), header + sections.map((s) => `\n## ${s.title}\n\n${s.markdown}\n`).join(''));
+  writeFileSync(new URL('../BENCHMARKS.md', import.meta.url), header + sections.map((s) => `\n## ${s.title}\n\n${s.markdown}\n`).join('') + LIBRARIES);
   console.log('\nwrote BENCHMARKS.md');
 } else {
   console.log('\n(partial run: BENCHMARKS.md not written)');

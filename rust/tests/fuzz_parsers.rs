@@ -369,7 +369,7 @@ fn extreme_f64() -> impl Strategy<Value = f64> {
     prop_oneof![
         3 => -2.0f64..2.0,
         1 => prop::sample::select(vec![
-            0.0, -0.0, 1e-300, 5e-324, 1e-7, 1e-6, 1e-5, 0.05, 1.0, 3.14159, 3.1416, 1e5, 1.00001e5, 1e9, 3.5e38, 3.5e39,
+            0.0, -0.0, 1e-300, 5e-324, 1e-7, 1e-6, 1e-5, 0.05, 1.0, std::f64::consts::PI, std::f64::consts::PI + 1e-4, 1e5, 1.00001e5, 1e9, 3.5e38, 3.5e39,
             1e300, f64::MAX, -f64::MAX, -1e5, -1e-6, 4294967295.0, 4294967296.0, 1e20,
         ]),
         1 => any::<f64>().prop_filter("JSON numbers are finite", |x| x.is_finite()),

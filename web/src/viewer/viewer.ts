@@ -618,7 +618,10 @@ export class Viewer {
       const along = (head.x - s[o]!) * dx + (head.z - s[o + 2]!) * dz;
       for (let e = 0; e < 2; e++) {
         const t = along + (e === 0 ? -4 : 4);
-        this.railPositions.set([s[o]! + t * dx, s[o + 1]! + 0.003, s[o + 2]! + t * dz], 6 * k + 3 * e);
+        const w = 6 * k + 3 * e;
+        this.railPositions[w] = s[o]! + t * dx;
+        this.railPositions[w + 1] = s[o + 1]! + 0.003;
+        this.railPositions[w + 2] = s[o + 2]! + t * dz;
       }
     }
     this.rails.geometry.getAttribute('position').needsUpdate = true;

@@ -242,13 +242,17 @@ export class Body {
   }
 
   /**
-   * Polygonises the field into the WASM-owned buffers (one call per frame, no allocation).
+   * Polygonises the field into the WASM-owned buffers (one call per frame). Pass `out` to have
+   * the counts written into it (no allocation in a frame loop); otherwise a new object.
    * @throws Error on a bad iso / resolution or a grid above 1024 cells per axis
    */
-  polygonize(options: PolygonizeOptions = {}): PolygonizeResult {
+  polygonize(options: PolygonizeOptions = {}, out: PolygonizeResult = { vertices: 0, triangles: 0, overflow: false }): PolygonizeResult {
     const raw = this.live();
     raw.polygonize(options.iso ?? 0, options.cellSize ?? 0, options.resolution ?? 0);
-    return { vertices: raw.vertexCount, triangles: raw.triangleCount, overflow: raw.overflow };
+    out.vertices = raw.vertexCount;
+    out.triangles = raw.triangleCount;
+    out.overflow = raw.overflow;
+    return out;
   }
 
   get vertexCount(): number {

@@ -1,7 +1,7 @@
 // A character: the per-frame unit of the app, from one character file (skeleton + body +
 // gait). `tick(dt)` walks and solves; `polygonize()` re-meshes the metaball body.
 
-import { Body, type BodyDocument, type PolygonizeOptions } from './body.js';
+import { Body, type BodyDocument, type PolygonizeOptions, type PolygonizeResult } from './body.js';
 import { Gait, type GaitDocument } from './gait.js';
 import { Rig, type SkeletonDocument } from './rig.js';
 
@@ -123,15 +123,22 @@ export class Character {
     return this.gait;
   }
 
-  /** Places the body on the rig's pose and polygonises it (defaults from the body document). */
-  polygonize(options: PolygonizeOptions = {}): { vertices: number; triangles: number; overflow: boolean } {
+  /**
+   * Places the body on the rig's pose and polygonises it (defaults from the body document).
+   * Pass `out` to reuse a result object (no allocation per frame).
+   */
+  polygonize(options: PolygonizeOptions = {}, out?: PolygonizeResult): PolygonizeResult {
     this.body.place();
-    return this.body.polygonize({
-      iso: options.iso ?? this.document.body.iso,
-      cellSize: options.cellSize ?? (options.resolution === undefined ? this.document.body.cellSize : undefined),
-      resolution: options.resolution ?? this.document.body.resolution,
-    });
+    const doc = this.document.body;
+    const o = this.meshOptions;
+    o.iso = options.iso ?? doc.iso;
+    o.cellSize = options.cellSize ?? (options.resolution === undefined ? doc.cellSize : undefined);
+    o.resolution = options.resolution ?? doc.resolution;
+    return this.body.polygonize(o, out);
   }
+
+  /** Reused by `polygonize` (the options are read at once, never kept). */
+  private readonly meshOptions: PolygonizeOptions = {};
 
   /** The walk's state, or null without a gait. */
   state(): ReturnType<Gait['state']> | null {

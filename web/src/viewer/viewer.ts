@@ -7,7 +7,7 @@ import {
   BufferGeometry, Float32BufferAttribute, LineBasicMaterial, LineSegments, Mesh, MeshStandardMaterial, Vector3,
 } from 'three';
 import { Character, parseCharacter, type CharacterDocument } from '../character.js';
-import type { KernelName } from '../body.js';
+import type { KernelName, PolygonizeOptions, PolygonizeResult } from '../body.js';
 import type { SolveResult } from '../rig.js';
 import { DynamicMesh } from '../render/dynamic-buffers.js';
 import { SkeletonView } from '../render/skeleton-view.js';
@@ -159,6 +159,9 @@ export class Viewer {
   private readonly rails: LineSegments;
   private readonly railPositions = new Float32Array(12);
   private readonly drag: JointDrag;
+  /** Reused every frame by the mesh step (no allocation in the frame loop). */
+  private readonly meshOptions: PolygonizeOptions = {};
+  private readonly meshResult: PolygonizeResult = { vertices: 0, triangles: 0, overflow: false };
   private dragGoal = -1;
   private walkHeld = new Set<string>();
   private lastSteps = 0;
@@ -569,7 +572,11 @@ export class Viewer {
     if (this.settings.showBody && this.bodyMesh) {
       try {
         const { cellSize, resolution, iso } = this.settings;
-        const r = c.polygonize({ iso, cellSize: cellSize > 0 ? cellSize : undefined, resolution: cellSize <= 0 && resolution > 0 ? resolution : undefined });
+        const o = this.meshOptions;
+        o.iso = iso;
+        o.cellSize = cellSize > 0 ? cellSize : undefined;
+        o.resolution = cellSize <= 0 && resolution > 0 ? resolution : undefined;
+        const r = c.polygonize(o, this.meshResult);
         triangles = r.triangles;
         const b = c.body;
         this.bodyMesh.update(b.positions(), b.normals(), b.indices(), r.vertices, r.triangles, b.colors());

@@ -91,18 +91,31 @@ impl Profile {
     #[inline(always)]
     pub fn value(&self, d2: f32) -> f32 {
         match self.kind {
+            // Comparisons rather than f32::max, which is a libm call in WASM (f32.max has
+            // other NaN rules); the values here are never NaN.
             Kernel::Polynomial => {
-                let t = (1.0 - d2 * self.inv_r2).max(0.0);
-                self.s * t * t * t
-            }
-            Kernel::InverseSquare => {
-                if d2 < self.r2 {
-                    self.s / d2.max(self.eps)
+                let t = 1.0 - d2 * self.inv_r2;
+                if t > 0.0 {
+                    self.s * t * t * t
                 } else {
                     0.0
                 }
             }
-            Kernel::Three => self.sign * (self.a / (self.eps + d2) - self.b).max(0.0),
+            Kernel::InverseSquare => {
+                if d2 < self.r2 {
+                    self.s / if d2 > self.eps { d2 } else { self.eps }
+                } else {
+                    0.0
+                }
+            }
+            Kernel::Three => {
+                let v = self.a / (self.eps + d2) - self.b;
+                if v > 0.0 {
+                    self.sign * v
+                } else {
+                    0.0
+                }
+            }
         }
     }
 

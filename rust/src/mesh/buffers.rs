@@ -107,18 +107,4 @@ impl MeshBuffers {
     pub fn normal(&self, i: usize) -> [f32; 3] {
         [self.normals[3 * i], self.normals[3 * i + 1], self.normals[3 * i + 2]]
     }
-
-    /// Appends a vertex; false (nothing written) when full.
-    #[inline]
-    pub(crate) fn push_vertex(&mut self, p: [f32; 3], n: [f32; 3], c: [f32; 3]) -> Option<u32> {
-        let i = self.vertex_count;
-        if 3 * i + 3 > self.positions.len() {
-            return None;
-        }
-        self.positions[3 * i..3 * i + 3].copy_from_slice(&p);
-        self.normals[3 * i..3 * i + 3].copy_from_slice(&n);
-        self.colors[3 * i..3 * i + 3].copy_from_slice(&c);
-        self.vertex_count += 1;
-        Some(i as u32)
-    }
 }

@@ -43,84 +43,91 @@ impl Grid {
     }
 }
 
-/// Open-addressing map from a global edge id to a vertex index, for edges on brick faces
-/// (shared by two bricks). It starts small (cache-resident) and doubles when half full; it
-/// is emptied by clearing only the slots used (an insert list), never the whole table.
-#[derive(Debug, Clone)]
-struct EdgeHash {
-    /// `key << 32 | vertex`, or `EMPTY`.
+/// Vertices on bricks' upper faces, handed on to the bricks above them (no hashing).
+///
+/// Bricks run in x, then y, then z order, and a brick's upper faces are its neighbours'
+/// lower faces. Each face plane holds its 64 points' two in-plane edges: one plane for the
+/// x neighbour (the next brick), a row of `nbx` planes for the y neighbours, a layer of
+/// `nbx · nby` planes for the z neighbours; each is read by the one brick above before that
+/// brick overwrites it with its own upper face. A slot is `serial << 32 | vertex`, written by
+/// the brick with that serial; a plane's owner is the last brick that wrote it, so a reader
+/// takes a slot only when the owner is its neighbour, marched this frame, and wrote that slot.
+#[derive(Debug, Clone, Default)]
+struct Faces {
     slots: Vec<u64>,
-    used: Vec<u32>,
+    /// (brick index, serial) of each plane's last writer: x plane, y row, z layer.
+    owner: Vec<(u32, u32)>,
+    nbx: usize,
+    /// Serial of the last marched brick (never reset within a frame).
+    serial: u32,
+    /// Serial before this frame's first brick.
+    frame_start: u32,
 }
 
-const EMPTY: u64 = u64::MAX;
+/// Slots per face plane: 64 points × 2 in-plane edges.
+const FACE: usize = 2 * P * P;
 
-impl Default for EdgeHash {
-    fn default() -> Self {
-        EdgeHash { slots: vec![EMPTY; 1 << 14], used: Vec::new() }
+impl Faces {
+    /// Sizes the planes for a grid of `bricks` and starts a frame.
+    fn begin(&mut self, bricks: [usize; 3]) {
+        let planes = 1 + bricks[0] + bricks[0] * bricks[1];
+        if self.owner.len() < planes {
+            grow(&mut self.owner, planes);
+            self.owner.resize(planes, (u32::MAX, 0));
+            grow(&mut self.slots, planes * FACE);
+            self.slots.resize(planes * FACE, 0);
+        }
+        self.nbx = bricks[0];
+        if self.serial > u32::MAX - 2 * MAX_BRICKS as u32 {
+            // Serials would wrap within a frame: forget every stamp.
+            self.slots.fill(0);
+            self.owner.fill((u32::MAX, 0));
+            self.serial = 0;
+        }
+        self.frame_start = self.serial;
+    }
+
+    /// The plane of `face` (0 x, 1 y, 2 z) below brick (bi, bj) in its row and layer.
+    #[inline]
+    fn plane(&self, face: usize, bi: usize, bj: usize) -> usize {
+        match face {
+            0 => 0,
+            1 => 1 + bi,
+            _ => 1 + self.nbx + bi + self.nbx * bj,
+        }
     }
 }
 
-impl EdgeHash {
-    fn begin(&mut self) {
-        for &i in &self.used {
-            self.slots[i as usize] = EMPTY;
-        }
-        self.used.clear();
-    }
+/// A brick's view of its three lower faces: for each, the plane and the serial its slots
+/// must carry (0: no usable neighbour).
+#[derive(Clone, Copy)]
+struct Lower {
+    base: [usize; 3],
+    serial: [u32; 3],
+    own: u32,
+    /// Some lower face has a neighbour's vertices.
+    any: bool,
+}
 
-    #[inline]
-    fn slot(key: u32, mask: usize) -> usize {
-        (key.wrapping_mul(0x9E37_79B1) >> 7) as usize & mask
-    }
-
-    #[inline]
-    fn get(&self, key: u32) -> Option<u32> {
-        let mask = self.slots.len() - 1;
-        let mut i = Self::slot(key, mask);
-        loop {
-            let s = self.slots[i];
-            if s == EMPTY {
-                return None;
+impl Lower {
+    /// Claims brick `b` = (bi, bj, bk)'s upper planes and notes which lower ones hold its
+    /// neighbours' vertices.
+    fn claim(faces: &mut Faces, b: usize, [bi, bj, bk]: [usize; 3], bricks: [usize; 3]) -> Lower {
+        faces.serial += 1;
+        let own = faces.serial;
+        let below = [(bi > 0, b.wrapping_sub(1)), (bj > 0, b.wrapping_sub(bricks[0])), (bk > 0, b.wrapping_sub(bricks[0] * bricks[1]))];
+        let mut lower = Lower { base: [0; 3], serial: [0; 3], own, any: false };
+        for (f, &(exists, nb)) in below.iter().enumerate() {
+            let plane = faces.plane(f, bi, bj);
+            let (owner, serial) = faces.owner[plane];
+            if exists && owner == nb as u32 && serial > faces.frame_start {
+                lower.serial[f] = serial;
+                lower.any = true;
             }
-            if (s >> 32) as u32 == key {
-                return Some(s as u32);
-            }
-            i = (i + 1) & mask;
+            lower.base[f] = plane * FACE;
+            faces.owner[plane] = (b as u32, own);
         }
-    }
-
-    /// Inserts a key known to be absent; doubles the table (re-inserting) when half full.
-    #[inline]
-    fn insert(&mut self, key: u32, value: u32) {
-        if 2 * (self.used.len() + 1) > self.slots.len() {
-            self.grow();
-        }
-        let mask = self.slots.len() - 1;
-        let mut i = Self::slot(key, mask);
-        while self.slots[i] != EMPTY {
-            i = (i + 1) & mask;
-        }
-        self.slots[i] = (key as u64) << 32 | value as u64;
-        self.used.push(i as u32);
-    }
-
-    #[cold]
-    fn grow(&mut self) {
-        let n = 2 * self.slots.len().max(1 << 13);
-        let old = std::mem::replace(&mut self.slots, vec![EMPTY; n]);
-        let entries: Vec<u64> = self.used.iter().map(|&i| old[i as usize]).collect();
-        self.used.clear();
-        self.used.reserve(self.slots.len() / 2);
-        let mask = self.slots.len() - 1;
-        for e in entries {
-            let mut i = Self::slot((e >> 32) as u32, mask);
-            while self.slots[i] != EMPTY {
-                i = (i + 1) & mask;
-            }
-            self.slots[i] = e;
-            self.used.push(i as u32);
-        }
+        lower
     }
 }
 
@@ -131,13 +138,13 @@ struct BrickScratch {
     /// Bit i of row j + 8k: point (i, j, k) is inside.
     rows: [u8; P * P],
     acc: Vec<f32>,
+    /// Vertex of each crossed edge (3 per point: x, y, z), valid for this brick's crossings.
     edge_vertex: Vec<u32>,
-    edge_stamp: Vec<u32>,
-    stamp: u32,
     /// Vertices made in this brick whose normal is still to compute (the ball-lanes path,
     /// 4 vertices per step at the end of the brick): index, position x, y, z, and the
     /// flat-field fallback (axis · 2 + 1 when the inside corner is the upper one).
-    pend_v: Vec<u32>,
+    /// Index of the first pending vertex (they are consecutive).
+    pend_base: usize,
     pend_p: [Vec<f32>; 3],
     pend_f: Vec<u8>,
     pend_n: usize,
@@ -153,9 +160,7 @@ impl Default for BrickScratch {
             rows: [0; P * P],
             acc: vec![0.0; PTS * MAX_GROUPS],
             edge_vertex: vec![0; PTS * 3],
-            edge_stamp: vec![0; PTS * 3],
-            stamp: 0,
-            pend_v: vec![0; PEND],
+            pend_base: 0,
             pend_p: [vec![0.0; PEND], vec![0.0; PEND], vec![0.0; PEND]],
             pend_f: vec![0; PEND],
             pend_n: 0,
@@ -166,11 +171,6 @@ impl Default for BrickScratch {
 impl BrickScratch {
     fn next_brick(&mut self) {
         self.pend_n = 0;
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.edge_stamp.fill(0);
-            self.stamp = 1;
-        }
     }
 }
 
@@ -187,7 +187,7 @@ pub struct Mesher {
     brick_list: Vec<u32>,
     /// The current brick's sources that reach it (see [`may_cross`]).
     active: Vec<u32>,
-    hash: EdgeHash,
+    faces: Faces,
     brick: Option<Box<BrickScratch>>,
     /// Ball sources of the current brick as structure-of-arrays lanes (see [`BallLanes`]).
     lanes: Vec<[F4; LANE_FIELDS]>,
@@ -223,7 +223,7 @@ impl Mesher {
             ..MeshStats::default()
         };
         self.bin(&grid);
-        self.hash.begin();
+        self.faces.begin(grid.bricks);
         let mut brick = self.brick.take().unwrap_or_default();
         let iso = settings.iso;
         let [nbx, nby, nbz] = grid.bricks;
@@ -246,7 +246,8 @@ impl Mesher {
                     let list = &self.active[..];
                     stats.bricks_evaluated += 1;
                     evaluate(field, &self.profiles, &self.support, list, &grid, g0, &mut brick);
-                    if !march(field, &self.profiles, &self.colors, list, &grid, g0, ncell, iso, &mut brick, &mut self.lanes, &mut self.hash, out) {
+                    let at = Brick { index: b, pos: [bi, bj, bk], g0, ncell };
+                    if !march(field, &self.profiles, &self.colors, list, &grid, at, iso, &mut brick, &mut self.lanes, &mut self.faces, out) {
                         out.overflow = true;
                         break 'all;
                     }
@@ -414,13 +415,21 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Ve
         let p = &profiles[i as usize];
         let (near2, far2) = match s.shape {
             Shape::Ball(c) => {
-                let near = (lo - c).max(c - hi).max(Vec3::ZERO);
-                let far = (c - lo).abs().max((c - hi).abs());
-                (near.length_squared(), far.length_squared())
+                // Per axis: distance to the box (0 inside its slab) and to its far side.
+                // Comparisons, not f32::max (a libm call in WASM).
+                let (mut near2, mut far2) = (0.0, 0.0);
+                for a in 0..3 {
+                    let (l, h, x) = (lo[a], hi[a], c[a]);
+                    let n = if x < l { l - x } else if x > h { x - h } else { 0.0 };
+                    let f = if x - l > h - x { x - l } else { h - x };
+                    near2 += n * n;
+                    far2 += f * f;
+                }
+                (near2, far2)
             }
             Shape::Capsule(..) => {
                 let d = (center - s.shape.nearest(center)).length();
-                let near = (d - half_diag).max(0.0);
+                let near = if d > half_diag { d - half_diag } else { 0.0 };
                 (near * near, (d + half_diag) * (d + half_diag))
             }
         };
@@ -431,8 +440,9 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Ve
         let (vn, vf) = (p.value(near2), p.value(far2));
         let g = s.group as usize;
         present |= 1 << g;
-        up[g] += vn.max(vf);
-        down[g] += vn.min(vf);
+        let (u, d) = if vn > vf { (vn, vf) } else { (vf, vn) };
+        up[g] += u;
+        down[g] += d;
     }
     let (mut fmax, mut fmin) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
     for &set in field.blend_sets() {
@@ -447,8 +457,12 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Ve
             d += down[h];
             m &= m - 1;
         }
-        fmax = fmax.max(u);
-        fmin = fmin.max(d);
+        if u > fmax {
+            fmax = u;
+        }
+        if d > fmin {
+            fmin = d;
+        }
     }
     if negative && present.count_ones() > 1 {
         active.clear();
@@ -616,10 +630,32 @@ fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], z
     }
 }
 
-/// Emits the brick's cells. False when the buffers are full (the cell in progress is
-/// dropped whole, so the output stays a valid mesh).
+/// Where a brick is: index, position in the brick grid, first point, cells per axis.
+#[derive(Clone, Copy)]
+struct Brick {
+    index: usize,
+    pos: [usize; 3],
+    g0: [usize; 3],
+    ncell: [usize; 3],
+}
+
+/// Offset in `edge_vertex` of cell edge e from 3 × the cell's lower corner.
+const EDGE_SLOT: [usize; 12] = {
+    let mut o = [0; 12];
+    let mut e = 0;
+    while e < 12 {
+        o[e] = 3 * CORNER[EDGES[e].0 as usize] + e / 4;
+        e += 1;
+    }
+    o
+};
+
+/// Meshes the brick's cells: first one vertex per crossed edge (taken from a lower
+/// neighbour's face where that brick made it), then the triangles of each mixed cell from
+/// the table. False when the buffers are full (the brick's triangles are then dropped whole,
+/// so the output stays a valid mesh).
 #[allow(clippy::too_many_arguments)]
-fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, g0: [usize; 3], ncell: [usize; 3], iso: f32, brick: &mut BrickScratch, lanes: &mut Vec<[F4; LANE_FIELDS]>, hash: &mut EdgeHash, out: &mut MeshBuffers) -> bool {
+fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, at: Brick, iso: f32, brick: &mut BrickScratch, lanes: &mut Vec<[F4; LANE_FIELDS]>, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
     let isos = F4::splat(iso);
     let mut count = 0u32;
     for r in 0..P * P {
@@ -633,10 +669,9 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
         return true;
     }
     brick.next_brick();
-    let table = case_table();
     let first = colors[list[0] as usize];
     let uniform = list.iter().all(|&i| colors[i as usize] == first).then_some(first);
-    let mut ctx = VertexCtx { field, profiles, colors, list, grid, g0, iso, single: true, uniform, slots: SlotMap::default(), balls: None };
+    let mut ctx = VertexCtx { field, profiles, colors, list, grid, g0: at.g0, iso, single: true, uniform, slots: SlotMap::default(), balls: None };
     let mut present = 0u32;
     for &i in list {
         present |= 1 << field.sources()[i as usize].group;
@@ -647,9 +682,166 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
     } else if uniform.is_some() {
         ctx.balls = BallLanes::new(field, profiles, list, lanes);
     }
-    // Points 0 ..= nx of a row matter; cell i spans points i and i + 1.
+    let lower = Lower::claim(faces, at.index, at.pos, grid.bricks);
+    let made = make_vertices(&ctx, at.ncell, lower, brick, faces, out);
+    flush(&ctx, brick, out);
+    made && emit(at.ncell, brick, out)
+}
+
+/// One vertex per crossed edge of the brick (those of its cells), into `brick.edge_vertex`;
+/// an edge on a lower face takes the vertex the neighbour below made. Rows run in z, then y
+/// order and points in x order, so a lower face's slots are read before the same plane's
+/// slots are overwritten with this brick's upper face.
+fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut BrickScratch, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
     let point_mask = ((1u32 << (ncell[0] + 1)) - 1) as u8;
     let cell_mask = ((1u32 << ncell[0]) - 1) as u8;
+    let (o, h) = (ctx.grid.origin, ctx.grid.h);
+    // The same expression as `Grid::point` (bit-identical lattice coordinates).
+    let xs: [f32; P] = std::array::from_fn(|i| o.x + (ctx.g0[0] + i) as f32 * h);
+    let mut maker = Maker {
+        ctx,
+        xs,
+        color: ctx.uniform.unwrap_or(crate::field::DEFAULT_COLOR),
+        lower,
+        base: out.vertex_count,
+        deferred: ctx.balls.is_some(),
+    };
+    for k in 0..=ncell[2] {
+        let z = o.z + (ctx.g0[2] + k) as f32 * h;
+        for j in 0..=ncell[1] {
+            let y = o.y + (ctx.g0[1] + j) as f32 * h;
+            let r = j + P * k;
+            let row = brick.rows[r];
+            let bx = (row ^ row >> 1) & cell_mask;
+            let by = if j < ncell[1] { (row ^ brick.rows[r + 1]) & point_mask } else { 0 };
+            let bz = if k < ncell[2] { (row ^ brick.rows[r + P]) & point_mask } else { 0 };
+            if bx | by | bz == 0 {
+                continue;
+            }
+            let ok = maker.row::<0>(bx, j, k, y, z, brick, faces, out) && maker.row::<1>(by, j, k, y, z, brick, faces, out) && maker.row::<2>(bz, j, k, y, z, brick, faces, out);
+            if !ok {
+                return false;
+            }
+        }
+    }
+    brick.pend_base = maker.base;
+    if !maker.deferred {
+        brick.pend_n = 0;
+    }
+    true
+}
+
+/// What `make_vertices` needs per crossed edge.
+struct Maker<'c, 'a> {
+    ctx: &'c VertexCtx<'a>,
+    /// Lattice x of the brick's points.
+    xs: [f32; P],
+    color: [f32; 3],
+    lower: Lower,
+    /// First vertex made by this brick.
+    base: usize,
+    /// Normals come later, 4 at a time (ball lanes).
+    deferred: bool,
+}
+
+impl Maker<'_, '_> {
+    /// The crossed edges along AXIS from the points `bits` of row (j, k), at lattice y, z.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn row<const AXIS: usize>(&mut self, bits: u8, j: usize, k: usize, y: f32, z: f32, brick: &mut BrickScratch, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
+        // The two planes containing edges along AXIS, as (plane normal, coordinate of the
+        // edge along it): for x edges the y and z planes (row-constant), for y edges x and
+        // z, for z edges x and y.
+        let mut m = bits;
+        let r = j + P * k;
+        let lo = self.lower;
+        while m != 0 {
+            let i = m.trailing_zeros() as usize;
+            m &= m - 1;
+            let l = [i, j, k];
+            let (fa, fb) = match AXIS {
+                0 => (1, 2),
+                1 => (0, 2),
+                _ => (0, 1),
+            };
+            let e = 3 * (i + P * r) + AXIS;
+            let (sa, sb) = (face_slot(fa, l, AXIS), face_slot(fb, l, AXIS));
+            let mut got = None;
+            if l[fa] == 0 && lo.serial[fa] != 0 {
+                let s = faces.slots[lo.base[fa] + sa];
+                if (s >> 32) as u32 == lo.serial[fa] {
+                    got = Some(s as u32);
+                }
+            }
+            if got.is_none() && l[fb] == 0 && lo.serial[fb] != 0 {
+                let s = faces.slots[lo.base[fb] + sb];
+                if (s >> 32) as u32 == lo.serial[fb] {
+                    got = Some(s as u32);
+                }
+            }
+            let v = match got {
+                Some(v) => v,
+                None => match self.make::<AXIS>(i, y, z, l, brick, out) {
+                    Some(v) => v,
+                    None => return false,
+                },
+            };
+            brick.edge_vertex[e] = v;
+            let stamp = (lo.own as u64) << 32 | v as u64;
+            if l[fa] == P - 1 {
+                faces.slots[lo.base[fa] + sa] = stamp;
+            }
+            if l[fb] == P - 1 {
+                faces.slots[lo.base[fb] + sb] = stamp;
+            }
+        }
+        true
+    }
+
+    /// Makes the vertex on the crossed edge along AXIS from point (i, j, k) at lattice y, z.
+    #[inline(always)]
+    fn make<const AXIS: usize>(&mut self, i: usize, y: f32, z: f32, l: [usize; 3], brick: &mut BrickScratch, out: &mut MeshBuffers) -> Option<u32> {
+        let v = out.vertex_count;
+        if v >= out.max_vertices() {
+            return None;
+        }
+        let pt = l[0] + P * l[1] + P * P * l[2];
+        let (v0, v1) = (brick.value[pt], brick.value[pt + STEP[AXIS]]);
+        let t = ((self.ctx.iso - v0) / (v1 - v0)).clamp(T_MARGIN, 1.0 - T_MARGIN);
+        let mut p = [self.xs[i], y, z];
+        p[AXIS] += t * self.ctx.grid.h;
+        out.positions[3 * v..3 * v + 3].copy_from_slice(&p);
+        if self.deferred {
+            let q = v - self.base;
+            brick.pend_p[0][q] = p[0];
+            brick.pend_p[1][q] = p[1];
+            brick.pend_p[2][q] = p[2];
+            brick.pend_f[q] = (2 * AXIS) as u8 | (v1 > v0) as u8;
+            brick.pend_n = q + 1;
+            out.colors[3 * v..3 * v + 3].copy_from_slice(&self.color);
+        } else {
+            let (n, c) = normal_color(self.ctx, Vec3::from(p), AXIS, v1 > v0);
+            out.normals[3 * v..3 * v + 3].copy_from_slice(&n);
+            out.colors[3 * v..3 * v + 3].copy_from_slice(&c);
+        }
+        out.vertex_count = v + 1;
+        Some(v as u32)
+    }
+}
+
+/// The slot of the edge along `axis` from brick point `l` in the plane normal to `f`.
+#[inline(always)]
+fn face_slot(f: usize, l: [usize; 3], axis: usize) -> usize {
+    let (u, v) = if f == 0 { (1, 2) } else if f == 1 { (0, 2) } else { (0, 1) };
+    usize::from(axis == v) * P * P + l[u] + P * l[v]
+}
+
+/// Triangles of the brick's mixed cells, from the vertices of `make_vertices`.
+fn emit(ncell: [usize; 3], brick: &BrickScratch, out: &mut MeshBuffers) -> bool {
+    let table = case_table();
+    let point_mask = ((1u32 << (ncell[0] + 1)) - 1) as u8;
+    let cell_mask = ((1u32 << ncell[0]) - 1) as u8;
+    let max = out.max_triangles();
     for k in 0..ncell[2] {
         for j in 0..ncell[1] {
             let r = j + P * k;
@@ -664,34 +856,21 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
                 let i = mixed.trailing_zeros() as usize;
                 mixed &= mixed - 1;
                 let case = ((r00 >> i) & 3 | ((r10 >> i) & 3) << 2 | ((r01 >> i) & 3) << 4 | ((r11 >> i) & 3) << 6) as usize;
-                let c = i + P * j + P * P * k;
                 let nt = table.tri_count[case] as usize;
-                if out.triangle_count + nt > out.max_triangles() {
-                    flush(&ctx, brick, out);
+                let t = out.triangle_count;
+                if t + nt > max {
                     return false;
                 }
-                let mut vid = [0u32; 12];
-                let mut m = table.edge_mask[case];
-                while m != 0 {
-                    let e = m.trailing_zeros() as usize;
-                    m &= m - 1;
-                    match vertex(&ctx, c, e, brick, hash, out) {
-                        Some(v) => vid[e] = v,
-                        None => {
-                            flush(&ctx, brick, out);
-                            return false;
-                        }
-                    }
+                let c3 = 3 * (i + P * r);
+                let edges = &table.tris[case][..3 * nt];
+                let slots = &mut out.indices[3 * t..3 * t + 3 * nt];
+                for (slot, &e) in slots.iter_mut().zip(edges) {
+                    *slot = brick.edge_vertex[c3 + EDGE_SLOT[e as usize]];
                 }
-                let t0 = 3 * out.triangle_count;
-                for (slot, &e) in out.indices[t0..t0 + 3 * nt].iter_mut().zip(&table.tris[case][..3 * nt]) {
-                    *slot = vid[e as usize];
-                }
-                out.triangle_count += nt;
+                out.triangle_count = t + nt;
             }
         }
     }
-    flush(&ctx, brick, out);
     true
 }
 
@@ -737,7 +916,7 @@ fn flush_kernel<const K: u8>(sources: &[[F4; LANE_FIELDS]], brick: &mut BrickScr
                 nv = [0.0; 3];
                 nv[(f >> 1) as usize] = if f & 1 == 1 { -1.0 } else { 1.0 };
             }
-            let v = brick.pend_v[q + k] as usize;
+            let v = brick.pend_base + q + k;
             normals[3 * v..3 * v + 3].copy_from_slice(&nv);
         }
     }
@@ -786,54 +965,10 @@ struct VertexCtx<'a> {
     iso: f32,
 }
 
-/// The vertex on edge `e` of the cell whose lower corner is point `c`: cached, or made.
+/// Normal and colour of a vertex at `p` on an edge along `axis` (the general path: several
+/// groups, capsules or mixed kernels). `rising`: the upper corner is the inside one.
 #[inline]
-fn vertex(ctx: &VertexCtx, c: usize, e: usize, brick: &mut BrickScratch, hash: &mut EdgeHash, out: &mut MeshBuffers) -> Option<u32> {
-    let axis = e / 4;
-    let pt = c + CORNER[EDGES[e].0 as usize];
-    let slot = 3 * pt + axis;
-    if brick.edge_stamp[slot] == brick.stamp {
-        return Some(brick.edge_vertex[slot]);
-    }
-    let l = [pt % P, pt / P % P, pt / (P * P)];
-    // Bricks run in x, then y, then z order: an edge on a lower face (a coordinate other than
-    // the edge's own at 0) may have been made by an earlier brick; one on an upper face
-    // (at P − 1) will be wanted by a later one. Only those use the hash.
-    let (a1, a2) = ((axis + 1) % 3, (axis + 2) % 3);
-    let lower = l[a1] == 0 || l[a2] == 0;
-    let upper = l[a1] == P - 1 || l[a2] == P - 1;
-    let g = [ctx.g0[0] + l[0], ctx.g0[1] + l[1], ctx.g0[2] + l[2]];
-    let cells = ctx.grid.cells;
-    let key = ((((g[2] * (cells[1] as usize + 1) + g[1]) * (cells[0] as usize + 1) + g[0]) * 3) + axis) as u32;
-    if lower {
-        if let Some(v) = hash.get(key) {
-            brick.edge_stamp[slot] = brick.stamp;
-            brick.edge_vertex[slot] = v;
-            return Some(v);
-        }
-    }
-    let (v0, v1) = (brick.value[pt], brick.value[pt + STEP[axis]]);
-    let t = ((ctx.iso - v0) / (v1 - v0)).clamp(T_MARGIN, 1.0 - T_MARGIN);
-    let mut p = ctx.grid.point(g);
-    p[axis] += t * ctx.grid.h;
-    if ctx.balls.is_some() {
-        // The normal comes later, 4 vertices at a time (see `flush`).
-        let color = ctx.uniform.unwrap_or(crate::field::DEFAULT_COLOR);
-        let v = out.push_vertex(p.to_array(), [0.0; 3], color)?;
-        let n = brick.pend_n;
-        brick.pend_v[n] = v;
-        brick.pend_p[0][n] = p.x;
-        brick.pend_p[1][n] = p.y;
-        brick.pend_p[2][n] = p.z;
-        brick.pend_f[n] = (2 * axis) as u8 | (v1 > v0) as u8;
-        brick.pend_n = n + 1;
-        brick.edge_stamp[slot] = brick.stamp;
-        brick.edge_vertex[slot] = v;
-        if upper {
-            hash.insert(key, v);
-        }
-        return Some(v);
-    }
+fn normal_color(ctx: &VertexCtx, p: Vec3, axis: usize, rising: bool) -> ([f32; 3], [f32; 3]) {
     let (gradient, color) = if ctx.single {
         sample_sum(ctx, p)
     } else if ctx.slots.n > 0 {
@@ -848,16 +983,10 @@ fn vertex(ctx: &VertexCtx, c: usize, e: usize, brick: &mut BrickScratch, hash: &
     } else {
         // Flat field: point from the inside corner towards the outside one.
         let mut n = Vec3::ZERO;
-        n[axis] = if v1 > v0 { -1.0 } else { 1.0 };
+        n[axis] = if rising { -1.0 } else { 1.0 };
         n
     };
-    let v = out.push_vertex(p.to_array(), n.to_array(), color)?;
-    brick.edge_stamp[slot] = brick.stamp;
-    brick.edge_vertex[slot] = v;
-    if upper {
-        hash.insert(key, v);
-    }
-    Some(v)
+    (n.to_array(), color)
 }
 
 /// Gradient and colour at `p` when the brick's sources all blend (one group): a plain sum,

@@ -1,7 +1,8 @@
 //! The sparse brick mesher (see the module comment in mesh/mod.rs).
 
 use super::lanes::F4;
-use super::tables::{case_table, EDGES};
+use super::tables::{case_table, EDGES, MAX_TRIANGLES};
+use std::sync::OnceLock;
 use super::{MeshBuffers, MeshSettings, MeshStats, Resolution, MAX_CELLS_PER_AXIS};
 use crate::field::{Field, Kernel, Profile, Shape, MAX_GROUPS};
 use glam::Vec3;
@@ -131,38 +132,44 @@ impl Lower {
     }
 }
 
-/// Scratch of one brick: field values, inside flags, per-group accumulators, edge cache.
+/// Scratch of one brick: field values, inside flags, per-group accumulators, edge vertices.
+///
+/// The per-point arrays are fixed power-of-two sizes indexed with a mask (`& (N − 1)`, a
+/// no-op for the indices used): WASM then has no bounds check in the hot loops.
 #[derive(Clone)]
 struct BrickScratch {
-    value: Vec<f32>,
+    /// F at the 8³ points (the upper half is padding for the mask).
+    value: [f32; VALUES],
     /// Bit i of row j + 8k: point (i, j, k) is inside.
     rows: [u8; P * P],
     acc: Vec<f32>,
     /// Vertex of each crossed edge (3 per point: x, y, z), valid for this brick's crossings.
-    edge_vertex: Vec<u32>,
+    edge_vertex: [u32; SLOTS3],
     /// Vertices made in this brick whose normal is still to compute (the ball-lanes path,
-    /// 4 vertices per step at the end of the brick): index, position x, y, z, and the
-    /// flat-field fallback (axis · 2 + 1 when the inside corner is the upper one).
-    /// Index of the first pending vertex (they are consecutive).
+    /// 4 vertices per step at the end of the brick; they are consecutive from `pend_base`):
+    /// position x, y, z, and the flat-field fallback (axis · 2 + 1 when the inside corner is
+    /// the upper one).
     pend_base: usize,
-    pend_p: [Vec<f32>; 3],
-    pend_f: Vec<u8>,
+    pend_p: [[f32; SLOTS3]; 3],
+    pend_f: [u8; SLOTS3],
     pend_n: usize,
 }
 
-/// Most vertices a brick makes (3 edges per point), plus a lane group of padding.
-const PEND: usize = 3 * PTS + 4;
+/// Size of the per-point value array (a power of two ≥ PTS + P², the last point + a step).
+const VALUES: usize = 1024;
+/// Size of the per-edge arrays (a power of two ≥ 3 · PTS + 4 lanes of padding).
+const SLOTS3: usize = 2048;
 
 impl Default for BrickScratch {
     fn default() -> Self {
         BrickScratch {
-            value: vec![0.0; PTS],
+            value: [0.0; VALUES],
             rows: [0; P * P],
             acc: vec![0.0; PTS * MAX_GROUPS],
-            edge_vertex: vec![0; PTS * 3],
+            edge_vertex: [0; SLOTS3],
             pend_base: 0,
-            pend_p: [vec![0.0; PEND], vec![0.0; PEND], vec![0.0; PEND]],
-            pend_f: vec![0; PEND],
+            pend_p: [[0.0; SLOTS3]; 3],
+            pend_f: [0; SLOTS3],
             pend_n: 0,
         }
     }
@@ -226,6 +233,7 @@ impl Mesher {
         self.faces.begin(grid.bricks);
         let mut brick = self.brick.take().unwrap_or_default();
         let iso = settings.iso;
+        let all_positive = field.sources().iter().all(|s| s.strength > 0.0);
         let [nbx, nby, nbz] = grid.bricks;
         'all: for bk in 0..nbz {
             for bj in 0..nby {
@@ -240,7 +248,7 @@ impl Mesher {
                     let ncell = [0, 1, 2].map(|a| B.min(grid.cells[a] as usize - g0[a]));
                     let lo = grid.point(g0);
                     let hi = grid.point([g0[0] + ncell[0], g0[1] + ncell[1], g0[2] + ncell[2]]);
-                    if !may_cross(field, &self.profiles, &self.brick_list[s0..s1], lo, hi, iso, &mut self.active) {
+                    if !may_cross(field, &self.profiles, &self.brick_list[s0..s1], lo, hi, iso, all_positive, &mut self.active) {
                         continue;
                     }
                     let list = &self.active[..];
@@ -402,7 +410,7 @@ fn grow<T>(v: &mut Vec<T>, n: usize) {
 /// the brick, so leaving them out changes nothing; only when the brick has several groups and
 /// a negative source (a group's sum may then be below 0, and a group of zeros would raise the
 /// max) are they all kept.
-fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Vec3, iso: f32, active: &mut Vec<u32>) -> bool {
+fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Vec3, iso: f32, all_positive: bool, active: &mut Vec<u32>) -> bool {
     let mut up = [0f32; MAX_GROUPS];
     let mut down = [0f32; MAX_GROUPS];
     let mut present = 0u32;
@@ -410,6 +418,8 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Ve
     active.clear();
     let center = (lo + hi) * 0.5;
     let half_diag = (hi - lo).length() * 0.5;
+    // Rounding slack: the bound must never skip a brick the exact evaluation would mesh.
+    let slack = 1e-4 * iso;
     for &i in list {
         let s = &field.sources()[i as usize];
         let p = &profiles[i as usize];
@@ -443,6 +453,10 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Ve
         let (u, d) = if vn > vf { (vn, vf) } else { (vf, vn) };
         up[g] += u;
         down[g] += d;
+        if all_positive && down[g] > iso + slack {
+            // F ≥ this group's sum > iso everywhere in the box: wholly inside.
+            return false;
+        }
     }
     let (mut fmax, mut fmin) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
     for &set in field.blend_sets() {
@@ -468,8 +482,6 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Ve
         active.clear();
         active.extend_from_slice(list);
     }
-    // Rounding slack: the bound must never skip a brick the exact evaluation would mesh.
-    let slack = 1e-4 * iso;
     fmax > iso - slack && fmin <= iso + slack && !active.is_empty()
 }
 
@@ -489,12 +501,13 @@ fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Vec3)], list:
         n += 1;
         m &= m - 1;
     }
-    let xs = [0, 4].map(|o| F4::new(grid.coord(0, g0[0] + o), grid.coord(0, g0[0] + o + 1), grid.coord(0, g0[0] + o + 2), grid.coord(0, g0[0] + o + 3)));
+    let xc: [f32; P] = std::array::from_fn(|i| grid.coord(0, g0[0] + i));
+    let xs = [0, 4].map(|o| F4::new(xc[o], xc[o + 1], xc[o + 2], xc[o + 3]));
     let ys: [f32; P] = std::array::from_fn(|j| grid.coord(1, g0[1] + j));
     let zs: [f32; P] = std::array::from_fn(|k| grid.coord(2, g0[2] + k));
     let acc_len = if single { PTS } else { PTS * n as usize };
     let (value, acc) = (&mut brick.value, &mut brick.acc);
-    let target: &mut [f32] = if single { &mut value[..] } else { &mut acc[..acc_len] };
+    let target: &mut [f32] = if single { &mut value[..PTS] } else { &mut acc[..acc_len] };
     target.fill(0.0);
     let base = Vec3::new(grid.coord(0, g0[0]), ys[0], zs[0]);
     for &i in list {
@@ -584,7 +597,8 @@ fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], z
                 for j in rows.y.0..=rows.y.1 {
                     let j = j & (P - 1);
                     let dy = ys[j] - c.y;
-                    let dyz = F4::splat(dy * dy + dz * dz);
+                    let dyz_s = dy * dy + dz * dz;
+                    let dyz = F4::splat(dyz_s);
                     let row = P * j + P * P * k;
                     for h in 0..2 {
                         if halves[h] {
@@ -702,7 +716,13 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
         ctx,
         xs,
         color: ctx.uniform.unwrap_or(crate::field::DEFAULT_COLOR),
-        lower,
+        base_x: lower.base[0],
+        base_y: lower.base[1],
+        base_z: lower.base[2],
+        serial_x: lower.serial[0],
+        serial_y: lower.serial[1],
+        serial_z: lower.serial[2],
+        own: (lower.own as u64) << 32,
         base: out.vertex_count,
         deferred: ctx.balls.is_some(),
     };
@@ -715,11 +735,13 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
             let bx = (row ^ row >> 1) & cell_mask;
             let by = if j < ncell[1] { (row ^ brick.rows[r + 1]) & point_mask } else { 0 };
             let bz = if k < ncell[2] { (row ^ brick.rows[r + P]) & point_mask } else { 0 };
-            if bx | by | bz == 0 {
-                continue;
+            if bx != 0 && !maker.row::<0>(bx, j, k, y, z, brick, faces, out) {
+                return false;
             }
-            let ok = maker.row::<0>(bx, j, k, y, z, brick, faces, out) && maker.row::<1>(by, j, k, y, z, brick, faces, out) && maker.row::<2>(bz, j, k, y, z, brick, faces, out);
-            if !ok {
+            if by != 0 && !maker.row::<1>(by, j, k, y, z, brick, faces, out) {
+                return false;
+            }
+            if bz != 0 && !maker.row::<2>(bz, j, k, y, z, brick, faces, out) {
                 return false;
             }
         }
@@ -731,13 +753,22 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
     true
 }
 
-/// What `make_vertices` needs per crossed edge.
+/// What `make_vertices` needs per crossed edge (plain fields: WASM keeps them in locals).
 struct Maker<'c, 'a> {
     ctx: &'c VertexCtx<'a>,
     /// Lattice x of the brick's points.
     xs: [f32; P],
     color: [f32; 3],
-    lower: Lower,
+    /// Slot bases of the face planes normal to x, y, z (see [`Faces`]).
+    base_x: usize,
+    base_y: usize,
+    base_z: usize,
+    /// Serial a lower plane's slots must carry (0: no neighbour below there).
+    serial_x: u32,
+    serial_y: u32,
+    serial_z: u32,
+    /// This brick's serial, shifted into a slot's upper half.
+    own: u64,
     /// First vertex made by this brick.
     base: usize,
     /// Normals come later, 4 at a time (ball lanes).
@@ -746,53 +777,56 @@ struct Maker<'c, 'a> {
 
 impl Maker<'_, '_> {
     /// The crossed edges along AXIS from the points `bits` of row (j, k), at lattice y, z.
+    ///
+    /// An edge along AXIS lies in two face planes, normal to the two other axes (a, b);
+    /// `ca`, `cb` are its coordinates along those normals (0: on the lower face, P − 1: on
+    /// the upper one) and `sa`, `sb` its slots in the two planes (see [`Faces`]: in-plane
+    /// point u + 8v, plus 64 for the second in-plane axis).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn row<const AXIS: usize>(&mut self, bits: u8, j: usize, k: usize, y: f32, z: f32, brick: &mut BrickScratch, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
-        // The two planes containing edges along AXIS, as (plane normal, coordinate of the
-        // edge along it): for x edges the y and z planes (row-constant), for y edges x and
-        // z, for z edges x and y.
-        let mut m = bits;
+        let (base_a, base_b, serial_a, serial_b) = match AXIS {
+            0 => (self.base_y, self.base_z, self.serial_y, self.serial_z),
+            1 => (self.base_x, self.base_z, self.serial_x, self.serial_z),
+            _ => (self.base_x, self.base_y, self.serial_x, self.serial_y),
+        };
         let r = j + P * k;
-        let lo = self.lower;
+        let mut m = bits;
         while m != 0 {
             let i = m.trailing_zeros() as usize;
             m &= m - 1;
-            let l = [i, j, k];
-            let (fa, fb) = match AXIS {
-                0 => (1, 2),
-                1 => (0, 2),
-                _ => (0, 1),
+            let (ca, cb, sa, sb) = match AXIS {
+                0 => (j, k, i + P * k, i + P * j),
+                1 => (i, k, j + P * k, P * P + i + P * j),
+                _ => (i, j, P * P + j + P * k, P * P + i + P * k),
             };
-            let e = 3 * (i + P * r) + AXIS;
-            let (sa, sb) = (face_slot(fa, l, AXIS), face_slot(fb, l, AXIS));
-            let mut got = None;
-            if l[fa] == 0 && lo.serial[fa] != 0 {
-                let s = faces.slots[lo.base[fa] + sa];
-                if (s >> 32) as u32 == lo.serial[fa] {
-                    got = Some(s as u32);
+            let mut got = u64::MAX;
+            if ca == 0 && serial_a != 0 {
+                let s = faces.slots[base_a + sa];
+                if (s >> 32) as u32 == serial_a {
+                    got = s;
                 }
             }
-            if got.is_none() && l[fb] == 0 && lo.serial[fb] != 0 {
-                let s = faces.slots[lo.base[fb] + sb];
-                if (s >> 32) as u32 == lo.serial[fb] {
-                    got = Some(s as u32);
+            if got == u64::MAX && cb == 0 && serial_b != 0 {
+                let s = faces.slots[base_b + sb];
+                if (s >> 32) as u32 == serial_b {
+                    got = s;
                 }
             }
-            let v = match got {
-                Some(v) => v,
-                None => match self.make::<AXIS>(i, y, z, l, brick, out) {
+            let v = if got != u64::MAX {
+                got as u32
+            } else {
+                match self.make::<AXIS>(i, j, k, y, z, brick, out) {
                     Some(v) => v,
                     None => return false,
-                },
+                }
             };
-            brick.edge_vertex[e] = v;
-            let stamp = (lo.own as u64) << 32 | v as u64;
-            if l[fa] == P - 1 {
-                faces.slots[lo.base[fa] + sa] = stamp;
+            brick.edge_vertex[(3 * (i + P * r) + AXIS) & (SLOTS3 - 1)] = v;
+            if ca == P - 1 {
+                faces.slots[base_a + sa] = self.own | v as u64;
             }
-            if l[fb] == P - 1 {
-                faces.slots[lo.base[fb] + sb] = stamp;
+            if cb == P - 1 {
+                faces.slots[base_b + sb] = self.own | v as u64;
             }
         }
         true
@@ -800,19 +834,25 @@ impl Maker<'_, '_> {
 
     /// Makes the vertex on the crossed edge along AXIS from point (i, j, k) at lattice y, z.
     #[inline(always)]
-    fn make<const AXIS: usize>(&mut self, i: usize, y: f32, z: f32, l: [usize; 3], brick: &mut BrickScratch, out: &mut MeshBuffers) -> Option<u32> {
+    #[allow(clippy::too_many_arguments)]
+    fn make<const AXIS: usize>(&mut self, i: usize, j: usize, k: usize, y: f32, z: f32, brick: &mut BrickScratch, out: &mut MeshBuffers) -> Option<u32> {
         let v = out.vertex_count;
         if v >= out.max_vertices() {
             return None;
         }
-        let pt = l[0] + P * l[1] + P * P * l[2];
-        let (v0, v1) = (brick.value[pt], brick.value[pt + STEP[AXIS]]);
+        let pt = i + P * j + P * P * k;
+        let (v0, v1) = (brick.value[pt & (VALUES - 1)], brick.value[(pt + STEP[AXIS]) & (VALUES - 1)]);
         let t = ((self.ctx.iso - v0) / (v1 - v0)).clamp(T_MARGIN, 1.0 - T_MARGIN);
-        let mut p = [self.xs[i], y, z];
-        p[AXIS] += t * self.ctx.grid.h;
+        let dt = t * self.ctx.grid.h;
+        let x = self.xs[i & (P - 1)];
+        let p = match AXIS {
+            0 => [x + dt, y, z],
+            1 => [x, y + dt, z],
+            _ => [x, y, z + dt],
+        };
         out.positions[3 * v..3 * v + 3].copy_from_slice(&p);
         if self.deferred {
-            let q = v - self.base;
+            let q = (v - self.base) & (SLOTS3 - 1);
             brick.pend_p[0][q] = p[0];
             brick.pend_p[1][q] = p[1];
             brick.pend_p[2][q] = p[2];
@@ -829,19 +869,25 @@ impl Maker<'_, '_> {
     }
 }
 
-/// The slot of the edge along `axis` from brick point `l` in the plane normal to `f`.
-#[inline(always)]
-fn face_slot(f: usize, l: [usize; 3], axis: usize) -> usize {
-    let (u, v) = if f == 0 { (1, 2) } else if f == 1 { (0, 2) } else { (0, 1) };
-    usize::from(axis == v) * P * P + l[u] + P * l[v]
+/// Per case, each triangle corner's offset in `edge_vertex` from 3 × the cell's lower
+/// corner (the case table's edges mapped through [`EDGE_SLOT`]).
+fn corner_slots() -> &'static [[u16; 3 * MAX_TRIANGLES]; 256] {
+    static SLOTS: OnceLock<[[u16; 3 * MAX_TRIANGLES]; 256]> = OnceLock::new();
+    SLOTS.get_or_init(|| {
+        let table = case_table();
+        std::array::from_fn(|case| std::array::from_fn(|q| EDGE_SLOT[table.tris[case][q] as usize % 12] as u16))
+    })
 }
 
 /// Triangles of the brick's mixed cells, from the vertices of `make_vertices`.
 fn emit(ncell: [usize; 3], brick: &BrickScratch, out: &mut MeshBuffers) -> bool {
     let table = case_table();
+    let slots = corner_slots();
     let point_mask = ((1u32 << (ncell[0] + 1)) - 1) as u8;
     let cell_mask = ((1u32 << ncell[0]) - 1) as u8;
     let max = out.max_triangles();
+    let mut t = out.triangle_count;
+    let indices = &mut out.indices[..];
     for k in 0..ncell[2] {
         for j in 0..ncell[1] {
             let r = j + P * k;
@@ -856,21 +902,20 @@ fn emit(ncell: [usize; 3], brick: &BrickScratch, out: &mut MeshBuffers) -> bool 
                 let i = mixed.trailing_zeros() as usize;
                 mixed &= mixed - 1;
                 let case = ((r00 >> i) & 3 | ((r10 >> i) & 3) << 2 | ((r01 >> i) & 3) << 4 | ((r11 >> i) & 3) << 6) as usize;
-                let nt = table.tri_count[case] as usize;
-                let t = out.triangle_count;
-                if t + nt > max {
+                let n = 3 * table.tri_count[case] as usize;
+                if 3 * t + n > 3 * max {
+                    out.triangle_count = t;
                     return false;
                 }
                 let c3 = 3 * (i + P * r);
-                let edges = &table.tris[case][..3 * nt];
-                let slots = &mut out.indices[3 * t..3 * t + 3 * nt];
-                for (slot, &e) in slots.iter_mut().zip(edges) {
-                    *slot = brick.edge_vertex[c3 + EDGE_SLOT[e as usize]];
+                for (slot, &o) in indices[3 * t..3 * t + n].iter_mut().zip(&slots[case][..n]) {
+                    *slot = brick.edge_vertex[(c3 + o as usize) & (SLOTS3 - 1)];
                 }
-                out.triangle_count = t + nt;
+                t += n / 3;
             }
         }
     }
+    out.triangle_count = t;
     true
 }
 

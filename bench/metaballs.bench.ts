@@ -33,26 +33,46 @@ interface Run {
   triangles: number;
 }
 
-function measure(frames: number, warmup: number, frame: (time: number) => number): Run {
-  const ms: number[] = [];
-  let triangles = 0;
+/** One implementation of the scene: sets the balls for `time`, meshes, returns triangles. */
+type Frame = (time: number) => number;
+
+/**
+ * Runs the implementations frame by frame on the same ball motion, interleaved (the order
+ * rotates every frame), so that a noisy machine (CPU steal, frequency changes) slows all of
+ * them alike instead of whichever happened to run during the noise; `warmup` frames first
+ * let both JITs (V8 for three.js, TurboFan for WASM) settle.
+ */
+function measureSideBySide(frames: number, warmup: number, impls: Frame[]): Run[] {
+  const runs: Run[] = impls.map(() => ({ ms: [], triangles: 0 }));
   for (let f = 0; f < warmup + frames; f++) {
-    const t0 = performance.now();
-    const tris = frame(f * DT);
-    const dt = performance.now() - t0;
-    if (f >= warmup) {
-      ms.push(dt);
-      triangles += tris;
+    const time = f * DT;
+    for (let q = 0; q < impls.length; q++) {
+      const k = (q + f) % impls.length;
+      const t0 = performance.now();
+      const tris = impls[k]!(time);
+      const dt = performance.now() - t0;
+      if (f >= warmup) {
+        runs[k]!.ms.push(dt);
+        runs[k]!.triangles += tris / frames;
+      }
     }
   }
-  return { ms, triangles: triangles / frames };
+  return runs;
 }
 
-function threeRun(res: number, n: number, frames: number): Run {
-  const effect = new MarchingCubes(res, new MeshBasicMaterial(), false, false, 250_000);
+function measure(frames: number, warmup: number, frame: Frame): Run {
+  return measureSideBySide(frames, warmup, [frame])[0]!;
+}
+
+/**
+ * three.js MarchingCubes on the scene. Colours on (we output per-vertex colours too, and
+ * normals, which three always makes); UVs off (we make none).
+ */
+function threeFrame(res: number, n: number): Frame {
+  const effect = new MarchingCubes(res, new MeshBasicMaterial(), false, true, 250_000);
   effect.isolation = ISO;
   const s = strengthFor(n);
-  return measure(frames, 3, (time) => {
+  return (time) => {
     effect.reset();
     for (let i = 0; i < n; i++) {
       const [x, y, z] = ballAt(i, time);
@@ -60,7 +80,7 @@ function threeRun(res: number, n: number, frames: number): Run {
     }
     effect.update();
     return effect.count / 3;
-  });
+  };
 }
 
 /** The minimal RawBody surface the bench drives (the default build or the no-simd one). */
@@ -73,22 +93,19 @@ interface RawLike {
 }
 
 /** Same grid as three.js: points 1 … res−2 of a res³ lattice over [0, 1]³, cell 1/res. */
-function wasmRun(make: () => RawLike, res: number, n: number, frames: number): Run {
-  const raw = make();
+function wasmFrame(raw: RawLike, res: number, n: number): Frame {
   const lo = 1 / res;
   const hi = (res - 2) / res;
   raw.setBounds(lo, lo, lo, hi, hi, hi);
   const s = strengthFor(n);
-  const run = measure(frames, 5, (time) => {
+  return (time) => {
     raw.clear();
     for (let i = 0; i < n; i++) {
       const [x, y, z] = ballAt(i, time);
       raw.addBall(x, y, z, s, 0, SUBTRACT, 0, 2, -1, 0, 0);
     }
     return raw.polygonize(ISO, 0, res - 3);
-  });
-  raw.free();
-  return run;
+  };
 }
 
 async function noSimdFactory(): Promise<(() => RawLike) | null> {
@@ -113,10 +130,14 @@ export default async function metaballs(): Promise<{ title: string; markdown: st
   const medians = new Map<string, number>();
   for (const n of [10, 30]) {
     for (const res of [28, 64, 128]) {
-      const frames = res === 128 ? 20 : res === 64 ? 40 : 100;
-      const three = threeRun(res, n, frames);
-      const wasm = wasmRun(simdMake, res, n, frames * 3);
-      const plain = noSimd ? wasmRun(noSimd, res, n, frames * 2) : null;
+      const frames = res === 128 ? 40 : res === 64 ? 100 : 200;
+      const simdRaw = simdMake();
+      const plainRaw = noSimd ? noSimd() : null;
+      const impls = [threeFrame(res, n), wasmFrame(simdRaw, res, n)];
+      if (plainRaw) impls.push(wasmFrame(plainRaw, res, n));
+      const [three, wasm, plain] = measureSideBySide(frames, 8, impls) as [Run, Run, Run | undefined];
+      simdRaw.free();
+      plainRaw?.free();
       const t = summarize(three.ms);
       const w = summarize(wasm.ms);
       const p = plain ? summarize(plain.ms) : null;
@@ -156,7 +177,10 @@ export default async function metaballs(): Promise<{ title: string; markdown: st
   const markdown = [
     'three.js `webgl_marchingcubes` ball motion (`updateCubes`, isolation 80, subtract 12, no floor plane), same field',
     "(the `three` kernel in three's normalised coordinates and grid: points 1 … res−2 of res³ over [0, 1]³).",
-    'ms per frame, median / p95; ratio = three.js median / WASM median.',
+    'Both make positions, normals and per-vertex colours (three.js: `enableColors` on, `enableUvs` off); three.js outputs',
+    'a triangle soup, the WASM Body an indexed mesh (each vertex once).',
+    'Frames are interleaved (three.js, WASM, WASM without simd128 on the same balls, the order rotating each frame, after',
+    '8 warm-up frames), so machine noise hits all alike. ms per frame, median / p95; ratio = three.js median / WASM median.',
     '',
     table(['grid / balls', 'three.js MarchingCubes', 'WASM Body (simd128)', 'ratio', 'WASM without simd128', 'three.js triangles', 'WASM triangles'], rows),
     '',

@@ -339,6 +339,57 @@ fn sparse_output_equals_a_dense_scan_of_the_same_grid() {
     assert_closed_spheres(&m, h, topology(&m, 0.0).components.len());
 }
 
+#[test]
+fn every_crossed_edge_has_one_vertex_across_brick_faces() {
+    // A body spanning many 7³-cell bricks: no two vertices at the same place (each brick
+    // takes its lower faces' vertices from the neighbour below), every vertex in a triangle.
+    let mut f = Field::new();
+    for i in 0..12 {
+        let a = i as f32 * 0.52;
+        f.add(Source::ball(Vec3::new(0.5 * a.cos(), 0.3 * (1.7 * a).sin(), 0.5 * a.sin()), 1.0, 0.35)).unwrap();
+    }
+    let m = polygonize(&f, MeshSettings::new(0.5, Resolution::CellSize(0.011)));
+    assert!(m.vertex_count() > 20_000, "{} vertices", m.vertex_count());
+    let mut seen = HashMap::new();
+    for i in 0..m.vertex_count() {
+        let key = m.position(i).map(f32::to_bits);
+        assert!(seen.insert(key, i).is_none(), "vertex {i} duplicates vertex {} at {:?}", seen[&key], m.position(i));
+    }
+    let mut used = vec![false; m.vertex_count()];
+    for t in m.triangles() {
+        for v in t {
+            used[v as usize] = true;
+        }
+    }
+    assert_eq!(used.iter().filter(|&&u| !u).count(), 0, "vertices in no triangle");
+}
+
+#[test]
+fn a_reused_mesher_gives_what_a_fresh_one_gives() {
+    // Face planes and their stamps carry over between frames: a stale slot must never be
+    // taken. Mesh a large body, then smaller and shifted ones, with one mesher.
+    let mut reused = Mesher::new();
+    let mut out = MeshBuffers::new(400_000, 800_000).unwrap();
+    for frame in 0..6 {
+        let mut f = Field::new();
+        let n = 12 - 2 * frame;
+        for i in 0..n {
+            let a = i as f32 * 0.7 + frame as f32 * 0.31;
+            f.add(Source::ball(Vec3::new(0.4 * a.cos(), 0.1 * frame as f32, 0.4 * a.sin()), 1.0, 0.3)).unwrap();
+        }
+        let settings = MeshSettings::new(0.5, Resolution::CellSize(0.013));
+        reused.polygonize(&f, &settings, &mut out).unwrap();
+        let fresh = polygonize(&f, settings);
+        // The buffers have full capacity length: compare what this frame wrote.
+        let (nv, nt) = (3 * fresh.vertex_count(), 3 * fresh.triangle_count());
+        assert!(nt > 3_000, "frame {frame}: {nt} indices");
+        assert_eq!((out.vertex_count(), out.triangle_count()), (fresh.vertex_count(), fresh.triangle_count()), "frame {frame}");
+        assert!(out.indices()[..nt] == fresh.indices()[..nt], "frame {frame}: indices differ");
+        assert!(out.positions()[..nv] == fresh.positions()[..nv], "frame {frame}: positions differ");
+        assert!(out.normals()[..nv] == fresh.normals()[..nv], "frame {frame}: normals differ");
+    }
+}
+
 fn arb_ball() -> impl Strategy<Value = (Vec3, f32, f32, u8)> {
     ((-0.5f32..0.5, -0.5f32..0.5, -0.5f32..0.5), 0.5f32..1.5, 0.15f32..0.45, 0u8..3).prop_map(|((x, y, z), s, r, g)| (Vec3::new(x, y, z), s, r, g))
 }

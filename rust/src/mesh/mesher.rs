@@ -1,6 +1,7 @@
 //! The sparse brick mesher (see the module comment in mesh/mod.rs).
 
 use super::lanes::F4;
+use super::faces::{Faces, Lower};
 use super::tables::{case_table, EDGES, MAX_TRIANGLES};
 use std::sync::OnceLock;
 use super::{MeshBuffers, MeshSettings, MeshStats, Resolution, MAX_CELLS_PER_AXIS};
@@ -10,7 +11,7 @@ use glam::Vec3;
 /// Cells per brick side.
 const B: usize = 7;
 /// Points per brick side.
-const P: usize = 8;
+pub(super) const P: usize = 8;
 /// Points per brick.
 const PTS: usize = P * P * P;
 /// Index offset of corner c from a cell's lower corner in a brick's point array.
@@ -18,7 +19,7 @@ const CORNER: [usize; 8] = [0, 1, P, P + 1, P * P, P * P + 1, P * P + P, P * P +
 /// Index step along each axis.
 const STEP: [usize; 3] = [1, P, P * P];
 /// Most bricks in a grid.
-const MAX_BRICKS: usize = 1 << 21;
+pub(super) const MAX_BRICKS: usize = 1 << 21;
 /// Interpolation parameters are kept this far from the corners so no triangle collapses.
 const T_MARGIN: f32 = 1e-4;
 
@@ -41,94 +42,6 @@ impl Grid {
     #[inline(always)]
     fn coord(&self, axis: usize, g: usize) -> f32 {
         self.origin[axis] + g as f32 * self.h
-    }
-}
-
-/// Vertices on bricks' upper faces, handed on to the bricks above them (no hashing).
-///
-/// Bricks run in x, then y, then z order, and a brick's upper faces are its neighbours'
-/// lower faces. Each face plane holds its 64 points' two in-plane edges: one plane for the
-/// x neighbour (the next brick), a row of `nbx` planes for the y neighbours, a layer of
-/// `nbx · nby` planes for the z neighbours; each is read by the one brick above before that
-/// brick overwrites it with its own upper face. A slot is `serial << 32 | vertex`, written by
-/// the brick with that serial; a plane's owner is the last brick that wrote it, so a reader
-/// takes a slot only when the owner is its neighbour, marched this frame, and wrote that slot.
-#[derive(Debug, Clone, Default)]
-struct Faces {
-    slots: Vec<u64>,
-    /// (brick index, serial) of each plane's last writer: x plane, y row, z layer.
-    owner: Vec<(u32, u32)>,
-    nbx: usize,
-    /// Serial of the last marched brick (never reset within a frame).
-    serial: u32,
-    /// Serial before this frame's first brick.
-    frame_start: u32,
-}
-
-/// Slots per face plane: 64 points × 2 in-plane edges.
-const FACE: usize = 2 * P * P;
-
-impl Faces {
-    /// Sizes the planes for a grid of `bricks` and starts a frame.
-    fn begin(&mut self, bricks: [usize; 3]) {
-        let planes = 1 + bricks[0] + bricks[0] * bricks[1];
-        if self.owner.len() < planes {
-            grow(&mut self.owner, planes);
-            self.owner.resize(planes, (u32::MAX, 0));
-            grow(&mut self.slots, planes * FACE);
-            self.slots.resize(planes * FACE, 0);
-        }
-        self.nbx = bricks[0];
-        if self.serial > u32::MAX - 2 * MAX_BRICKS as u32 {
-            // Serials would wrap within a frame: forget every stamp.
-            self.slots.fill(0);
-            self.owner.fill((u32::MAX, 0));
-            self.serial = 0;
-        }
-        self.frame_start = self.serial;
-    }
-
-    /// The plane of `face` (0 x, 1 y, 2 z) below brick (bi, bj) in its row and layer.
-    #[inline]
-    fn plane(&self, face: usize, bi: usize, bj: usize) -> usize {
-        match face {
-            0 => 0,
-            1 => 1 + bi,
-            _ => 1 + self.nbx + bi + self.nbx * bj,
-        }
-    }
-}
-
-/// A brick's view of its three lower faces: for each, the plane and the serial its slots
-/// must carry (0: no usable neighbour).
-#[derive(Clone, Copy)]
-struct Lower {
-    base: [usize; 3],
-    serial: [u32; 3],
-    own: u32,
-    /// Some lower face has a neighbour's vertices.
-    any: bool,
-}
-
-impl Lower {
-    /// Claims brick `b` = (bi, bj, bk)'s upper planes and notes which lower ones hold its
-    /// neighbours' vertices.
-    fn claim(faces: &mut Faces, b: usize, [bi, bj, bk]: [usize; 3], bricks: [usize; 3]) -> Lower {
-        faces.serial += 1;
-        let own = faces.serial;
-        let below = [(bi > 0, b.wrapping_sub(1)), (bj > 0, b.wrapping_sub(bricks[0])), (bk > 0, b.wrapping_sub(bricks[0] * bricks[1]))];
-        let mut lower = Lower { base: [0; 3], serial: [0; 3], own, any: false };
-        for (f, &(exists, nb)) in below.iter().enumerate() {
-            let plane = faces.plane(f, bi, bj);
-            let (owner, serial) = faces.owner[plane];
-            if exists && owner == nb as u32 && serial > faces.frame_start {
-                lower.serial[f] = serial;
-                lower.any = true;
-            }
-            lower.base[f] = plane * FACE;
-            faces.owner[plane] = (b as u32, own);
-        }
-        lower
     }
 }
 
@@ -248,7 +161,7 @@ impl Mesher {
                     let ncell = [0, 1, 2].map(|a| B.min(grid.cells[a] as usize - g0[a]));
                     let lo = grid.point(g0);
                     let hi = grid.point([g0[0] + ncell[0], g0[1] + ncell[1], g0[2] + ncell[2]]);
-                    if !may_cross(field, &self.profiles, &self.brick_list[s0..s1], lo, hi, iso, all_positive, &mut self.active) {
+                    if !may_cross(field, &self.profiles, &self.brick_list[s0..s1], (lo, hi), iso, all_positive, &mut self.active) {
                         continue;
                     }
                     let list = &self.active[..];
@@ -397,7 +310,7 @@ impl Mesher {
 
 /// Reserves room for `n` items with 50 % headroom, so a body that moves a little from frame
 /// to frame does not reallocate.
-fn grow<T>(v: &mut Vec<T>, n: usize) {
+pub(super) fn grow<T>(v: &mut Vec<T>, n: usize) {
     if v.capacity() < n {
         v.reserve_exact(n + n / 2 - v.len());
     }
@@ -409,8 +322,9 @@ fn grow<T>(v: &mut Vec<T>, n: usize) {
 /// far above rounding). The others add exact zeros to F and its gradient at every point of
 /// the brick, so leaving them out changes nothing; only when the brick has several groups and
 /// a negative source (a group's sum may then be below 0, and a group of zeros would raise the
-/// max) are they all kept.
-fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], lo: Vec3, hi: Vec3, iso: f32, all_positive: bool, active: &mut Vec<u32>) -> bool {
+/// max) are they all kept. `all_positive` (no negative source in the field) lets a brick stop
+/// early once one group's lower bound alone is above iso: wholly inside.
+fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], (lo, hi): (Vec3, Vec3), iso: f32, all_positive: bool, active: &mut Vec<u32>) -> bool {
     let mut up = [0f32; MAX_GROUPS];
     let mut down = [0f32; MAX_GROUPS];
     let mut present = 0u32;

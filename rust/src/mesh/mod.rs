@@ -7,14 +7,16 @@
 //!    bricks that are wholly inside or outside;
 //! 3. the remaining bricks evaluate the field at their 512 points, 4 lanes at a time
 //!    (wasm simd128 when built with it), each source only over the rows its support reaches;
-//! 4. cells crossing the iso value emit triangles from the 256-case table; vertices are shared
-//!    (a per-brick edge cache, plus a hash of edges on brick faces, stamped so it is never
-//!    cleared) and get analytic normals and colours from the brick's sources.
+//! 4. each crossed edge gets one vertex (made by the first brick that meets it and handed to
+//!    the bricks above through face planes, see faces.rs), with analytic normals (4 vertices
+//!    at a time over the brick's balls) and colours from the brick's sources; then the mixed
+//!    cells emit triangles from the 256-case table as indices into those vertices.
 //!
 //! Grid bricks are untouched where no source reaches: the cost follows the surface, not the
 //! box volume.
 
 mod buffers;
+mod faces;
 pub mod lanes;
 mod mesher;
 pub mod tables;

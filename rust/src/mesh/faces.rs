@@ -1,0 +1,93 @@
+//! Vertex sharing between bricks: each brick hands the vertices on its upper faces to the
+//! bricks above it through face planes (no hash of edges), so every crossed edge of the grid
+//! gets one vertex even where bricks meet.
+
+use super::mesher::{grow, MAX_BRICKS, P};
+
+/// Vertices on bricks' upper faces, handed on to the bricks above them (no hashing).
+///
+/// Bricks run in x, then y, then z order, and a brick's upper faces are its neighbours'
+/// lower faces. Each face plane holds its 64 points' two in-plane edges: one plane for the
+/// x neighbour (the next brick), a row of `nbx` planes for the y neighbours, a layer of
+/// `nbx · nby` planes for the z neighbours; each is read by the one brick above before that
+/// brick overwrites it with its own upper face. A slot is `serial << 32 | vertex`, written by
+/// the brick with that serial; a plane's owner is the last brick that wrote it, so a reader
+/// takes a slot only when the owner is its neighbour, marched this frame, and wrote that slot.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Faces {
+    pub(super) slots: Vec<u64>,
+    /// (brick index, serial) of each plane's last writer: x plane, y row, z layer.
+    owner: Vec<(u32, u32)>,
+    nbx: usize,
+    /// Serial of the last marched brick (never reset within a frame).
+    serial: u32,
+    /// Serial before this frame's first brick.
+    frame_start: u32,
+}
+
+/// Slots per face plane: 64 points × 2 in-plane edges.
+const FACE: usize = 2 * P * P;
+
+impl Faces {
+    /// Sizes the planes for a grid of `bricks` and starts a frame.
+    pub(super) fn begin(&mut self, bricks: [usize; 3]) {
+        let planes = 1 + bricks[0] + bricks[0] * bricks[1];
+        if self.owner.len() < planes {
+            grow(&mut self.owner, planes);
+            self.owner.resize(planes, (u32::MAX, 0));
+            grow(&mut self.slots, planes * FACE);
+            self.slots.resize(planes * FACE, 0);
+        }
+        self.nbx = bricks[0];
+        if self.serial > u32::MAX - 2 * MAX_BRICKS as u32 {
+            // Serials would wrap within a frame: forget every stamp.
+            self.slots.fill(0);
+            self.owner.fill((u32::MAX, 0));
+            self.serial = 0;
+        }
+        self.frame_start = self.serial;
+    }
+
+    /// The plane of `face` (0 x, 1 y, 2 z) below brick (bi, bj) in its row and layer.
+    #[inline]
+    fn plane(&self, face: usize, bi: usize, bj: usize) -> usize {
+        match face {
+            0 => 0,
+            1 => 1 + bi,
+            _ => 1 + self.nbx + bi + self.nbx * bj,
+        }
+    }
+}
+
+/// A brick's view of its three lower faces: for each, the plane and the serial its slots
+/// must carry (0: no usable neighbour).
+#[derive(Clone, Copy)]
+pub(super) struct Lower {
+    pub(super) base: [usize; 3],
+    pub(super) serial: [u32; 3],
+    pub(super) own: u32,
+    /// Some lower face has a neighbour's vertices.
+    pub(super) any: bool,
+}
+
+impl Lower {
+    /// Claims brick `b` = (bi, bj, bk)'s upper planes and notes which lower ones hold its
+    /// neighbours' vertices.
+    pub(super) fn claim(faces: &mut Faces, b: usize, [bi, bj, bk]: [usize; 3], bricks: [usize; 3]) -> Lower {
+        faces.serial += 1;
+        let own = faces.serial;
+        let below = [(bi > 0, b.wrapping_sub(1)), (bj > 0, b.wrapping_sub(bricks[0])), (bk > 0, b.wrapping_sub(bricks[0] * bricks[1]))];
+        let mut lower = Lower { base: [0; 3], serial: [0; 3], own, any: false };
+        for (f, &(exists, nb)) in below.iter().enumerate() {
+            let plane = faces.plane(f, bi, bj);
+            let (owner, serial) = faces.owner[plane];
+            if exists && owner == nb as u32 && serial > faces.frame_start {
+                lower.serial[f] = serial;
+                lower.any = true;
+            }
+            lower.base[f] = plane * FACE;
+            faces.owner[plane] = (b as u32, own);
+        }
+        lower
+    }
+}

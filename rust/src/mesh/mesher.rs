@@ -454,7 +454,12 @@ fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Vec3)], list:
             }
             (Kernel::Three, shape) => {
                 let (a, b, eps, sign) = (F4::splat(p.a), F4::splat(p.b), F4::splat(p.eps), F4::splat(p.sign));
-                accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| sign.mul(a.div(eps.add(d2)).sub(b).max(F4::splat(0.0))))
+                if p.sign > 0.0 {
+                    // The common positive source: no multiply by the sign.
+                    accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| a.div(eps.add(d2)).sub(b).max(F4::splat(0.0)))
+                } else {
+                    accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| sign.mul(a.div(eps.add(d2)).sub(b).max(F4::splat(0.0))))
+                }
             }
         }
     }

@@ -337,19 +337,23 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], (lo, hi): (Vec3,
     for &i in list {
         let s = &field.sources()[i as usize];
         let p = &profiles[i as usize];
+        let g = s.group as usize;
+        present |= 1 << g;
+        negative |= s.strength < 0.0;
         let (near2, far2) = match s.shape {
             Shape::Ball(c) => {
-                // Per axis: distance to the box (0 inside its slab) and to its far side.
+                // Per axis: distance to the box (0 inside its slab), then to its far side.
                 // Comparisons, not f32::max (a libm call in WASM).
-                let (mut near2, mut far2) = (0.0, 0.0);
-                for a in 0..3 {
-                    let (l, h, x) = (lo[a], hi[a], c[a]);
-                    let n = if x < l { l - x } else if x > h { x - h } else { 0.0 };
-                    let f = if x - l > h - x { x - l } else { h - x };
-                    near2 += n * n;
-                    far2 += f * f;
+                let near = |x: f32, l: f32, h: f32| if x < l { l - x } else if x > h { x - h } else { 0.0 };
+                let (nx, ny, nz) = (near(c.x, lo.x, hi.x), near(c.y, lo.y, hi.y), near(c.z, lo.z, hi.z));
+                let near2 = nx * nx + ny * ny + nz * nz;
+                if near2 >= p.r2 {
+                    // The support misses the box: the source adds 0 everywhere in it.
+                    continue;
                 }
-                (near2, far2)
+                let far = |x: f32, l: f32, h: f32| if x - l > h - x { x - l } else { h - x };
+                let (fx, fy, fz) = (far(c.x, lo.x, hi.x), far(c.y, lo.y, hi.y), far(c.z, lo.z, hi.z));
+                (near2, fx * fx + fy * fy + fz * fz)
             }
             Shape::Capsule(..) => {
                 let d = (center - s.shape.nearest(center)).length();
@@ -360,10 +364,7 @@ fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], (lo, hi): (Vec3,
         if near2 * (1.0 - 1e-4) < p.r2 {
             active.push(i);
         }
-        negative |= s.strength < 0.0;
         let (vn, vf) = (p.value(near2), p.value(far2));
-        let g = s.group as usize;
-        present |= 1 << g;
         let (u, d) = if vn > vf { (vn, vf) } else { (vf, vn) };
         up[g] += u;
         down[g] += d;

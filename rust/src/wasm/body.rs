@@ -202,29 +202,6 @@ impl RawBody {
         self.binding.is_some()
     }
 
-    /// Address of the pose positions input (f32, 3 per joint): write the rig's joint
-    /// positions here, then call `placeFromPose`.
-    #[wasm_bindgen(js_name = posePositionsPtr)]
-    pub fn pose_positions_ptr(&self) -> *const f32 {
-        self.pose_positions.as_ptr()
-    }
-
-    #[wasm_bindgen(js_name = posePositionsLen)]
-    pub fn pose_positions_len(&self) -> usize {
-        self.pose_positions.len()
-    }
-
-    /// Address of the pose rotations input (f32, x, y, z, w per bone, rest-relative).
-    #[wasm_bindgen(js_name = poseRotationsPtr)]
-    pub fn pose_rotations_ptr(&self) -> *const f32 {
-        self.pose_rotations.as_ptr()
-    }
-
-    #[wasm_bindgen(js_name = poseRotationsLen)]
-    pub fn pose_rotations_len(&self) -> usize {
-        self.pose_rotations.len()
-    }
-
     /// Moves the bound sources to the pose held in the pose buffers. Allocates nothing.
     ///
     /// # Errors
@@ -342,46 +319,19 @@ impl RawBody {
         let s = &self.stats;
         vec![s.cells[0] as f32, s.cells[1] as f32, s.cells[2] as f32, s.cell_size, s.bricks as f32, s.bricks_touched as f32, s.bricks_evaluated as f32]
     }
-
-    /// Address of the positions buffer (f32, 3 per vertex, full capacity).
-    #[wasm_bindgen(js_name = positionsPtr)]
-    pub fn positions_ptr(&self) -> *const f32 {
-        self.out.positions().as_ptr()
-    }
-
-    #[wasm_bindgen(js_name = positionsLen)]
-    pub fn positions_len(&self) -> usize {
-        self.out.positions().len()
-    }
-
-    #[wasm_bindgen(js_name = normalsPtr)]
-    pub fn normals_ptr(&self) -> *const f32 {
-        self.out.normals().as_ptr()
-    }
-
-    #[wasm_bindgen(js_name = normalsLen)]
-    pub fn normals_len(&self) -> usize {
-        self.out.normals().len()
-    }
-
-    #[wasm_bindgen(js_name = colorsPtr)]
-    pub fn colors_ptr(&self) -> *const f32 {
-        self.out.colors().as_ptr()
-    }
-
-    #[wasm_bindgen(js_name = colorsLen)]
-    pub fn colors_len(&self) -> usize {
-        self.out.colors().len()
-    }
-
-    /// Address of the index buffer (u32, 3 per triangle, full capacity).
-    #[wasm_bindgen(js_name = indicesPtr)]
-    pub fn indices_ptr(&self) -> *const u32 {
-        self.out.indices().as_ptr()
-    }
-
-    #[wasm_bindgen(js_name = indicesLen)]
-    pub fn indices_len(&self) -> usize {
-        self.out.indices().len()
-    }
 }
+
+buffer_views!(RawBody {
+    "Address of the pose positions input (f32, 3 per joint): write the rig's joint positions here, then call `placeFromPose`."
+        => posePositionsPtr / posePositionsLen: f32 = |s| s.pose_positions;
+    "Address of the pose rotations input (f32, x, y, z, w per bone, rest-relative)."
+        => poseRotationsPtr / poseRotationsLen: f32 = |s| s.pose_rotations;
+    "Address of the vertex positions (f32, 3 per vertex, full capacity)."
+        => positionsPtr / positionsLen: f32 = |s| s.out.positions();
+    "Address of the vertex normals (f32, 3 per vertex, full capacity)."
+        => normalsPtr / normalsLen: f32 = |s| s.out.normals();
+    "Address of the vertex colours (f32, linear RGB per vertex, full capacity)."
+        => colorsPtr / colorsLen: f32 = |s| s.out.colors();
+    "Address of the triangle indices (u32, 3 per triangle, full capacity)."
+        => indicesPtr / indicesLen: u32 = |s| s.out.indices();
+});

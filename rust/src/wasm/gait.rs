@@ -127,15 +127,9 @@ impl RawGait {
         let (l, r, h) = self.inner.joints();
         vec![l as u32, r as u32, h as u32]
     }
-
-    /// Address of the state buffer (f64 × [`STATE_LEN`]), refreshed by every call above.
-    #[wasm_bindgen(js_name = statePtr)]
-    pub fn state_ptr(&self) -> *const f64 {
-        self.state.as_ptr()
-    }
-
-    #[wasm_bindgen(js_name = stateLen)]
-    pub fn state_len(&self) -> usize {
-        self.state.len()
-    }
 }
+
+buffer_views!(RawGait {
+    "Address of the state buffer (f64 × [`STATE_LEN`]), refreshed by every call that moves the walk."
+        => statePtr / stateLen: f64 = |s| s.state;
+});

@@ -5,6 +5,38 @@
 //! stay valid until the buffer is reallocated or WASM memory grows (see web/src/wasm.ts).
 //! Errors cross as `JsError` with the core error's message; nothing here panics on bad input.
 
+/// Exposes buffers a `Raw*` type owns to JavaScript as address/length pairs (for
+/// `WasmView`), as one separate `#[wasm_bindgen] impl` block:
+/// `buffer_views!(RawX { "The joint positions." => positionsPtr / positionsLen: f32 = |s| s.inner.positions(); })`
+/// (docs as plain strings: wasm-bindgen would print a `///` comment passed through a macro as a
+/// raw string literal, `r"…"`, in the generated .d.ts).
+/// Each entry becomes `<name>Ptr()` (the first element's address) and `<name>Len()` (the
+/// length in elements).
+macro_rules! buffer_views {
+    ($ty:ty { $( $doc:literal => $ptr_js:ident / $len_js:ident : $elem:ty = |$s:ident| $slice:expr; )* }) => {
+        #[wasm_bindgen::prelude::wasm_bindgen]
+        impl $ty {
+            $(
+                #[doc = $doc]
+                #[wasm_bindgen(js_name = $ptr_js)]
+                #[allow(non_snake_case)]
+                pub fn $ptr_js(&self) -> *const $elem {
+                    let $s = self;
+                    $slice.as_ptr()
+                }
+
+                /// Length of that buffer, in elements.
+                #[wasm_bindgen(js_name = $len_js)]
+                #[allow(non_snake_case)]
+                pub fn $len_js(&self) -> usize {
+                    let $s = self;
+                    $slice.len()
+                }
+            )*
+        }
+    };
+}
+
 mod body;
 mod gait;
 mod rig;

@@ -229,42 +229,18 @@ impl RawRig {
         self.inner.set_pose(rotations, DVec3::new(x, y, z)).map_err(js)
     }
 
-    /// Address of the joint positions (f32, x, y, z per joint).
-    #[wasm_bindgen(js_name = positionsPtr)]
-    pub fn positions_ptr(&self) -> *const f32 {
-        self.inner.positions().as_ptr()
-    }
-
-    #[wasm_bindgen(js_name = positionsLen)]
-    pub fn positions_len(&self) -> usize {
-        self.inner.positions().len()
-    }
-
-    /// Address of the bone rotations (f32, x, y, z, w per bone, rest-relative).
-    #[wasm_bindgen(js_name = boneRotationsPtr)]
-    pub fn bone_rotations_ptr(&self) -> *const f32 {
-        self.inner.bone_rotations().as_ptr()
-    }
-
-    #[wasm_bindgen(js_name = boneRotationsLen)]
-    pub fn bone_rotations_len(&self) -> usize {
-        self.inner.bone_rotations().len()
-    }
-
-    /// Address of the bones (u32 joint index pairs, document order).
-    #[wasm_bindgen(js_name = bonesPtr)]
-    pub fn bones_ptr(&self) -> *const u32 {
-        self.inner.bones().as_ptr()
-    }
-
-    #[wasm_bindgen(js_name = bonesLen)]
-    pub fn bones_len(&self) -> usize {
-        self.inner.bones().len()
-    }
-
     /// Rest positions, x, y, z per joint (a copy: read once).
     #[wasm_bindgen(js_name = restPositions)]
     pub fn rest_positions(&self) -> Vec<f32> {
         self.inner.skeleton().rest_positions().iter().flat_map(|p| p.to_array()).collect()
     }
 }
+
+buffer_views!(RawRig {
+    "Address of the joint positions (f32, x, y, z per joint)."
+        => positionsPtr / positionsLen: f32 = |s| s.inner.positions();
+    "Address of the bone rotations (f32, x, y, z, w per bone, rest-relative)."
+        => boneRotationsPtr / boneRotationsLen: f32 = |s| s.inner.bone_rotations();
+    "Address of the bones (u32 joint index pairs, document order)."
+        => bonesPtr / bonesLen: u32 = |s| s.inner.bones();
+});

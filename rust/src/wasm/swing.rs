@@ -38,28 +38,11 @@ impl RawSwing {
     pub fn bone_length(&self) -> f32 {
         self.inner.bone_length()
     }
-
-    /// Address of the positions buffer (f32, 3 per joint) in WASM memory.
-    #[wasm_bindgen(js_name = positionsPtr)]
-    pub fn positions_ptr(&self) -> *const f32 {
-        self.inner.positions().as_ptr()
-    }
-
-    /// Length of the positions buffer, in f32 elements.
-    #[wasm_bindgen(js_name = positionsLen)]
-    pub fn positions_len(&self) -> usize {
-        self.inner.positions().len()
-    }
-
-    /// Address of the bone index buffer (u32 pairs).
-    #[wasm_bindgen(js_name = bonesPtr)]
-    pub fn bones_ptr(&self) -> *const u32 {
-        self.inner.bones().as_ptr()
-    }
-
-    /// Length of the bone index buffer, in u32 elements.
-    #[wasm_bindgen(js_name = bonesLen)]
-    pub fn bones_len(&self) -> usize {
-        self.inner.bones().len()
-    }
 }
+
+buffer_views!(RawSwing {
+    "Address of the joint positions (f32, x, y, z per joint) in WASM memory."
+        => positionsPtr / positionsLen: f32 = |s| s.inner.positions();
+    "Address of the bones (u32 joint index pairs)."
+        => bonesPtr / bonesLen: u32 = |s| s.inner.bones();
+});

@@ -111,6 +111,13 @@ pub struct Mesher {
     brick: Option<Box<BrickScratch>>,
     /// Ball sources of the current brick as structure-of-arrays lanes (see [`BallLanes`]).
     lanes: Vec<[F4; LANE_FIELDS]>,
+    /// Per brick, the interval bound on F summed source by source (see [`Mesher::scatter_bounds`]).
+    up: Vec<f32>,
+    down: Vec<f32>,
+    /// Per axis, each brick slab's (min, max) coordinate; per axis, a source's squared
+    /// nearest and farthest distance to each slab (scratch of `scatter_bounds`).
+    slabs: [Vec<(f32, f32)>; 3],
+    near_far: [Vec<(f32, f32)>; 3],
 }
 
 impl std::fmt::Debug for Mesher {
@@ -147,6 +154,13 @@ impl Mesher {
         let mut brick = self.brick.take().unwrap_or_default();
         let iso = settings.iso;
         let all_positive = field.sources().iter().all(|s| s.strength > 0.0);
+        // With one blend set, F is a plain sum: the bound is computed for all bricks at once,
+        // source by source (cheaper than brick by brick).
+        let scattered = field.blend_sets().len() == 1;
+        if scattered {
+            self.scatter_bounds(field, &grid);
+        }
+        let slack = 1e-4 * iso;
         let [nbx, nby, nbz] = grid.bricks;
         'all: for bk in 0..nbz {
             for bj in 0..nby {
@@ -161,7 +175,13 @@ impl Mesher {
                     let ncell = [0, 1, 2].map(|a| B.min(grid.cells[a] as usize - g0[a]));
                     let lo = grid.point(g0);
                     let hi = grid.point([g0[0] + ncell[0], g0[1] + ncell[1], g0[2] + ncell[2]]);
-                    if !may_cross(field, &self.profiles, &self.brick_list[s0..s1], (lo, hi), iso, all_positive, &mut self.active) {
+                    let list = &self.brick_list[s0..s1];
+                    let crosses = if scattered {
+                        self.up[b] > iso - slack && self.down[b] <= iso + slack && reaching(field, &self.profiles, list, (lo, hi), &mut self.active)
+                    } else {
+                        may_cross(field, &self.profiles, list, (lo, hi), iso, all_positive, &mut self.active)
+                    };
+                    if !crosses {
                         continue;
                     }
                     let list = &self.active[..];
@@ -306,6 +326,132 @@ impl Mesher {
         }
         self.brick_start[0] = 0;
     }
+}
+
+impl Mesher {
+    /// The interval bound of [`may_cross`] for every brick at once, when F is a plain sum
+    /// (one blend set): each source adds its [value at the farthest, value at the nearest]
+    /// distance to every brick its support box touches. For a ball the squared distances
+    /// split by axis (per slab of bricks), so the inner loop is two additions and two kernel
+    /// values per brick. Sums run in source order per brick, as in `may_cross`.
+    fn scatter_bounds(&mut self, field: &Field, grid: &Grid) {
+        let [nbx, nby, nbz] = grid.bricks;
+        let nb = nbx * nby * nbz;
+        for v in [&mut self.up, &mut self.down] {
+            v.clear();
+            grow(v, nb);
+            v.resize(nb, 0.0);
+        }
+        for a in 0..3 {
+            let slabs = &mut self.slabs[a];
+            slabs.clear();
+            grow(slabs, grid.bricks[a]);
+            for i in 0..grid.bricks[a] {
+                let last = (i * B + B).min(grid.cells[a] as usize);
+                slabs.push((grid.coord(a, i * B), grid.coord(a, last)));
+            }
+        }
+        for (si, r) in self.brick_range.iter().enumerate() {
+            if r[0] > r[1] {
+                continue;
+            }
+            let (s, p) = (&field.sources()[si], &self.profiles[si]);
+            let range = [(r[0] as usize, r[1] as usize), (r[2] as usize, r[3] as usize), (r[4] as usize, r[5] as usize)];
+            match s.shape {
+                Shape::Ball(c) => {
+                    for a in 0..3 {
+                        let nf = &mut self.near_far[a];
+                        nf.clear();
+                        grow(nf, grid.bricks[a]);
+                        for &(l, h) in &self.slabs[a][range[a].0..=range[a].1] {
+                            let x = c[a];
+                            let n = if x < l { l - x } else if x > h { x - h } else { 0.0 };
+                            let f = if x - l > h - x { x - l } else { h - x };
+                            nf.push((n * n, f * f));
+                        }
+                    }
+                    let [nx, ny, nz] = &self.near_far;
+                    for (k, &(nzk, fzk)) in nz.iter().enumerate() {
+                        for (j, &(nyj, fyj)) in ny.iter().enumerate() {
+                            let n_yz = nyj + nzk;
+                            if n_yz >= p.r2 {
+                                continue;
+                            }
+                            let row = nbx * (range[1].0 + j + nby * (range[2].0 + k)) + range[0].0;
+                            for (i, &(nxi, fxi)) in nx.iter().enumerate() {
+                                // Summed as in may_cross: x² + y² + z², in that order.
+                                let near2 = nxi + nyj + nzk;
+                                if near2 >= p.r2 {
+                                    continue;
+                                }
+                                let far2 = fxi + fyj + fzk;
+                                let (vn, vf) = (p.value(near2), p.value(far2));
+                                let (u, d) = if vn > vf { (vn, vf) } else { (vf, vn) };
+                                self.up[row + i] += u;
+                                self.down[row + i] += d;
+                            }
+                        }
+                    }
+                }
+                Shape::Capsule(..) => {
+                    for k in range[2].0..=range[2].1 {
+                        for j in range[1].0..=range[1].1 {
+                            for i in range[0].0..=range[0].1 {
+                                let lo = Vec3::new(self.slabs[0][i].0, self.slabs[1][j].0, self.slabs[2][k].0);
+                                let hi = Vec3::new(self.slabs[0][i].1, self.slabs[1][j].1, self.slabs[2][k].1);
+                                let (near2, far2) = box_distances(s.shape, lo, hi);
+                                if near2 >= p.r2 {
+                                    continue;
+                                }
+                                let (vn, vf) = (p.value(near2), p.value(far2));
+                                let (u, d) = if vn > vf { (vn, vf) } else { (vf, vn) };
+                                let b = i + nbx * (j + nby * k);
+                                self.up[b] += u;
+                                self.down[b] += d;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Squared nearest and farthest distances from a source's core to the box [lo, hi] (for a
+/// capsule, bounds from the box centre's distance ± half the diagonal).
+#[inline(always)]
+fn box_distances(shape: Shape, lo: Vec3, hi: Vec3) -> (f32, f32) {
+    match shape {
+        Shape::Ball(c) => {
+            // Per axis: distance to the box (0 inside its slab) and to its far side.
+            // Comparisons, not f32::max (a libm call in WASM).
+            let near = |x: f32, l: f32, h: f32| if x < l { l - x } else if x > h { x - h } else { 0.0 };
+            let far = |x: f32, l: f32, h: f32| if x - l > h - x { x - l } else { h - x };
+            let (nx, ny, nz) = (near(c.x, lo.x, hi.x), near(c.y, lo.y, hi.y), near(c.z, lo.z, hi.z));
+            let (fx, fy, fz) = (far(c.x, lo.x, hi.x), far(c.y, lo.y, hi.y), far(c.z, lo.z, hi.z));
+            (nx * nx + ny * ny + nz * nz, fx * fx + fy * fy + fz * fz)
+        }
+        Shape::Capsule(..) => {
+            let center = (lo + hi) * 0.5;
+            let half_diag = (hi - lo).length() * 0.5;
+            let d = (center - shape.nearest(center)).length();
+            let near = if d > half_diag { d - half_diag } else { 0.0 };
+            (near * near, (d + half_diag) * (d + half_diag))
+        }
+    }
+}
+
+/// The sources of `list` whose support reaches the box [lo, hi] into `active` (see
+/// [`may_cross`]); true when there is any.
+fn reaching(field: &Field, profiles: &[Profile], list: &[u32], (lo, hi): (Vec3, Vec3), active: &mut Vec<u32>) -> bool {
+    active.clear();
+    for &i in list {
+        let (near2, _) = box_distances(field.sources()[i as usize].shape, lo, hi);
+        if near2 * (1.0 - 1e-4) < profiles[i as usize].r2 {
+            active.push(i);
+        }
+    }
+    !active.is_empty()
 }
 
 /// Reserves room for `n` items with 50 % headroom, so a body that moves a little from frame

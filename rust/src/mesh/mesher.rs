@@ -1,19 +1,21 @@
 //! The sparse brick mesher (see the module comment in mesh/mod.rs).
 
-use super::lanes::F4;
+use super::bounds::{may_cross, reaching, Bounds};
+use super::eval::evaluate;
 use super::faces::{Faces, Lower};
+use super::lanes::F4;
 use super::tables::{case_table, EDGES, MAX_TRIANGLES};
-use std::sync::OnceLock;
 use super::{MeshBuffers, MeshSettings, MeshStats, Resolution, MAX_CELLS_PER_AXIS};
 use crate::field::{Field, Kernel, Profile, Shape, MAX_GROUPS};
 use glam::Vec3;
+use std::sync::OnceLock;
 
 /// Cells per brick side.
-const B: usize = 7;
+pub(super) const B: usize = 7;
 /// Points per brick side.
 pub(super) const P: usize = 8;
 /// Points per brick.
-const PTS: usize = P * P * P;
+pub(super) const PTS: usize = P * P * P;
 /// Index offset of corner c from a cell's lower corner in a brick's point array.
 const CORNER: [usize; 8] = [0, 1, P, P + 1, P * P, P * P + 1, P * P + P, P * P + P + 1];
 /// Index step along each axis.
@@ -25,11 +27,11 @@ const T_MARGIN: f32 = 1e-4;
 
 /// The lattice of one polygonisation.
 #[derive(Debug, Clone, Copy)]
-struct Grid {
-    origin: Vec3,
-    h: f32,
-    cells: [u32; 3],
-    bricks: [usize; 3],
+pub(super) struct Grid {
+    pub(super) origin: Vec3,
+    pub(super) h: f32,
+    pub(super) cells: [u32; 3],
+    pub(super) bricks: [usize; 3],
 }
 
 impl Grid {
@@ -40,7 +42,7 @@ impl Grid {
     }
 
     #[inline(always)]
-    fn coord(&self, axis: usize, g: usize) -> f32 {
+    pub(super) fn coord(&self, axis: usize, g: usize) -> f32 {
         self.origin[axis] + g as f32 * self.h
     }
 }
@@ -50,12 +52,13 @@ impl Grid {
 /// The per-point arrays are fixed power-of-two sizes indexed with a mask (`& (N − 1)`, a
 /// no-op for the indices used): WASM then has no bounds check in the hot loops.
 #[derive(Clone)]
-struct BrickScratch {
+pub(super) struct BrickScratch {
     /// F at the 8³ points (the upper half is padding for the mask).
-    value: [f32; VALUES],
+    pub(super) value: [f32; VALUES],
     /// Bit i of row j + 8k: point (i, j, k) is inside.
     rows: [u8; P * P],
-    acc: Vec<f32>,
+    /// Per-group sums at the 8³ points when a brick has several groups.
+    pub(super) acc: Vec<f32>,
     /// Vertex of each crossed edge (3 per point: x, y, z), valid for this brick's crossings.
     edge_vertex: [u32; SLOTS3],
     /// Vertices made in this brick whose normal is still to compute (the ball-lanes path,
@@ -69,7 +72,7 @@ struct BrickScratch {
 }
 
 /// Size of the per-point value array (a power of two ≥ PTS + P², the last point + a step).
-const VALUES: usize = 1024;
+pub(super) const VALUES: usize = 1024;
 /// Size of the per-edge arrays (a power of two ≥ 3 · PTS + 4 lanes of padding).
 const SLOTS3: usize = 2048;
 
@@ -111,13 +114,8 @@ pub struct Mesher {
     brick: Option<Box<BrickScratch>>,
     /// Ball sources of the current brick as structure-of-arrays lanes (see [`BallLanes`]).
     lanes: Vec<[F4; LANE_FIELDS]>,
-    /// Per brick, the interval bound on F summed source by source (see [`Mesher::scatter_bounds`]).
-    up: Vec<f32>,
-    down: Vec<f32>,
-    /// Per axis, each brick slab's (min, max) coordinate; per axis, a source's squared
-    /// nearest and farthest distance to each slab (scratch of `scatter_bounds`).
-    slabs: [Vec<(f32, f32)>; 3],
-    near_far: [Vec<(f32, f32)>; 3],
+    /// Interval bounds of all bricks at once (one blend set).
+    bounds: Bounds,
 }
 
 impl std::fmt::Debug for Mesher {
@@ -158,7 +156,7 @@ impl Mesher {
         // source by source (cheaper than brick by brick).
         let scattered = field.blend_sets().len() == 1;
         if scattered {
-            self.scatter_bounds(field, &grid);
+            self.bounds.scatter(field, &self.profiles, &self.brick_range, &grid);
         }
         let slack = 1e-4 * iso;
         let [nbx, nby, nbz] = grid.bricks;
@@ -177,7 +175,7 @@ impl Mesher {
                     let hi = grid.point([g0[0] + ncell[0], g0[1] + ncell[1], g0[2] + ncell[2]]);
                     let list = &self.brick_list[s0..s1];
                     let crosses = if scattered {
-                        self.up[b] > iso - slack && self.down[b] <= iso + slack && reaching(field, &self.profiles, list, (lo, hi), &mut self.active)
+                        self.bounds.up[b] > iso - slack && self.bounds.down[b] <= iso + slack && reaching(field, &self.profiles, list, (lo, hi), &mut self.active)
                     } else {
                         may_cross(field, &self.profiles, list, (lo, hi), iso, all_positive, &mut self.active)
                     };
@@ -328,385 +326,11 @@ impl Mesher {
     }
 }
 
-impl Mesher {
-    /// The interval bound of [`may_cross`] for every brick at once, when F is a plain sum
-    /// (one blend set): each source adds its [value at the farthest, value at the nearest]
-    /// distance to every brick its support box touches. For a ball the squared distances
-    /// split by axis (per slab of bricks), so the inner loop is two additions and two kernel
-    /// values per brick. Sums run in source order per brick, as in `may_cross`.
-    fn scatter_bounds(&mut self, field: &Field, grid: &Grid) {
-        let [nbx, nby, nbz] = grid.bricks;
-        let nb = nbx * nby * nbz;
-        for v in [&mut self.up, &mut self.down] {
-            v.clear();
-            grow(v, nb);
-            v.resize(nb, 0.0);
-        }
-        for a in 0..3 {
-            let slabs = &mut self.slabs[a];
-            slabs.clear();
-            grow(slabs, grid.bricks[a]);
-            for i in 0..grid.bricks[a] {
-                let last = (i * B + B).min(grid.cells[a] as usize);
-                slabs.push((grid.coord(a, i * B), grid.coord(a, last)));
-            }
-        }
-        for (si, r) in self.brick_range.iter().enumerate() {
-            if r[0] > r[1] {
-                continue;
-            }
-            let (s, p) = (&field.sources()[si], &self.profiles[si]);
-            let range = [(r[0] as usize, r[1] as usize), (r[2] as usize, r[3] as usize), (r[4] as usize, r[5] as usize)];
-            match s.shape {
-                Shape::Ball(c) => {
-                    for a in 0..3 {
-                        let nf = &mut self.near_far[a];
-                        nf.clear();
-                        grow(nf, grid.bricks[a]);
-                        for &(l, h) in &self.slabs[a][range[a].0..=range[a].1] {
-                            let x = c[a];
-                            let n = if x < l { l - x } else if x > h { x - h } else { 0.0 };
-                            let f = if x - l > h - x { x - l } else { h - x };
-                            nf.push((n * n, f * f));
-                        }
-                    }
-                    let [nx, ny, nz] = &self.near_far;
-                    for (k, &(nzk, fzk)) in nz.iter().enumerate() {
-                        for (j, &(nyj, fyj)) in ny.iter().enumerate() {
-                            let n_yz = nyj + nzk;
-                            if n_yz >= p.r2 {
-                                continue;
-                            }
-                            let row = nbx * (range[1].0 + j + nby * (range[2].0 + k)) + range[0].0;
-                            for (i, &(nxi, fxi)) in nx.iter().enumerate() {
-                                // Summed as in may_cross: x² + y² + z², in that order.
-                                let near2 = nxi + nyj + nzk;
-                                if near2 >= p.r2 {
-                                    continue;
-                                }
-                                let far2 = fxi + fyj + fzk;
-                                let (vn, vf) = (p.value(near2), p.value(far2));
-                                let (u, d) = if vn > vf { (vn, vf) } else { (vf, vn) };
-                                self.up[row + i] += u;
-                                self.down[row + i] += d;
-                            }
-                        }
-                    }
-                }
-                Shape::Capsule(..) => {
-                    for k in range[2].0..=range[2].1 {
-                        for j in range[1].0..=range[1].1 {
-                            for i in range[0].0..=range[0].1 {
-                                let lo = Vec3::new(self.slabs[0][i].0, self.slabs[1][j].0, self.slabs[2][k].0);
-                                let hi = Vec3::new(self.slabs[0][i].1, self.slabs[1][j].1, self.slabs[2][k].1);
-                                let (near2, far2) = box_distances(s.shape, lo, hi);
-                                if near2 >= p.r2 {
-                                    continue;
-                                }
-                                let (vn, vf) = (p.value(near2), p.value(far2));
-                                let (u, d) = if vn > vf { (vn, vf) } else { (vf, vn) };
-                                let b = i + nbx * (j + nby * k);
-                                self.up[b] += u;
-                                self.down[b] += d;
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// Squared nearest and farthest distances from a source's core to the box [lo, hi] (for a
-/// capsule, bounds from the box centre's distance ± half the diagonal).
-#[inline(always)]
-fn box_distances(shape: Shape, lo: Vec3, hi: Vec3) -> (f32, f32) {
-    match shape {
-        Shape::Ball(c) => {
-            // Per axis: distance to the box (0 inside its slab) and to its far side.
-            // Comparisons, not f32::max (a libm call in WASM).
-            let near = |x: f32, l: f32, h: f32| if x < l { l - x } else if x > h { x - h } else { 0.0 };
-            let far = |x: f32, l: f32, h: f32| if x - l > h - x { x - l } else { h - x };
-            let (nx, ny, nz) = (near(c.x, lo.x, hi.x), near(c.y, lo.y, hi.y), near(c.z, lo.z, hi.z));
-            let (fx, fy, fz) = (far(c.x, lo.x, hi.x), far(c.y, lo.y, hi.y), far(c.z, lo.z, hi.z));
-            (nx * nx + ny * ny + nz * nz, fx * fx + fy * fy + fz * fz)
-        }
-        Shape::Capsule(..) => {
-            let center = (lo + hi) * 0.5;
-            let half_diag = (hi - lo).length() * 0.5;
-            let d = (center - shape.nearest(center)).length();
-            let near = if d > half_diag { d - half_diag } else { 0.0 };
-            (near * near, (d + half_diag) * (d + half_diag))
-        }
-    }
-}
-
-/// The sources of `list` whose support reaches the box [lo, hi] into `active` (see
-/// [`may_cross`]); true when there is any.
-fn reaching(field: &Field, profiles: &[Profile], list: &[u32], (lo, hi): (Vec3, Vec3), active: &mut Vec<u32>) -> bool {
-    active.clear();
-    for &i in list {
-        let (near2, _) = box_distances(field.sources()[i as usize].shape, lo, hi);
-        if near2 * (1.0 - 1e-4) < profiles[i as usize].r2 {
-            active.push(i);
-        }
-    }
-    !active.is_empty()
-}
-
 /// Reserves room for `n` items with 50 % headroom, so a body that moves a little from frame
 /// to frame does not reallocate.
 pub(super) fn grow<T>(v: &mut Vec<T>, n: usize) {
     if v.capacity() < n {
         v.reserve_exact(n + n / 2 - v.len());
-    }
-}
-
-/// Whether the surface may cross the brick box [lo, hi]: an interval bound on F from each
-/// source's nearest and farthest distance to the box. `active` receives the sources of `list`
-/// that reach the box: those whose support the box's nearest point is inside (with a margin
-/// far above rounding). The others add exact zeros to F and its gradient at every point of
-/// the brick, so leaving them out changes nothing; only when the brick has several groups and
-/// a negative source (a group's sum may then be below 0, and a group of zeros would raise the
-/// max) are they all kept. `all_positive` (no negative source in the field) lets a brick stop
-/// early once one group's lower bound alone is above iso: wholly inside.
-fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], (lo, hi): (Vec3, Vec3), iso: f32, all_positive: bool, active: &mut Vec<u32>) -> bool {
-    let mut up = [0f32; MAX_GROUPS];
-    let mut down = [0f32; MAX_GROUPS];
-    let mut present = 0u32;
-    let mut negative = false;
-    active.clear();
-    let center = (lo + hi) * 0.5;
-    let half_diag = (hi - lo).length() * 0.5;
-    // Rounding slack: the bound must never skip a brick the exact evaluation would mesh.
-    let slack = 1e-4 * iso;
-    for &i in list {
-        let s = &field.sources()[i as usize];
-        let p = &profiles[i as usize];
-        let g = s.group as usize;
-        present |= 1 << g;
-        negative |= s.strength < 0.0;
-        let (near2, far2) = match s.shape {
-            Shape::Ball(c) => {
-                // Per axis: distance to the box (0 inside its slab), then to its far side.
-                // Comparisons, not f32::max (a libm call in WASM).
-                let near = |x: f32, l: f32, h: f32| if x < l { l - x } else if x > h { x - h } else { 0.0 };
-                let (nx, ny, nz) = (near(c.x, lo.x, hi.x), near(c.y, lo.y, hi.y), near(c.z, lo.z, hi.z));
-                let near2 = nx * nx + ny * ny + nz * nz;
-                if near2 >= p.r2 {
-                    // The support misses the box: the source adds 0 everywhere in it.
-                    continue;
-                }
-                let far = |x: f32, l: f32, h: f32| if x - l > h - x { x - l } else { h - x };
-                let (fx, fy, fz) = (far(c.x, lo.x, hi.x), far(c.y, lo.y, hi.y), far(c.z, lo.z, hi.z));
-                (near2, fx * fx + fy * fy + fz * fz)
-            }
-            Shape::Capsule(..) => {
-                let d = (center - s.shape.nearest(center)).length();
-                let near = if d > half_diag { d - half_diag } else { 0.0 };
-                (near * near, (d + half_diag) * (d + half_diag))
-            }
-        };
-        if near2 * (1.0 - 1e-4) < p.r2 {
-            active.push(i);
-        }
-        let (vn, vf) = (p.value(near2), p.value(far2));
-        let (u, d) = if vn > vf { (vn, vf) } else { (vf, vn) };
-        up[g] += u;
-        down[g] += d;
-        if all_positive && down[g] > iso + slack {
-            // F ≥ this group's sum > iso everywhere in the box: wholly inside.
-            return false;
-        }
-    }
-    let (mut fmax, mut fmin) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
-    for &set in field.blend_sets() {
-        let mut m = set & present;
-        if m == 0 {
-            continue;
-        }
-        let (mut u, mut d) = (0.0, 0.0);
-        while m != 0 {
-            let h = m.trailing_zeros() as usize;
-            u += up[h];
-            d += down[h];
-            m &= m - 1;
-        }
-        if u > fmax {
-            fmax = u;
-        }
-        if d > fmin {
-            fmin = d;
-        }
-    }
-    if negative && present.count_ones() > 1 {
-        active.clear();
-        active.extend_from_slice(list);
-    }
-    fmax > iso - slack && fmin <= iso + slack && !active.is_empty()
-}
-
-/// Fills `brick.value` with F at the brick's 8³ points.
-fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Vec3)], list: &[u32], grid: &Grid, g0: [usize; 3], brick: &mut BrickScratch) {
-    let mut present = 0u32;
-    for &i in list {
-        present |= 1 << field.sources()[i as usize].group;
-    }
-    let single = present.count_ones() == 1;
-    // Accumulator slot of each present group.
-    let mut slot = [0u8; MAX_GROUPS];
-    let mut n = 0;
-    let mut m = present;
-    while m != 0 {
-        slot[m.trailing_zeros() as usize] = n;
-        n += 1;
-        m &= m - 1;
-    }
-    let xc: [f32; P] = std::array::from_fn(|i| grid.coord(0, g0[0] + i));
-    let xs = [0, 4].map(|o| F4::new(xc[o], xc[o + 1], xc[o + 2], xc[o + 3]));
-    let ys: [f32; P] = std::array::from_fn(|j| grid.coord(1, g0[1] + j));
-    let zs: [f32; P] = std::array::from_fn(|k| grid.coord(2, g0[2] + k));
-    let acc_len = if single { PTS } else { PTS * n as usize };
-    let (value, acc) = (&mut brick.value, &mut brick.acc);
-    let target: &mut [f32] = if single { &mut value[..PTS] } else { &mut acc[..acc_len] };
-    target.fill(0.0);
-    let base = Vec3::new(grid.coord(0, g0[0]), ys[0], zs[0]);
-    for &i in list {
-        let i = i as usize;
-        let s = &field.sources()[i];
-        let (slo, shi) = support[i];
-        // Point ranges the support reaches, widened by a point (exact zeros outside it).
-        let r = [0, 1, 2].map(|a| {
-            let f = (((slo[a] - base[a]) / grid.h).floor() - 1.0).clamp(0.0, (P - 1) as f32) as usize;
-            let l = (((shi[a] - base[a]) / grid.h).ceil() + 1.0).clamp(-1.0, (P - 1) as f32);
-            (f, l as isize)
-        });
-        if r.iter().any(|&(f, l)| (f as isize) > l) {
-            continue;
-        }
-        let rows = RowRange { x: (r[0].0 < 4, r[0].1 >= 4), y: (r[1].0, r[1].1 as usize), z: (r[2].0, r[2].1 as usize) };
-        let out: &mut [f32; PTS] = if single { &mut target[..PTS] } else { &mut target[PTS * slot[s.group as usize] as usize..][..PTS] }.try_into().expect("a brick of values");
-        let p = &profiles[i];
-        match (s.kernel, s.shape) {
-            (Kernel::Polynomial, shape) => {
-                let (k, s1) = (F4::splat(p.inv_r2), F4::splat(p.s));
-                accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| {
-                    let t = F4::splat(1.0).sub(d2.mul(k)).max(F4::splat(0.0));
-                    s1.mul(t).mul(t).mul(t)
-                })
-            }
-            (Kernel::InverseSquare, shape) => {
-                let (s1, eps, r2) = (F4::splat(p.s), F4::splat(p.eps), F4::splat(p.r2));
-                accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| s1.div(d2.max(eps)).keep_lt(d2, r2))
-            }
-            (Kernel::Three, shape) => {
-                let (a, b, eps, sign) = (F4::splat(p.a), F4::splat(p.b), F4::splat(p.eps), F4::splat(p.sign));
-                if p.sign > 0.0 {
-                    // The common positive source: no multiply by the sign.
-                    accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| a.div(eps.add(d2)).sub(b).max(F4::splat(0.0)))
-                } else {
-                    accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| sign.mul(a.div(eps.add(d2)).sub(b).max(F4::splat(0.0))))
-                }
-            }
-        }
-    }
-    if single {
-        return;
-    }
-    // F = max over the blend sets touching this brick of the sum over the set.
-    let mut masks = [0u32; crate::field::MAX_BLEND_SETS];
-    let mut nm = 0;
-    for &set in field.blend_sets() {
-        let m = set & present;
-        if m != 0 && !masks[..nm].contains(&m) {
-            masks[nm] = m;
-            nm += 1;
-        }
-    }
-    for q in (0..PTS).step_by(4) {
-        let mut best = F4::splat(f32::NEG_INFINITY);
-        for &mask in &masks[..nm] {
-            let mut sum = F4::splat(0.0);
-            let mut m = mask;
-            while m != 0 {
-                let h = m.trailing_zeros() as usize;
-                sum = sum.add(F4::load(&acc[PTS * slot[h] as usize + q..]));
-                m &= m - 1;
-            }
-            best = best.max(sum);
-        }
-        best.store(&mut value[q..]);
-    }
-}
-
-/// The rows (y, z inclusive ranges) and x halves of a brick a source reaches.
-struct RowRange {
-    x: (bool, bool),
-    y: (usize, usize),
-    z: (usize, usize),
-}
-
-/// Adds `kernel(d²)` to `out` over the reached rows; d² from the ball centre or capsule axis.
-#[inline(always)]
-#[allow(clippy::needless_range_loop)] // j, k index the value rows as well as ys, zs
-fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, kernel: impl Fn(F4) -> F4) {
-    let halves = [rows.x.0, rows.x.1];
-    match shape {
-        Shape::Ball(c) => {
-            let dxs = [xs[0].sub(F4::splat(c.x)), xs[1].sub(F4::splat(c.x))];
-            let dx2 = [dxs[0].mul(dxs[0]), dxs[1].mul(dxs[1])];
-            for k in rows.z.0..=rows.z.1 {
-                // k, j < P already (the ranges are clamped): the masks change nothing but
-                // let the compiler drop the bounds checks.
-                let k = k & (P - 1);
-                let dz = zs[k] - c.z;
-                for j in rows.y.0..=rows.y.1 {
-                    let j = j & (P - 1);
-                    let dy = ys[j] - c.y;
-                    let dyz_s = dy * dy + dz * dz;
-                    let dyz = F4::splat(dyz_s);
-                    let row = P * j + P * P * k;
-                    for h in 0..2 {
-                        if halves[h] {
-                            let at = &mut out[row + 4 * h..row + 4 * h + 4];
-                            F4::load(at).add(kernel(dx2[h].add(dyz))).store(at);
-                        }
-                    }
-                }
-            }
-        }
-        Shape::Capsule(a, b) => {
-            let ab = b - a;
-            let l2 = ab.length_squared();
-            let inv = if l2 > 0.0 { 1.0 / l2 } else { 0.0 };
-            let (abx, aby, abz, invl) = (F4::splat(ab.x), F4::splat(ab.y), F4::splat(ab.z), F4::splat(inv));
-            let apx = [xs[0].sub(F4::splat(a.x)), xs[1].sub(F4::splat(a.x))];
-            let (zero, one) = (F4::splat(0.0), F4::splat(1.0));
-            for k in rows.z.0..=rows.z.1 {
-                // k, j < P already (the ranges are clamped): the masks change nothing but
-                // let the compiler drop the bounds checks.
-                let k = k & (P - 1);
-                let apz = zs[k] - a.z;
-                for j in rows.y.0..=rows.y.1 {
-                    let j = j & (P - 1);
-                    let apy = ys[j] - a.y;
-                    let dyz = F4::splat(apy * ab.y + apz * ab.z);
-                    let (py, pz) = (F4::splat(apy), F4::splat(apz));
-                    let row = P * j + P * P * k;
-                    for h in 0..2 {
-                        if halves[h] {
-                            let t = apx[h].mul(abx).add(dyz).mul(invl).max(zero).min(one);
-                            let dx = apx[h].sub(t.mul(abx));
-                            let dy = py.sub(t.mul(aby));
-                            let dz = pz.sub(t.mul(abz));
-                            let d2 = dx.mul(dx).add(dy.mul(dy)).add(dz.mul(dz));
-                            let at = &mut out[row + 4 * h..row + 4 * h + 4];
-                            F4::load(at).add(kernel(d2)).store(at);
-                        }
-                    }
-                }
-            }
-        }
     }
 }
 

@@ -4,9 +4,11 @@
 //! bricks of 7³ cells (8³ corner points: two 4-lane rows per x run). Each frame:
 //! 1. sources are binned into the bricks their support touches (counting sort, no allocation);
 //! 2. an interval bound on each touched brick (nearest/farthest distance to each source) skips
-//!    bricks that are wholly inside or outside;
+//!    bricks that are wholly inside or outside (bounds.rs; for a plain sum, all bricks at once,
+//!    source by source);
 //! 3. the remaining bricks evaluate the field at their 512 points, 4 lanes at a time
-//!    (wasm simd128 when built with it), each source only over the rows its support reaches;
+//!    (wasm simd128 when built with it), each source only over the rows its support reaches
+//!    (eval.rs);
 //! 4. each crossed edge gets one vertex (made by the first brick that meets it and handed to
 //!    the bricks above through face planes, see faces.rs), with analytic normals (4 vertices
 //!    at a time over the brick's balls) and colours from the brick's sources; then the mixed
@@ -15,7 +17,9 @@
 //! Grid bricks are untouched where no source reaches: the cost follows the surface, not the
 //! box volume.
 
+mod bounds;
 mod buffers;
+mod eval;
 mod faces;
 pub mod lanes;
 mod mesher;

@@ -1,0 +1,172 @@
+//! Field evaluation over a brick: F at its 8³ points, 4 lanes at a time (wasm simd128 when
+//! built with it), each source only over the rows its support reaches, per group when the
+//! brick holds several (then the max over blend sets of their sums).
+
+use super::lanes::F4;
+use super::mesher::{BrickScratch, Grid, P, PTS};
+use crate::field::{Field, Kernel, Profile, Shape, MAX_GROUPS};
+use glam::Vec3;
+
+/// Fills `brick.value` with F at the brick's 8³ points.
+pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Vec3)], list: &[u32], grid: &Grid, g0: [usize; 3], brick: &mut BrickScratch) {
+    let mut present = 0u32;
+    for &i in list {
+        present |= 1 << field.sources()[i as usize].group;
+    }
+    let single = present.count_ones() == 1;
+    // Accumulator slot of each present group.
+    let mut slot = [0u8; MAX_GROUPS];
+    let mut n = 0;
+    let mut m = present;
+    while m != 0 {
+        slot[m.trailing_zeros() as usize] = n;
+        n += 1;
+        m &= m - 1;
+    }
+    let xc: [f32; P] = std::array::from_fn(|i| grid.coord(0, g0[0] + i));
+    let xs = [0, 4].map(|o| F4::new(xc[o], xc[o + 1], xc[o + 2], xc[o + 3]));
+    let ys: [f32; P] = std::array::from_fn(|j| grid.coord(1, g0[1] + j));
+    let zs: [f32; P] = std::array::from_fn(|k| grid.coord(2, g0[2] + k));
+    let acc_len = if single { PTS } else { PTS * n as usize };
+    let (value, acc) = (&mut brick.value, &mut brick.acc);
+    let target: &mut [f32] = if single { &mut value[..PTS] } else { &mut acc[..acc_len] };
+    target.fill(0.0);
+    let base = Vec3::new(grid.coord(0, g0[0]), ys[0], zs[0]);
+    for &i in list {
+        let i = i as usize;
+        let s = &field.sources()[i];
+        let (slo, shi) = support[i];
+        // Point ranges the support reaches, widened by a point (exact zeros outside it).
+        let r = [0, 1, 2].map(|a| {
+            let f = (((slo[a] - base[a]) / grid.h).floor() - 1.0).clamp(0.0, (P - 1) as f32) as usize;
+            let l = (((shi[a] - base[a]) / grid.h).ceil() + 1.0).clamp(-1.0, (P - 1) as f32);
+            (f, l as isize)
+        });
+        if r.iter().any(|&(f, l)| (f as isize) > l) {
+            continue;
+        }
+        let rows = RowRange { x: (r[0].0 < 4, r[0].1 >= 4), y: (r[1].0, r[1].1 as usize), z: (r[2].0, r[2].1 as usize) };
+        let out: &mut [f32; PTS] = if single { &mut target[..PTS] } else { &mut target[PTS * slot[s.group as usize] as usize..][..PTS] }.try_into().expect("a brick of values");
+        let p = &profiles[i];
+        match (s.kernel, s.shape) {
+            (Kernel::Polynomial, shape) => {
+                let (k, s1) = (F4::splat(p.inv_r2), F4::splat(p.s));
+                accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| {
+                    let t = F4::splat(1.0).sub(d2.mul(k)).max(F4::splat(0.0));
+                    s1.mul(t).mul(t).mul(t)
+                })
+            }
+            (Kernel::InverseSquare, shape) => {
+                let (s1, eps, r2) = (F4::splat(p.s), F4::splat(p.eps), F4::splat(p.r2));
+                accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| s1.div(d2.max(eps)).keep_lt(d2, r2))
+            }
+            (Kernel::Three, shape) => {
+                let (a, b, eps, sign) = (F4::splat(p.a), F4::splat(p.b), F4::splat(p.eps), F4::splat(p.sign));
+                if p.sign > 0.0 {
+                    // The common positive source: no multiply by the sign.
+                    accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| a.div(eps.add(d2)).sub(b).max(F4::splat(0.0)))
+                } else {
+                    accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| sign.mul(a.div(eps.add(d2)).sub(b).max(F4::splat(0.0))))
+                }
+            }
+        }
+    }
+    if single {
+        return;
+    }
+    // F = max over the blend sets touching this brick of the sum over the set.
+    let mut masks = [0u32; crate::field::MAX_BLEND_SETS];
+    let mut nm = 0;
+    for &set in field.blend_sets() {
+        let m = set & present;
+        if m != 0 && !masks[..nm].contains(&m) {
+            masks[nm] = m;
+            nm += 1;
+        }
+    }
+    for q in (0..PTS).step_by(4) {
+        let mut best = F4::splat(f32::NEG_INFINITY);
+        for &mask in &masks[..nm] {
+            let mut sum = F4::splat(0.0);
+            let mut m = mask;
+            while m != 0 {
+                let h = m.trailing_zeros() as usize;
+                sum = sum.add(F4::load(&acc[PTS * slot[h] as usize + q..]));
+                m &= m - 1;
+            }
+            best = best.max(sum);
+        }
+        best.store(&mut value[q..]);
+    }
+}
+
+/// The rows (y, z inclusive ranges) and x halves of a brick a source reaches.
+struct RowRange {
+    x: (bool, bool),
+    y: (usize, usize),
+    z: (usize, usize),
+}
+
+/// Adds `kernel(d²)` to `out` over the reached rows; d² from the ball centre or capsule axis.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // j, k index the value rows as well as ys, zs
+fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, kernel: impl Fn(F4) -> F4) {
+    let halves = [rows.x.0, rows.x.1];
+    match shape {
+        Shape::Ball(c) => {
+            let dxs = [xs[0].sub(F4::splat(c.x)), xs[1].sub(F4::splat(c.x))];
+            let dx2 = [dxs[0].mul(dxs[0]), dxs[1].mul(dxs[1])];
+            for k in rows.z.0..=rows.z.1 {
+                // k, j < P already (the ranges are clamped): the masks change nothing but
+                // let the compiler drop the bounds checks.
+                let k = k & (P - 1);
+                let dz = zs[k] - c.z;
+                for j in rows.y.0..=rows.y.1 {
+                    let j = j & (P - 1);
+                    let dy = ys[j] - c.y;
+                    let dyz_s = dy * dy + dz * dz;
+                    let dyz = F4::splat(dyz_s);
+                    let row = P * j + P * P * k;
+                    for h in 0..2 {
+                        if halves[h] {
+                            let at = &mut out[row + 4 * h..row + 4 * h + 4];
+                            F4::load(at).add(kernel(dx2[h].add(dyz))).store(at);
+                        }
+                    }
+                }
+            }
+        }
+        Shape::Capsule(a, b) => {
+            let ab = b - a;
+            let l2 = ab.length_squared();
+            let inv = if l2 > 0.0 { 1.0 / l2 } else { 0.0 };
+            let (abx, aby, abz, invl) = (F4::splat(ab.x), F4::splat(ab.y), F4::splat(ab.z), F4::splat(inv));
+            let apx = [xs[0].sub(F4::splat(a.x)), xs[1].sub(F4::splat(a.x))];
+            let (zero, one) = (F4::splat(0.0), F4::splat(1.0));
+            for k in rows.z.0..=rows.z.1 {
+                // k, j < P already (the ranges are clamped): the masks change nothing but
+                // let the compiler drop the bounds checks.
+                let k = k & (P - 1);
+                let apz = zs[k] - a.z;
+                for j in rows.y.0..=rows.y.1 {
+                    let j = j & (P - 1);
+                    let apy = ys[j] - a.y;
+                    let dyz = F4::splat(apy * ab.y + apz * ab.z);
+                    let (py, pz) = (F4::splat(apy), F4::splat(apz));
+                    let row = P * j + P * P * k;
+                    for h in 0..2 {
+                        if halves[h] {
+                            let t = apx[h].mul(abx).add(dyz).mul(invl).max(zero).min(one);
+                            let dx = apx[h].sub(t.mul(abx));
+                            let dy = py.sub(t.mul(aby));
+                            let dz = pz.sub(t.mul(abz));
+                            let d2 = dx.mul(dx).add(dy.mul(dy)).add(dz.mul(dz));
+                            let at = &mut out[row + 4 * h..row + 4 * h + 4];
+                            F4::load(at).add(kernel(d2)).store(at);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

@@ -109,32 +109,15 @@ struct RowRange {
 
 /// Adds `kernel(d²)` to `out` over the reached rows; d² from the ball centre or capsule axis.
 #[inline(always)]
-#[allow(clippy::needless_range_loop)] // j, k index the value rows as well as ys, zs
 fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, kernel: impl Fn(F4) -> F4) {
-    let halves = [rows.x.0, rows.x.1];
     match shape {
         Shape::Ball(c) => {
             let dxs = [xs[0].sub(F4::splat(c.x)), xs[1].sub(F4::splat(c.x))];
             let dx2 = [dxs[0].mul(dxs[0]), dxs[1].mul(dxs[1])];
-            for k in rows.z.0..=rows.z.1 {
-                // k, j < P already (the ranges are clamped): the masks change nothing but
-                // let the compiler drop the bounds checks.
-                let k = k & (P - 1);
-                let dz = zs[k] - c.z;
-                for j in rows.y.0..=rows.y.1 {
-                    let j = j & (P - 1);
-                    let dy = ys[j] - c.y;
-                    let dyz_s = dy * dy + dz * dz;
-                    let dyz = F4::splat(dyz_s);
-                    let row = P * j + P * P * k;
-                    for h in 0..2 {
-                        if halves[h] {
-                            let at = &mut out[row + 4 * h..row + 4 * h + 4];
-                            F4::load(at).add(kernel(dx2[h].add(dyz))).store(at);
-                        }
-                    }
-                }
-            }
+            add_rows(out, ys, zs, rows, |h, y, z| {
+                let (dy, dz) = (y - c.y, z - c.z);
+                kernel(dx2[h].add(F4::splat(dy * dy + dz * dz)))
+            });
         }
         Shape::Capsule(a, b) => {
             let ab = b - a;
@@ -143,28 +126,36 @@ fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], z
             let (abx, aby, abz, invl) = (F4::splat(ab.x), F4::splat(ab.y), F4::splat(ab.z), F4::splat(inv));
             let apx = [xs[0].sub(F4::splat(a.x)), xs[1].sub(F4::splat(a.x))];
             let (zero, one) = (F4::splat(0.0), F4::splat(1.0));
-            for k in rows.z.0..=rows.z.1 {
-                // k, j < P already (the ranges are clamped): the masks change nothing but
-                // let the compiler drop the bounds checks.
-                let k = k & (P - 1);
-                let apz = zs[k] - a.z;
-                for j in rows.y.0..=rows.y.1 {
-                    let j = j & (P - 1);
-                    let apy = ys[j] - a.y;
-                    let dyz = F4::splat(apy * ab.y + apz * ab.z);
-                    let (py, pz) = (F4::splat(apy), F4::splat(apz));
-                    let row = P * j + P * P * k;
-                    for h in 0..2 {
-                        if halves[h] {
-                            let t = apx[h].mul(abx).add(dyz).mul(invl).max(zero).min(one);
-                            let dx = apx[h].sub(t.mul(abx));
-                            let dy = py.sub(t.mul(aby));
-                            let dz = pz.sub(t.mul(abz));
-                            let d2 = dx.mul(dx).add(dy.mul(dy)).add(dz.mul(dz));
-                            let at = &mut out[row + 4 * h..row + 4 * h + 4];
-                            F4::load(at).add(kernel(d2)).store(at);
-                        }
-                    }
+            add_rows(out, ys, zs, rows, |h, y, z| {
+                let (apy, apz) = (y - a.y, z - a.z);
+                let dyz = F4::splat(apy * ab.y + apz * ab.z);
+                let t = apx[h].mul(abx).add(dyz).mul(invl).max(zero).min(one);
+                let dx = apx[h].sub(t.mul(abx));
+                let dy = F4::splat(apy).sub(t.mul(aby));
+                let dz = F4::splat(apz).sub(t.mul(abz));
+                kernel(dx.mul(dx).add(dy.mul(dy)).add(dz.mul(dz)))
+            });
+        }
+    }
+}
+
+/// Adds `term(h, y, z)` (the 4 lanes of half h of the row at lattice y, z) to `out` over the
+/// reached rows and halves.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // j, k index the value rows as well as ys, zs
+fn add_rows(out: &mut [f32; PTS], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, term: impl Fn(usize, f32, f32) -> F4) {
+    let halves = [rows.x.0, rows.x.1];
+    for k in rows.z.0..=rows.z.1 {
+        // k, j < P already (the ranges are clamped): the masks change nothing but let the
+        // compiler drop the bounds checks.
+        let k = k & (P - 1);
+        for j in rows.y.0..=rows.y.1 {
+            let j = j & (P - 1);
+            let row = P * j + P * P * k;
+            for h in 0..2 {
+                if halves[h] {
+                    let at = &mut out[row + 4 * h..row + 4 * h + 4];
+                    F4::load(at).add(term(h, ys[j], zs[k])).store(at);
                 }
             }
         }

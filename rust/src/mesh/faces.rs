@@ -66,8 +66,6 @@ pub(super) struct Lower {
     pub(super) base: [usize; 3],
     pub(super) serial: [u32; 3],
     pub(super) own: u32,
-    /// Some lower face has a neighbour's vertices.
-    pub(super) any: bool,
 }
 
 impl Lower {
@@ -77,13 +75,12 @@ impl Lower {
         faces.serial += 1;
         let own = faces.serial;
         let below = [(bi > 0, b.wrapping_sub(1)), (bj > 0, b.wrapping_sub(bricks[0])), (bk > 0, b.wrapping_sub(bricks[0] * bricks[1]))];
-        let mut lower = Lower { base: [0; 3], serial: [0; 3], own, any: false };
+        let mut lower = Lower { base: [0; 3], serial: [0; 3], own };
         for (f, &(exists, nb)) in below.iter().enumerate() {
             let plane = faces.plane(f, bi, bj);
             let (owner, serial) = faces.owner[plane];
             if exists && owner == nb as u32 && serial > faces.frame_start {
                 lower.serial[f] = serial;
-                lower.any = true;
             }
             lower.base[f] = plane * FACE;
             faces.owner[plane] = (b as u32, own);

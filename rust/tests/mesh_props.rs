@@ -235,6 +235,37 @@ fn normals_are_outward_and_match_the_mesh_and_the_analytic_gradient() {
 }
 
 #[test]
+fn normals_and_colours_equal_the_field_sample_with_groups_capsules_and_colours() {
+    // Capsules and balls of all three kernels in three groups (0 and 1 blend, 2 apart), each
+    // source its own colour: every vertex's normal and colour must be the field's own
+    // (`Field::sample`), whichever per-brick path made them.
+    let mut f = Field::with_groups(&["body", "arm", "foot"]).unwrap();
+    f.set_blend(0, 1).unwrap();
+    let red = [0.9, 0.1, 0.1];
+    f.add(Source::capsule(Vec3::new(-0.2, -0.1, 0.0), Vec3::new(0.2, 0.1, 0.05), 1.0, 0.35).with_color(red)).unwrap();
+    f.add(Source::ball(Vec3::new(0.0, 0.25, 0.0), 0.8, 0.3).with_color([0.1, 0.8, 0.2])).unwrap();
+    f.add(Source { kernel: Kernel::InverseSquare, ..Source::ball(Vec3::new(0.25, -0.05, 0.1), 0.02, 0.3) }.in_group(1).with_color([0.2, 0.3, 0.9])).unwrap();
+    f.add(Source::capsule(Vec3::new(0.3, 0.0, -0.1), Vec3::new(0.45, 0.2, -0.1), 0.9, 0.25).in_group(1)).unwrap();
+    f.add(Source::three_ball(Vec3::new(-0.1, -0.35, 0.0), 0.02, 0.3).in_group(2).with_color([0.9, 0.7, 0.1])).unwrap();
+    f.add(Source::capsule(Vec3::new(0.05, -0.38, -0.05), Vec3::new(0.15, -0.38, 0.1), 1.0, 0.2).in_group(2)).unwrap();
+    let m = polygonize(&f, MeshSettings::new(0.5, Resolution::CellSize(0.01)));
+    assert!(m.vertex_count() > 2000, "a real surface: {} vertices", m.vertex_count());
+    let (mut worst_angle, mut worst_color) = (0.0f32, 0.0f32);
+    let mut colours = std::collections::HashSet::new();
+    for i in 0..m.vertex_count() {
+        let s = f.sample(Vec3::from(m.position(i)));
+        let n = Vec3::from(m.normal(i));
+        worst_angle = worst_angle.max(n.angle_between(-s.gradient).to_degrees());
+        let c = Vec3::from_slice(&m.colors()[3 * i..3 * i + 3]);
+        worst_color = worst_color.max((c - Vec3::from(s.color)).abs().max_element());
+        colours.insert([c.x, c.y, c.z].map(|x| (x * 20.0).round() as i32));
+    }
+    assert!(worst_angle < 0.05, "normal vs the field's gradient: {worst_angle}°");
+    assert!(worst_color < 1e-4, "colour vs the field's: {worst_color}");
+    assert!(colours.len() > 20, "colours blend across sources: {} distinct", colours.len());
+}
+
+#[test]
 fn feet_in_different_groups_pressed_together_stay_two_components() {
     // Two feet 0.24 apart with support radius 0.25: their surfaces (radius ≈ 0.11) leave a
     // gap, but the supports overlap, so summed fields would bridge them.

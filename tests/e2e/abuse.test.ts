@@ -2,38 +2,12 @@
 // joint dragged far out of reach and back with real pointer events, 100 character switches,
 // repeated window resizes. After each: frames still advance, bones keep their lengths (1e-5
 // relative), and the console stays free of errors.
-import { fileURLToPath } from 'node:url';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launch, type Browser } from '../support/browser.js';
-import { serveStatic, type StaticServer } from '../support/static-server.js';
+import { describe, expect, it } from 'vitest';
+import { useApp, waitFrames as frames } from '../support/app-page.js';
 
-const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
-let server: StaticServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  server = await serveStatic(DIST, '/abuse/');
-  browser = await launch();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-async function open(query = '', width = 480, height = 320): Promise<Page> {
-  const page = await browser.newPage(width, height);
-  await page.goto(server.url + query, { waitUntil: 'load' });
-  await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
-  return page;
-}
-
-/** Resolves once the viewer has drawn `n` more frames (the app is responsive). */
-async function frames(page: Page, n: number): Promise<void> {
-  const start = await page.evaluate(() => window.skeg!.viewer.frames);
-  await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, start + n, { timeout: 60_000 });
-}
+const app = useApp('/abuse/', [480, 320]);
+const open = app.open;
 
 /** Largest relative change of a bone length from the rest pose, in the page. */
 function worstBone(page: Page): Promise<number> {
@@ -66,7 +40,7 @@ describe('the app under abuse', () => {
     expect(s.maxDip).toBeLessThan(2e-4);
     expect(await worstBone(page)).toBeLessThan(1e-5);
     await frames(page, 3);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -97,7 +71,7 @@ describe('the app under abuse', () => {
     expect(farStatus).toMatch(/unreachable|stalled|moving/);
     expect(Math.hypot(back[0] - sx, back[1] - sy)).toBeLessThan(6);
     expect(await worstBone(page)).toBeLessThan(1e-5);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -122,7 +96,7 @@ describe('the app under abuse', () => {
     expect(result.errors).toBe(0);
     await frames(page, 5);
     expect(await worstBone(page)).toBeLessThan(1e-5);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -143,7 +117,7 @@ describe('the app under abuse', () => {
     await page.keyboard.press('Space');
     await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.steps >= 1, null, { timeout: 60_000 });
     expect(await worstBone(page)).toBeLessThan(1e-5);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 });

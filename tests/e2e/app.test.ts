@@ -2,30 +2,14 @@
 // Chromium with WebGL2 on SwiftShader: it renders the metaball penguin, a joint follows the
 // mouse, Space walks one step, holding W walks, N / M switch character and mode. Screenshots
 // of each state go to test-output/.
-import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launch, nonBackgroundPixels, OUTPUT_DIR, type Browser } from '../support/browser.js';
-import { serveStatic, type StaticServer } from '../support/static-server.js';
-import { openApp, waitFrames } from '../support/app-page.js';
+import { describe, expect, it } from 'vitest';
+import { nonBackgroundPixels, OUTPUT_DIR } from '../support/browser.js';
+import { useApp, waitFrames as frames } from '../support/app-page.js';
 
-const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
-let server: StaticServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  server = await serveStatic(DIST, '/some/nested/folder/');
-  browser = await launch();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-const open = (query = '', width = 720, height = 480): Promise<Page> => openApp(browser, server, query, width, height);
-const frames = waitFrames;
+const app = useApp('/some/nested/folder/', [720, 480]);
+const open = app.open;
 
 function gaitState(page: Page) {
   return page.evaluate(() => window.skeg!.viewer.character!.state()!);
@@ -58,7 +42,7 @@ describe('the app', () => {
     expect(mesh).toBeGreaterThan(3000);
     expect(await page.locator('#fps').textContent()).toMatch(/fps .* IK .* mesh .* render/);
     await page.screenshot({ path: join(OUTPUT_DIR, 'app-walk-mode.png') });
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -104,7 +88,7 @@ describe('the app', () => {
     await frames(page, 5);
     const kept = await page.evaluate(() => Array.from(window.skeg!.viewer.character!.rig.positions()));
     expect(kept[3 * j]).toBeCloseTo(after.positions[3 * j]!, 6);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -134,7 +118,7 @@ describe('the app', () => {
     expect(done.head[2] - start.head[2]).toBeCloseTo((done.steps * stride) / 2, 3);
     expect(done.maxDip).toBeLessThan(2e-4);
     await page.screenshot({ path: join(OUTPUT_DIR, 'app-walked.png') });
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -157,7 +141,7 @@ describe('the app', () => {
     // A shared link restores the state.
     const copy = await open(url.search, 480, 320);
     expect(await copy.evaluate(() => [window.skeg!.viewer.character!.name, window.skeg!.viewer.settings.mode, window.skeg!.viewer.settings.iso])).toEqual(['nose guy', 'interactive', 0.55]);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await copy.close();
     await page.close();
   });
@@ -171,7 +155,7 @@ describe('the app', () => {
     await page.keyboard.press('Slash');
     expect(await page.locator('.skeg-help').isVisible()).toBe(true);
     await page.screenshot({ path: join(OUTPUT_DIR, 'app-help.png') });
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 });

@@ -7,31 +7,16 @@ import { readFileSync, readdirSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
 import type { Download, Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { GLTFLoader, type GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import type { BufferGeometry, Mesh } from 'three';
-import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
-import { serveStatic, type StaticServer } from '../support/static-server.js';
-import { openApp, waitFrames } from '../support/app-page.js';
+import { OUTPUT_DIR } from '../support/browser.js';
+import { useApp, waitFrames as frames } from '../support/app-page.js';
 
-const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
 const BAD = fileURLToPath(new URL('../fixtures/bad', import.meta.url));
 const STAMP = '\\d{4}-\\d{2}-\\d{2}-\\d{6}';
-let server: StaticServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  server = await serveStatic(DIST, '/io/');
-  browser = await launch();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-const open = (query = '', width = 560, height = 380): Promise<Page> => openApp(browser, server, query, width, height);
-const frames = waitFrames;
+const app = useApp('/io/', [560, 380]);
+const open = app.open;
 
 async function downloaded(page: Page, action: () => Promise<unknown>): Promise<{ name: string; bytes: Buffer }> {
   const [download] = await Promise.all([page.waitForEvent('download', { timeout: 30_000 }), action()]) as [Download, unknown];
@@ -90,7 +75,7 @@ describe('record, export, import', () => {
     // EBML magic: a Matroska/WebM file.
     expect([...file.bytes.subarray(0, 4)]).toEqual([0x1a, 0x45, 0xdf, 0xa3]);
     expect(await page.locator('#recording').isVisible()).toBe(false);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -114,7 +99,7 @@ describe('record, export, import', () => {
     expect(geometry.getAttribute('position').count).toBe(expected.vertices);
     expect(geometry.getAttribute('color').count).toBe(expected.vertices);
     expect(geometry.getAttribute('normal').count).toBe(expected.vertices);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -153,7 +138,7 @@ describe('record, export, import', () => {
     expect(maxDiff(dropped.positions, posed.positions)).toBeLessThan(1e-5);
     // The body moved with its bones: the same surface, give or take the lattice.
     expect(Math.abs(dropped.triangles - posed.triangles) / posed.triangles).toBeLessThan(0.01);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -205,7 +190,7 @@ describe('record, export, import', () => {
     await expectShown(/^million-compact\.json: skeleton: 1,000,000 joints; the limit is 10,000$/);
     console.log(`10⁶ joints: both files generated and refused in ${Date.now() - t0} ms`);
     console.log(`import errors shown:\n  ${shown.join('\n  ')}`);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -235,7 +220,7 @@ describe('record, export, import', () => {
     const end = await scene(page);
     expect(maxDiff(end.positions, saved[2]!)).toBeLessThan(1e-3);
     expect(await page.evaluate(() => window.skeg!.viewer.character!.rig.goalCount)).toBe(0);
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   });
 });

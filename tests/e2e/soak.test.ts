@@ -3,26 +3,13 @@
 // machine allows), walking then dragging; WASM memory (memory.buffer.byteLength) must not grow
 // after warm-up, the JS heap (CDP Runtime.getHeapUsage after a forced GC) must stay within a
 // small bound, and bones keep their lengths. SOAK_FRAMES sets the count (long run).
-import { fileURLToPath } from 'node:url';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launch, type Browser } from '../support/browser.js';
-import { serveStatic, type StaticServer } from '../support/static-server.js';
+import { describe, expect, it } from 'vitest';
+import type { Browser } from '../support/browser.js';
+import { useApp } from '../support/app-page.js';
 
-const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
 const FRAMES = Number(process.env.SOAK_FRAMES ?? 1000);
-let server: StaticServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  server = await serveStatic(DIST, '/soak/');
-  browser = await launch();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const app = useApp('/soak/');
 
 /** Drives `n` frames of 1/60 s in the page; in interactive mode a goal follows a loop out of reach and back. */
 function drive(page: Page, n: number, from: number): Promise<number> {
@@ -54,8 +41,8 @@ async function memory(page: Page, cdp: Awaited<ReturnType<Browser['context']['ne
 
 describe('browser soak', () => {
   it(`draws ${FRAMES} frames walking and ${FRAMES} dragging with WASM memory flat and the JS heap bounded`, async () => {
-    const page = await browser.newPage(200, 150); // small: SwiftShader renders on the CPU
-    await page.goto(server.url + '?mode=walk', { waitUntil: 'load' });
+    const page = await app.browser.newPage(200, 150); // small: SwiftShader renders on the CPU
+    await page.goto(app.server.url + '?mode=walk', { waitUntil: 'load' });
     await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
     const cdp = await page.context().newCDPSession(page);
     await page.evaluate(() => {
@@ -94,13 +81,13 @@ describe('browser soak', () => {
     expect(result.triangles).toBeGreaterThan(1000);
     expect(result.errors).toBe(0);
     await page.evaluate(() => window.skeg!.viewer.start()); // the app's own loop again
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   }, 600_000);
 
   it('reports a Rust panic in the IK and mesh steps once each and keeps drawing', async () => {
-    const page = await browser.newPage(320, 240);
-    await page.goto(server.url, { waitUntil: 'load' });
+    const page = await app.browser.newPage(320, 240);
+    await page.goto(app.server.url, { waitUntil: 'load' });
     await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
     const report = await page.evaluate(() => {
       const v = window.skeg!.viewer;
@@ -132,7 +119,7 @@ describe('browser soak', () => {
     // The module stays usable: switching character builds new WASM objects that draw.
     await page.evaluate(() => window.skeg!.loadCharacter('barbapapa'));
     await page.waitForFunction(() => window.skeg!.viewer.character!.name === 'barbapapa' && window.skeg!.viewer.times.triangles > 1000, null, { timeout: 60_000 });
-    expect(browser.errors).toEqual([]);
+    expect(app.browser.errors).toEqual([]);
     await page.close();
   }, 180_000);
 });

@@ -1,11 +1,56 @@
-// Opening the demo app in a page and waiting on its frame counter: shared by the app's
+// The demo app (dist/) under test in real Chromium: serving it and launching the browser for a
+// test file, opening it in a page and waiting on its frame counter. Shared by the app's
 // browser tests.
+import { fileURLToPath } from 'node:url';
 import type { Page } from 'playwright-core';
-import type { Browser } from './browser.js';
-import type { StaticServer } from './static-server.js';
+import { afterAll, beforeAll } from 'vitest';
+import { launch, type Browser } from './browser.js';
+import { serveStatic, type StaticServer } from './static-server.js';
+
+const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
+
+/** A test file's app: dist/ on a static server and a Chromium, both up between its hooks. */
+export interface AppUnderTest {
+  readonly browser: Browser;
+  readonly server: StaticServer;
+  /** Opens the app at `query` in a new page and waits until it has drawn a few frames. */
+  open(query?: string, width?: number, height?: number): Promise<Page>;
+}
+
+/**
+ * Serves dist/ under `prefix` and launches Chromium in this file's `beforeAll`, closing both in
+ * its `afterAll`. Call at the top level of a test file; `size` is the default page size.
+ */
+export function useApp(prefix: string, [width, height]: [number, number] = [720, 480]): AppUnderTest {
+  let server: StaticServer | undefined;
+  let browser: Browser | undefined;
+  beforeAll(async () => {
+    server = await serveStatic(DIST, prefix);
+    browser = await launch();
+  });
+  afterAll(async () => {
+    await browser?.close();
+    await server?.close();
+  });
+  const up = <T>(what: T | undefined, name: string): T => {
+    if (what === undefined) throw new Error(`the ${name} is not up: use it inside a test`);
+    return what;
+  };
+  return {
+    get browser() {
+      return up(browser, 'browser');
+    },
+    get server() {
+      return up(server, 'server');
+    },
+    open(query = '', w = width, h = height) {
+      return openApp(up(browser, 'browser'), up(server, 'server'), query, w, h);
+    },
+  };
+}
 
 /** Opens the app at `query` and waits until it has drawn a few frames. */
-export async function openApp(browser: Browser, server: StaticServer, query = '', width = 720, height = 480): Promise<Page> {
+async function openApp(browser: Browser, server: StaticServer, query = '', width = 720, height = 480): Promise<Page> {
   const page = await browser.newPage(width, height);
   await page.goto(server.url + query, { waitUntil: 'load' });
   await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });

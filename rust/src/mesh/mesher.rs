@@ -114,6 +114,8 @@ pub struct Mesher {
     brick: Option<Box<BrickScratch>>,
     /// Ball sources of the current brick as structure-of-arrays lanes (see [`BallLanes`]).
     lanes: Vec<[F4; LANE_FIELDS]>,
+    /// The current brick's sources as lanes for the general normal path (see [`SourceLane`]).
+    general: Vec<SourceLane>,
     /// Interval bounds of all bricks at once (one blend set).
     bounds: Bounds,
 }
@@ -186,7 +188,7 @@ impl Mesher {
                     stats.bricks_evaluated += 1;
                     evaluate(field, &self.profiles, &self.support, list, &grid, g0, &mut brick);
                     let at = Brick { index: b, pos: [bi, bj, bk], g0, ncell };
-                    if !march(field, &self.profiles, &self.colors, list, &grid, at, iso, &mut brick, &mut self.lanes, &mut self.faces, out) {
+                    if !march(field, &self.profiles, &self.colors, list, &grid, at, iso, &mut brick, (&mut self.lanes, &mut self.general), &mut self.faces, out) {
                         out.overflow = true;
                         break 'all;
                     }
@@ -359,7 +361,7 @@ const EDGE_SLOT: [usize; 12] = {
 /// the table. False when the buffers are full (the brick's triangles are then dropped whole,
 /// so the output stays a valid mesh).
 #[allow(clippy::too_many_arguments)]
-fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, at: Brick, iso: f32, brick: &mut BrickScratch, lanes: &mut Vec<[F4; LANE_FIELDS]>, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
+fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, at: Brick, iso: f32, brick: &mut BrickScratch, (lanes, general): (&mut Vec<[F4; LANE_FIELDS]>, &mut Vec<SourceLane>), faces: &mut Faces, out: &mut MeshBuffers) -> bool {
     let isos = F4::splat(iso);
     let mut count = 0u32;
     for r in 0..P * P {
@@ -375,18 +377,36 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
     brick.next_brick();
     let first = colors[list[0] as usize];
     let uniform = list.iter().all(|&i| colors[i as usize] == first).then_some(first);
-    let mut ctx = VertexCtx { field, profiles, colors, list, grid, g0: at.g0, iso, single: true, uniform, slots: SlotMap::default(), balls: None };
     let mut present = 0u32;
     for &i in list {
         present |= 1 << field.sources()[i as usize].group;
     }
+    let balls = if present.count_ones() == 1 && uniform.is_some() { BallLanes::new(field, profiles, list, lanes) } else { None };
+    if balls.is_none() {
+        let ctx = VertexCtx { field, profiles, colors, list, grid, g0: at.g0, iso, single: true, uniform, slots: SlotMap::default(), balls: None, general: None };
+        return march_general(ctx, present, at, brick, general, faces, out);
+    }
+    let ctx = VertexCtx { field, profiles, colors, list, grid, g0: at.g0, iso, single: true, uniform, slots: SlotMap::default(), balls, general: None };
+    let lower = Lower::claim(faces, at.index, at.pos, grid.bricks);
+    let made = make_vertices(&ctx, at.ncell, lower, brick, faces, out);
+    flush(&ctx, brick, out);
+    made && emit(at.ncell, brick, out)
+}
+
+/// [`march`] for the bricks that are not balls of one kernel, group and colour (capsules,
+/// several groups or colours): normals and colours 4 vertices per step over the sources
+/// ([`flush_general`]), or vertex by vertex past [`SLOTS`] groups. Out of line, so that the
+/// common ball path keeps its own compact code.
+#[inline(never)]
+fn march_general<'a>(mut ctx: VertexCtx<'a>, present: u32, at: Brick, brick: &mut BrickScratch, general: &'a mut Vec<SourceLane>, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
     if present.count_ones() > 1 {
         ctx.single = false;
-        ctx.slots = SlotMap::new(field, present);
-    } else if uniform.is_some() {
-        ctx.balls = BallLanes::new(field, profiles, list, lanes);
+        ctx.slots = SlotMap::new(ctx.field, present);
     }
-    let lower = Lower::claim(faces, at.index, at.pos, grid.bricks);
+    if ctx.single || ctx.slots.n > 0 {
+        ctx.general = Some(SourceLane::fill(&ctx, general));
+    }
+    let lower = Lower::claim(faces, at.index, at.pos, ctx.grid.bricks);
     let made = make_vertices(&ctx, at.ncell, lower, brick, faces, out);
     flush(&ctx, brick, out);
     made && emit(at.ncell, brick, out)
@@ -414,7 +434,7 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
         serial_z: lower.serial[2],
         own: (lower.own as u64) << 32,
         base: out.vertex_count,
-        deferred: ctx.balls.is_some(),
+        deferred: ctx.balls.is_some() || ctx.general.is_some(),
     };
     for k in 0..=ncell[2] {
         let z = o.z + (ctx.g0[2] + k) as f32 * h;
@@ -611,6 +631,11 @@ fn emit(ncell: [usize; 3], brick: &BrickScratch, out: &mut MeshBuffers) -> bool 
 
 /// Normals of the brick's pending vertices, 4 vertices per step over the brick's balls.
 fn flush(ctx: &VertexCtx, brick: &mut BrickScratch, out: &mut MeshBuffers) {
+    if let Some(sources) = ctx.general {
+        flush_general(ctx, sources, brick, out);
+        brick.pend_n = 0;
+        return;
+    }
     let Some(b) = &ctx.balls else { return };
     match b.kind {
         Kernel::Polynomial => flush_kernel::<0>(b.lanes, brick, out),
@@ -694,6 +719,8 @@ struct VertexCtx<'a> {
     slots: SlotMap,
     /// The brick's sources as lanes of 4 (one group, balls of one kernel, one colour).
     balls: Option<BallLanes<'a>>,
+    /// The brick's sources as lanes of 4 for the other bricks with at most [`SLOTS`] groups.
+    general: Option<&'a [SourceLane]>,
     list: &'a [u32],
     grid: &'a Grid,
     g0: [usize; 3],
@@ -880,4 +907,170 @@ impl<'a> BallLanes<'a> {
         }
         Some(BallLanes { kind, lanes: store })
     }
+}
+
+/// One source of a brick splat over 4 lanes, for the normals and colours of 4 vertices per
+/// step on the general path (capsules, mixed kernels, several groups or colours).
+#[derive(Clone, Copy)]
+pub(super) struct SourceLane {
+    kernel: Kernel,
+    capsule: bool,
+    /// Accumulator slot: the source's group's slot in the brick (0 with one group).
+    slot: usize,
+    /// Ball centre or capsule start, capsule axis (b − a) and 1 / |b − a|² (0 if degenerate).
+    a: [F4; 3],
+    ab: [F4; 3],
+    inv_l2: F4,
+    /// Kernel constants: polynomial (s, 1/R², −3 s/R²), inverse square (s, R², floor),
+    /// three (a, b, sign, 1e-6).
+    k: [F4; 4],
+    color: [F4; 3],
+}
+
+impl SourceLane {
+    /// The lanes of the brick's sources (`ctx.list`) into `store`.
+    fn fill<'a>(ctx: &VertexCtx, store: &'a mut Vec<SourceLane>) -> &'a [SourceLane] {
+        store.clear();
+        for &i in ctx.list {
+            let (s, p) = (&ctx.field.sources()[i as usize], &ctx.profiles[i as usize]);
+            let (a, ab, capsule) = match s.shape {
+                Shape::Ball(c) => (c, Vec3::ZERO, false),
+                Shape::Capsule(a, b) => (a, b - a, true),
+            };
+            let l2 = ab.length_squared();
+            let k = match s.kernel {
+                Kernel::Polynomial => [p.s, p.inv_r2, -3.0 * p.s * p.inv_r2, 0.0],
+                Kernel::InverseSquare => [p.s, p.r2, p.eps, 0.0],
+                Kernel::Three => [p.a, p.b, p.sign, p.eps],
+            };
+            store.push(SourceLane {
+                kernel: s.kernel,
+                capsule,
+                slot: if ctx.single { 0 } else { ctx.slots.slot[s.group as usize] as usize },
+                a: a.to_array().map(F4::splat),
+                ab: ab.to_array().map(F4::splat),
+                inv_l2: F4::splat(if l2 > 0.0 { 1.0 / l2 } else { 0.0 }),
+                k: k.map(F4::splat),
+                color: ctx.colors[i as usize].map(F4::splat),
+            });
+        }
+        store
+    }
+
+    /// The source's value and dv/d(d²) at 4 points from their squared distances (as
+    /// [`Profile::value_slope`]).
+    #[inline(always)]
+    fn value_slope(&self, d2: F4) -> (F4, F4) {
+        let (zero, one) = (F4::splat(0.0), F4::splat(1.0));
+        let k = &self.k;
+        match self.kernel {
+            Kernel::Polynomial => {
+                let t = one.sub(d2.mul(k[1]));
+                let t2 = t.mul(t);
+                (k[0].mul(t2).mul(t).keep_lt(zero, t), k[2].mul(t2).keep_lt(zero, t))
+            }
+            Kernel::InverseSquare => {
+                let v = k[0].div(d2.max(k[2])).keep_lt(d2, k[1]);
+                (v, zero.sub(k[0]).div(d2.mul(d2)).keep_lt(d2, k[1]).keep_lt(k[2], d2))
+            }
+            Kernel::Three => {
+                let q = one.div(k[3].add(d2));
+                let v = k[0].mul(q).sub(k[1]);
+                (k[2].mul(v).keep_lt(zero, v), zero.sub(k[2]).mul(k[0]).mul(q).mul(q).keep_lt(zero, v))
+            }
+        }
+    }
+}
+
+/// Per-slot sums at 4 vertices: F, its gradient, the colour weight and the weighted colour.
+#[derive(Clone, Copy)]
+struct SlotSums([F4; 8]);
+
+/// Normals (and colours, unless uniform) of the brick's pending vertices on the general
+/// path, 4 vertices per step: per-slot sums over the brick's sources, then per vertex the
+/// blend set with the largest F gives the gradient and colour (as [`sample_sum`] and
+/// [`sample_slots`]).
+#[allow(clippy::needless_range_loop)] // e indexes the lanes of several arrays
+fn flush_general(ctx: &VertexCtx, sources: &[SourceLane], brick: &BrickScratch, out: &mut MeshBuffers) {
+    let n = brick.pend_n;
+    let zero = F4::splat(0.0);
+    let nslots = if ctx.single { 1 } else { ctx.slots.n };
+    let sets: &[u8] = if ctx.single { &[1] } else { &ctx.slots.sets[..ctx.slots.nsets] };
+    let fallback = ctx.field.groups()[ctx.field.sources()[ctx.list[0] as usize].group as usize].color;
+    let [xs, ys, zs] = &brick.pend_p;
+    let mut sums = [SlotSums([zero; 8]); SLOTS];
+    let mut lanes = [[[0f32; 4]; 8]; SLOTS];
+    for q in (0..n).step_by(4) {
+        let p = [F4::load(&xs[q..]), F4::load(&ys[q..]), F4::load(&zs[q..])];
+        for sum in &mut sums[..nslots] {
+            *sum = SlotSums([zero; 8]);
+        }
+        for l in sources {
+            let mut d = [p[0].sub(l.a[0]), p[1].sub(l.a[1]), p[2].sub(l.a[2])];
+            if l.capsule {
+                let t = d[0].mul(l.ab[0]).add(d[1].mul(l.ab[1])).add(d[2].mul(l.ab[2])).mul(l.inv_l2).max(zero).min(F4::splat(1.0));
+                d = [d[0].sub(l.ab[0].mul(t)), d[1].sub(l.ab[1].mul(t)), d[2].sub(l.ab[2].mul(t))];
+            }
+            let d2 = d[0].mul(d[0]).add(d[1].mul(d[1])).add(d[2].mul(d[2]));
+            let (v, slope) = l.value_slope(d2);
+            let s2 = slope.add(slope);
+            let acc = &mut sums[l.slot & (SLOTS - 1)].0;
+            acc[0] = acc[0].add(v);
+            acc[1] = acc[1].add(d[0].mul(s2));
+            acc[2] = acc[2].add(d[1].mul(s2));
+            acc[3] = acc[3].add(d[2].mul(s2));
+            if ctx.uniform.is_none() {
+                let w = v.keep_lt(zero, v);
+                acc[4] = acc[4].add(w);
+                acc[5] = acc[5].add(l.color[0].mul(w));
+                acc[6] = acc[6].add(l.color[1].mul(w));
+                acc[7] = acc[7].add(l.color[2].mul(w));
+            }
+        }
+        for (k, sum) in sums.iter().enumerate().take(nslots) {
+            for (f, v) in sum.0.iter().enumerate() {
+                v.store(&mut lanes[k][f]);
+            }
+        }
+        for e in 0..(n - q).min(4) {
+            let lane = |k: usize, f: usize| lanes[k][f][e];
+            // The blend set with the largest F at this vertex.
+            let mut best = (f32::NEG_INFINITY, 1u8);
+            for &set in sets {
+                let v = for_slots(set, |k| lane(k, 0));
+                if v > best.0 {
+                    best = (v, set);
+                }
+            }
+            let g = Vec3::new(for_slots(best.1, |k| lane(k, 1)), for_slots(best.1, |k| lane(k, 2)), for_slots(best.1, |k| lane(k, 3)));
+            let len = g.length();
+            let v = brick.pend_base + q + e;
+            let nv = if len > 0.0 && len.is_finite() {
+                (-g / len).to_array()
+            } else {
+                // Flat field: point from the inside corner towards the outside one.
+                let f = brick.pend_f[q + e];
+                let mut nv = [0.0; 3];
+                nv[(f >> 1) as usize] = if f & 1 == 1 { -1.0 } else { 1.0 };
+                nv
+            };
+            out.normals[3 * v..3 * v + 3].copy_from_slice(&nv);
+            if ctx.uniform.is_none() {
+                let w = for_slots(best.1, |k| lane(k, 4));
+                let c = if w > 0.0 { [5, 6, 7].map(|f| for_slots(best.1, |k| lane(k, f)) / w) } else { fallback };
+                out.colors[3 * v..3 * v + 3].copy_from_slice(&c);
+            }
+        }
+    }
+}
+
+/// The sum of `f(k)` over the slots k of the mask `set`.
+#[inline(always)]
+fn for_slots(set: u8, f: impl Fn(usize) -> f32) -> f32 {
+    let (mut sum, mut m) = (0.0, set);
+    while m != 0 {
+        sum += f(m.trailing_zeros() as usize);
+        m &= m - 1;
+    }
+    sum
 }

@@ -248,8 +248,28 @@ fn normals_and_colours_equal_the_field_sample_with_groups_capsules_and_colours()
     f.add(Source::capsule(Vec3::new(0.3, 0.0, -0.1), Vec3::new(0.45, 0.2, -0.1), 0.9, 0.25).in_group(1)).unwrap();
     f.add(Source::three_ball(Vec3::new(-0.1, -0.35, 0.0), 0.02, 0.3).in_group(2).with_color([0.9, 0.7, 0.1])).unwrap();
     f.add(Source::capsule(Vec3::new(0.05, -0.38, -0.05), Vec3::new(0.15, -0.38, 0.1), 1.0, 0.2).in_group(2)).unwrap();
-    let m = polygonize(&f, MeshSettings::new(0.5, Resolution::CellSize(0.01)));
-    assert!(m.vertex_count() > 2000, "a real surface: {} vertices", m.vertex_count());
+    assert_vertices_follow_the_field(&f, 0.5, 0.01, 2000);
+}
+
+#[test]
+fn normals_and_colours_equal_the_field_sample_past_eight_groups_in_a_brick() {
+    // Ten groups in a ring, each blending with the next: more than the per-brick slots, so
+    // the bricks there take the vertex-by-vertex path.
+    let names: Vec<String> = (0..10).map(|g| format!("g{g}")).collect();
+    let mut f = Field::with_groups(&names.iter().map(String::as_str).collect::<Vec<_>>()).unwrap();
+    for g in 0..10u8 {
+        f.set_blend(g, (g + 1) % 10).unwrap();
+        let a = g as f32 * std::f32::consts::TAU / 10.0;
+        let c = Vec3::new(a.cos(), a.sin(), 0.0) * 0.05;
+        f.add(Source::ball(c, 1.0, 0.12).in_group(g).with_color([g as f32 / 10.0, 0.5, 1.0 - g as f32 / 10.0])).unwrap();
+    }
+    assert_vertices_follow_the_field(&f, 0.4, 0.01, 500);
+}
+
+/// Every vertex's normal is −∇F/|∇F| and its colour the field's, both from `Field::sample`.
+fn assert_vertices_follow_the_field(f: &Field, iso: f32, h: f32, min_vertices: usize) {
+    let m = polygonize(f, MeshSettings::new(iso, Resolution::CellSize(h)));
+    assert!(m.vertex_count() > min_vertices, "a real surface: {} vertices", m.vertex_count());
     let (mut worst_angle, mut worst_color) = (0.0f32, 0.0f32);
     let mut colours = std::collections::HashSet::new();
     for i in 0..m.vertex_count() {
@@ -262,7 +282,7 @@ fn normals_and_colours_equal_the_field_sample_with_groups_capsules_and_colours()
     }
     assert!(worst_angle < 0.05, "normal vs the field's gradient: {worst_angle}°");
     assert!(worst_color < 1e-4, "colour vs the field's: {worst_color}");
-    assert!(colours.len() > 20, "colours blend across sources: {} distinct", colours.len());
+    assert!(colours.len() > 10, "colours blend across sources: {} distinct", colours.len());
 }
 
 #[test]

@@ -727,18 +727,13 @@ struct VertexCtx<'a> {
     iso: f32,
 }
 
-/// Normal and colour of a vertex at `p` on an edge along `axis` (the general path: several
-/// groups, capsules or mixed kernels). `rising`: the upper corner is the inside one.
+/// Normal and colour of a vertex at `p` on an edge along `axis`, one vertex at a time (bricks
+/// with more groups than [`SLOTS`] or an unusual blend graph). `rising`: the upper corner is
+/// the inside one.
 #[inline]
 fn normal_color(ctx: &VertexCtx, p: Vec3, axis: usize, rising: bool) -> ([f32; 3], [f32; 3]) {
-    let (gradient, color) = if ctx.single {
-        sample_sum(ctx, p)
-    } else if ctx.slots.n > 0 {
-        sample_slots(ctx, p)
-    } else {
-        let s = ctx.field.sample_subset(p, ctx.list, ctx.profiles);
-        (s.gradient, s.color)
-    };
+    let s = ctx.field.sample_subset(p, ctx.list, ctx.profiles);
+    let (gradient, color) = (s.gradient, s.color);
     let len = gradient.length();
     let n = if len > 0.0 && len.is_finite() {
         -gradient / len
@@ -749,31 +744,6 @@ fn normal_color(ctx: &VertexCtx, p: Vec3, axis: usize, rising: bool) -> ([f32; 3
         n
     };
     (n.to_array(), color)
-}
-
-/// Gradient and colour at `p` when the brick's sources all blend (one group): a plain sum,
-/// the same as [`Field::sample_subset`] gives there.
-#[inline]
-fn sample_sum(ctx: &VertexCtx, p: Vec3) -> (Vec3, [f32; 3]) {
-    let mut grad = Vec3::ZERO;
-    let (mut w, mut c) = (0.0f32, Vec3::ZERO);
-    let sources = ctx.field.sources();
-    for &i in ctx.list {
-        let i = i as usize;
-        let d = p - sources[i].shape.nearest(p);
-        let (v, slope) = ctx.profiles[i].value_slope(d.length_squared());
-        grad += d * (2.0 * slope);
-        if ctx.uniform.is_none() && v > 0.0 {
-            w += v;
-            c += Vec3::from(ctx.colors[i]) * v;
-        }
-    }
-    let color = match ctx.uniform {
-        Some(u) => u,
-        None if w > 0.0 => (c / w).to_array(),
-        None => ctx.field.groups()[sources[ctx.list[0] as usize].group as usize].color,
-    };
-    (grad, color)
 }
 
 /// Slots for the groups present in a brick (up to [`SLOTS`]) and the blend sets over them.
@@ -823,59 +793,6 @@ impl SlotMap {
         }
         m
     }
-}
-
-/// Gradient and colour at `p` for a brick with a few groups: per-slot sums, then the blend
-/// set with the largest sum wins (as [`Field::sample_subset`], without its 32-group scratch).
-#[inline]
-fn sample_slots(ctx: &VertexCtx, p: Vec3) -> (Vec3, [f32; 3]) {
-    let m = &ctx.slots;
-    let mut value = [0f32; SLOTS];
-    let mut grad = [Vec3::ZERO; SLOTS];
-    let mut w = [0f32; SLOTS];
-    let mut c = [Vec3::ZERO; SLOTS];
-    let sources = ctx.field.sources();
-    for &i in ctx.list {
-        let i = i as usize;
-        let s = &sources[i];
-        let k = m.slot[s.group as usize] as usize;
-        let d = p - s.shape.nearest(p);
-        let (v, slope) = ctx.profiles[i].value_slope(d.length_squared());
-        value[k] += v;
-        grad[k] += d * (2.0 * slope);
-        if v > 0.0 {
-            w[k] += v;
-            c[k] += Vec3::from(ctx.colors[i]) * v;
-        }
-    }
-    let (mut best, mut best_set) = (f32::NEG_INFINITY, 0u8);
-    for &set in &m.sets[..m.nsets] {
-        let mut v = 0.0;
-        let mut b = set;
-        while b != 0 {
-            v += value[b.trailing_zeros() as usize];
-            b &= b - 1;
-        }
-        if v > best {
-            best = v;
-            best_set = set;
-        }
-    }
-    let (mut g, mut ws, mut cs) = (Vec3::ZERO, 0.0, Vec3::ZERO);
-    let mut b = best_set;
-    while b != 0 {
-        let k = b.trailing_zeros() as usize;
-        g += grad[k];
-        ws += w[k];
-        cs += c[k];
-        b &= b - 1;
-    }
-    let color = match ctx.uniform {
-        Some(u) => u,
-        None if ws > 0.0 => (cs / ws).to_array(),
-        None => ctx.field.groups()[sources[ctx.list[0] as usize].group as usize].color,
-    };
-    (g, color)
 }
 
 /// Fields of one ball: centre x, y, z, then the kernel constants (each splat over 4 lanes).
@@ -988,8 +905,8 @@ struct SlotSums([F4; 8]);
 
 /// Normals (and colours, unless uniform) of the brick's pending vertices on the general
 /// path, 4 vertices per step: per-slot sums over the brick's sources, then per vertex the
-/// blend set with the largest F gives the gradient and colour (as [`sample_sum`] and
-/// [`sample_slots`]).
+/// blend set with the largest F gives the gradient and colour (as [`Field::sample_subset`],
+/// without its 32-group scratch).
 #[allow(clippy::needless_range_loop)] // e indexes the lanes of several arrays
 fn flush_general(ctx: &VertexCtx, sources: &[SourceLane], brick: &BrickScratch, out: &mut MeshBuffers) {
     let n = brick.pend_n;

@@ -382,11 +382,10 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
         present |= 1 << field.sources()[i as usize].group;
     }
     let balls = if present.count_ones() == 1 && uniform.is_some() { BallLanes::new(field, profiles, list, lanes) } else { None };
-    if balls.is_none() {
-        let ctx = VertexCtx { field, profiles, colors, list, grid, g0: at.g0, iso, single: true, uniform, slots: SlotMap::default(), balls: None, general: None };
+    let ctx = VertexCtx { field, profiles, colors, list, grid, g0: at.g0, iso, single: true, uniform, slots: SlotMap::default(), balls, general: None };
+    if ctx.balls.is_none() {
         return march_general(ctx, present, at, brick, general, faces, out);
     }
-    let ctx = VertexCtx { field, profiles, colors, list, grid, g0: at.g0, iso, single: true, uniform, slots: SlotMap::default(), balls, general: None };
     let lower = Lower::claim(faces, at.index, at.pos, grid.bricks);
     let made = make_vertices(&ctx, at.ncell, lower, brick, faces, out);
     flush(&ctx, brick, out);

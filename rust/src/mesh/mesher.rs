@@ -898,10 +898,6 @@ impl SourceLane {
     }
 }
 
-/// Per-slot sums at 4 vertices: F, its gradient, the colour weight and the weighted colour.
-#[derive(Clone, Copy)]
-struct SlotSums([F4; 8]);
-
 /// Normals (and colours, unless uniform) of the brick's pending vertices on the general
 /// path, 4 vertices per step: per-slot sums over the brick's sources, then per vertex the
 /// blend set with the largest F gives the gradient and colour (as [`Field::sample_subset`],
@@ -914,12 +910,13 @@ fn flush_general(ctx: &VertexCtx, sources: &[SourceLane], brick: &BrickScratch, 
     let sets: &[u8] = if ctx.single { &[1] } else { &ctx.slots.sets[..ctx.slots.nsets] };
     let fallback = ctx.field.groups()[ctx.field.sources()[ctx.list[0] as usize].group as usize].color;
     let [xs, ys, zs] = &brick.pend_p;
-    let mut sums = [SlotSums([zero; 8]); SLOTS];
+    // Per slot, at 4 vertices: F, its gradient, the colour weight and the weighted colour.
+    let mut sums = [[zero; 8]; SLOTS];
     let mut lanes = [[[0f32; 4]; 8]; SLOTS];
     for q in (0..n).step_by(4) {
         let p = [F4::load(&xs[q..]), F4::load(&ys[q..]), F4::load(&zs[q..])];
         for sum in &mut sums[..nslots] {
-            *sum = SlotSums([zero; 8]);
+            *sum = [zero; 8];
         }
         for l in sources {
             let mut d = [p[0].sub(l.a[0]), p[1].sub(l.a[1]), p[2].sub(l.a[2])];
@@ -930,7 +927,7 @@ fn flush_general(ctx: &VertexCtx, sources: &[SourceLane], brick: &BrickScratch, 
             let d2 = d[0].mul(d[0]).add(d[1].mul(d[1])).add(d[2].mul(d[2]));
             let (v, slope) = l.value_slope(d2);
             let s2 = slope.add(slope);
-            let acc = &mut sums[l.slot & (SLOTS - 1)].0;
+            let acc = &mut sums[l.slot & (SLOTS - 1)];
             acc[0] = acc[0].add(v);
             acc[1] = acc[1].add(d[0].mul(s2));
             acc[2] = acc[2].add(d[1].mul(s2));
@@ -944,7 +941,7 @@ fn flush_general(ctx: &VertexCtx, sources: &[SourceLane], brick: &BrickScratch, 
             }
         }
         for (k, sum) in sums.iter().enumerate().take(nslots) {
-            for (f, v) in sum.0.iter().enumerate() {
+            for (f, v) in sum.iter().enumerate() {
                 v.store(&mut lanes[k][f]);
             }
         }

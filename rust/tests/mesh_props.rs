@@ -363,8 +363,29 @@ fn sparse_output_equals_a_dense_scan_of_the_same_grid() {
     f.add(Source::ball(Vec3::new(0.45, 0.1, 0.0), 1.0, 0.4).in_group(1)).unwrap();
     f.add(Source::capsule(Vec3::new(-0.3, -0.3, 0.1), Vec3::new(0.3, -0.35, 0.0), 0.7, 0.3)).unwrap();
     f.add(Source::ball(Vec3::new(0.0, 0.15, 0.0), -0.6, 0.2)).unwrap();
-    let h = 0.02;
-    let m = polygonize(&f, MeshSettings::new(0.3, Resolution::CellSize(h)));
+    assert_sparse_equals_dense(&f, 0.3, 0.02);
+}
+
+#[test]
+fn bricks_that_copy_their_lower_faces_still_equal_a_dense_scan() {
+    // One group: each brick takes F on its lower z and y faces from the bricks below
+    // (evaluated this frame) instead of evaluating those points again.
+    let mut f = Field::new();
+    for i in 0..8 {
+        let a = i as f32 * 0.6;
+        f.add(Source::three_ball(Vec3::new(0.3 * a.cos(), 0.2 * (1.3 * a).sin(), 0.3 * a.sin()), 0.05, 1.0)).unwrap();
+    }
+    let stats = assert_sparse_equals_dense(&f, 2.0, 0.012);
+    assert!(stats.faces_copied >= stats.bricks_evaluated, "{} faces copied in {} bricks", stats.faces_copied, stats.bricks_evaluated);
+    assert!(stats.faces_copied <= 2 * stats.bricks_evaluated);
+}
+
+/// Polygonises `f` and checks its triangle count against a scan of every cell of the grid
+/// with `Field::value`, and that the mesh is closed.
+fn assert_sparse_equals_dense(f: &Field, iso: f32, h: f32) -> skeg::mesh::MeshStats {
+    let mut m = MeshBuffers::new(400_000, 800_000).unwrap();
+    let stats = Mesher::new().polygonize(f, &MeshSettings::new(iso, Resolution::CellSize(h)), &mut m).unwrap();
+    assert!(!stats.overflow && stats.triangles > 1000, "{stats:?}");
     let (lo, hi) = f.sources().iter().filter(|s| s.strength > 0.0).map(|s| s.support_bounds()).fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(a, b), (c, d)| (a.min(c), b.max(d)));
     let o = ((lo / h).floor() - Vec3::ONE) * h;
     let n = (((hi / h).ceil() + Vec3::ONE) * h - o) / h;
@@ -377,7 +398,7 @@ fn sparse_output_equals_a_dense_scan_of_the_same_grid() {
             for i in 0..n.x {
                 let mut case = 0;
                 for c in 0..8u32 {
-                    if value(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)) > 0.3 {
+                    if value(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)) > iso {
                         case |= 1 << c;
                     }
                 }
@@ -388,6 +409,7 @@ fn sparse_output_equals_a_dense_scan_of_the_same_grid() {
     let diff = (dense as i64 - m.triangle_count() as i64).abs();
     assert!(diff <= 4, "dense {dense} vs sparse {}", m.triangle_count());
     assert_closed_spheres(&m, h, topology(&m, 0.0).components.len());
+    stats
 }
 
 #[test]

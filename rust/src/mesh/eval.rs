@@ -7,13 +7,29 @@ use super::mesher::{BrickScratch, Grid, P, PTS};
 use crate::field::{Field, Kernel, Profile, Shape, MAX_GROUPS};
 use glam::Vec3;
 
-/// Fills `brick.value` with F at the brick's 8³ points.
-pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Vec3)], list: &[u32], grid: &Grid, g0: [usize; 3], brick: &mut BrickScratch) {
+/// F on a brick's lower z face (its 8 × 8 points, x fastest) or lower y face (8 × 8, x
+/// then z) as the neighbour below computed it, with that neighbour's one group.
+pub(super) type Face<'a> = Option<(&'a [f32; FACE_POINTS], u8)>;
+
+/// Points on a brick face.
+pub(super) const FACE_POINTS: usize = P * P;
+
+/// Fills `brick.value` with F at the brick's 8³ points. Returns the brick's group when it
+/// has one (F is then a plain sum, and its upper faces may be handed to the bricks above)
+/// and how many lower faces were copied.
+///
+/// `below_z`, `below_y`: F on the lower faces from the neighbours below, when they were
+/// evaluated with one group, the same as this brick's: those points are copied, not
+/// evaluated again. The values are bit-identical either way (the same sources in the same
+/// order; a source that reaches only one of the two bricks adds exact zeros on the face).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Vec3)], list: &[u32], grid: &Grid, g0: [usize; 3], (below_z, below_y): (Face, Face), brick: &mut BrickScratch) -> (Option<u8>, usize) {
     let mut present = 0u32;
     for &i in list {
         present |= 1 << field.sources()[i as usize].group;
     }
     let single = present.count_ones() == 1;
+    let group = present.trailing_zeros() as u8;
     // Accumulator slot of each present group.
     let mut slot = [0u8; MAX_GROUPS];
     let mut n = 0;
@@ -31,6 +47,24 @@ pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Ve
     let (value, acc) = (&mut brick.value, &mut brick.acc);
     let target: &mut [f32] = if single { &mut value[..PTS] } else { &mut acc[..acc_len] };
     target.fill(0.0);
+    // Rows already known from a lower face start the ranges one row up.
+    let (mut skip_j, mut skip_k) = (0, 0);
+    if single {
+        if let Some((face, g)) = below_z {
+            if g == group {
+                target[..FACE_POINTS].copy_from_slice(face);
+                skip_k = 1;
+            }
+        }
+        if let Some((face, g)) = below_y {
+            if g == group {
+                for k in 0..P {
+                    target[P * P * k..P * P * k + P].copy_from_slice(&face[P * k..P * k + P]);
+                }
+                skip_j = 1;
+            }
+        }
+    }
     let base = Vec3::new(grid.coord(0, g0[0]), ys[0], zs[0]);
     for &i in list {
         let i = i as usize;
@@ -45,7 +79,7 @@ pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Ve
         if r.iter().any(|&(f, l)| (f as isize) > l) {
             continue;
         }
-        let rows = RowRange { x: (r[0].0 < 4, r[0].1 >= 4), y: (r[1].0, r[1].1 as usize), z: (r[2].0, r[2].1 as usize) };
+        let rows = RowRange { x: (r[0].0 < 4, r[0].1 >= 4), y: (r[1].0.max(skip_j), r[1].1 as usize), z: (r[2].0.max(skip_k), r[2].1 as usize) };
         let out: &mut [f32; PTS] = if single { &mut target[..PTS] } else { &mut target[PTS * slot[s.group as usize] as usize..][..PTS] }.try_into().expect("a brick of values");
         let p = &profiles[i];
         match (s.kernel, s.shape) {
@@ -72,7 +106,7 @@ pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Ve
         }
     }
     if single {
-        return;
+        return (Some(group), skip_j + skip_k);
     }
     // F = max over the blend sets touching this brick of the sum over the set.
     let mut masks = [0u32; crate::field::MAX_BLEND_SETS];
@@ -97,6 +131,16 @@ pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Ve
             best = best.max(sum);
         }
         best.store(&mut value[q..]);
+    }
+    (None, 0)
+}
+
+/// Saves the brick's upper z and y faces (see [`evaluate`]) into `z`, `y`.
+pub(super) fn upper_faces(value: &[f32], z: &mut [f32; FACE_POINTS], y: &mut [f32; FACE_POINTS]) {
+    z.copy_from_slice(&value[P * P * (P - 1)..PTS]);
+    for k in 0..P {
+        let row = P * (P - 1) + P * P * k;
+        y[P * k..P * k + P].copy_from_slice(&value[row..row + P]);
     }
 }
 
@@ -159,5 +203,65 @@ fn add_rows(out: &mut [f32; PTS], ys: &[f32; P], zs: &[f32; P], rows: &RowRange,
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::Source;
+    use crate::mesh::mesher::B;
+
+    /// Evaluates the brick at brick coordinates `at` (all of the field's sources listed, as a
+    /// brick whose bin holds them all).
+    fn brick_values(field: &Field, grid: &Grid, at: [usize; 3], faces: (Face, Face)) -> (Box<BrickScratch>, Option<u8>, usize) {
+        let profiles: Vec<Profile> = field.sources().iter().map(|s| s.profile()).collect();
+        let support: Vec<(Vec3, Vec3)> = field.sources().iter().map(|s| s.support_bounds()).collect();
+        let list: Vec<u32> = (0..field.sources().len() as u32).collect();
+        let mut brick = Box::<BrickScratch>::default();
+        let (group, copied) = evaluate(field, &profiles, &support, &list, grid, at.map(|b| b * B), faces, &mut brick);
+        (brick, group, copied)
+    }
+
+    #[test]
+    fn copied_lower_faces_equal_evaluating_them() {
+        let mut field = Field::new();
+        // Reaches both bricks, reaches only the lower z neighbour, a capsule, a negative source.
+        field.add(Source::three_ball(Vec3::new(-0.1, -0.15, -0.3), 0.05, 1.0)).unwrap();
+        field.add(Source::ball(Vec3::new(-0.1, -0.1, -0.6), 1.0, 0.2)).unwrap();
+        field.add(Source::capsule(Vec3::new(-0.2, -0.4, -0.1), Vec3::new(0.0, -0.2, -0.2), 0.8, 0.15)).unwrap();
+        field.add(Source::ball(Vec3::new(0.0, -0.1, -0.15), -0.3, 0.1)).unwrap();
+        let grid = Grid { origin: Vec3::splat(-1.0), h: 0.05, cells: [42; 3], bricks: [6; 3] };
+        let (below_z, gz, _) = brick_values(&field, &grid, [2, 2, 1], (None, None));
+        let (below_y, gy, _) = brick_values(&field, &grid, [2, 1, 2], (None, None));
+        assert_eq!((gz, gy), (Some(0), Some(0)));
+        let (mut z, mut y, mut scratch) = ([0.0; FACE_POINTS], [0.0; FACE_POINTS], [0.0; FACE_POINTS]);
+        upper_faces(&below_z.value, &mut z, &mut scratch);
+        upper_faces(&below_y.value, &mut scratch, &mut y);
+        assert!(z.iter().chain(&y).any(|&v| v > 0.0), "the faces carry field values");
+
+        let (plain, _, copied) = brick_values(&field, &grid, [2, 2, 2], (None, None));
+        assert_eq!(copied, 0);
+        let (reused, group, copied) = brick_values(&field, &grid, [2, 2, 2], (Some((&z, 0)), Some((&y, 0))));
+        assert_eq!((group, copied), (Some(0), 2));
+        let bits = |b: &BrickScratch| b.value[..PTS].iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&reused), bits(&plain), "copied faces are bit-identical to evaluated ones");
+        assert!(plain.value[..PTS].iter().any(|&v| v > 0.0) && plain.value[..PTS].iter().any(|&v| v < 0.0));
+
+        // A face from another group's brick is not taken.
+        let (_, _, copied) = brick_values(&field, &grid, [2, 2, 2], (Some((&z, 1)), Some((&y, 1))));
+        assert_eq!(copied, 0);
+    }
+
+    #[test]
+    fn bricks_of_several_groups_evaluate_every_point() {
+        let mut field = Field::with_groups(&["a", "b"]).unwrap();
+        field.add(Source::ball(Vec3::new(-0.15, -0.15, -0.15), 1.0, 0.3)).unwrap();
+        field.add(Source::ball(Vec3::new(-0.05, -0.15, -0.15), 1.0, 0.3).in_group(1)).unwrap();
+        let grid = Grid { origin: Vec3::splat(-1.0), h: 0.05, cells: [42; 3], bricks: [6; 3] };
+        let face = [1e6; FACE_POINTS];
+        let (brick, group, copied) = brick_values(&field, &grid, [2, 2, 2], (Some((&face, 0)), Some((&face, 0))));
+        assert_eq!((group, copied), (None, 0));
+        assert!(brick.value[..PTS].iter().all(|&v| v < 1e6));
     }
 }

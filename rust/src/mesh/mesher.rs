@@ -1,7 +1,7 @@
 //! The sparse brick mesher (see the module comment in mesh/mod.rs).
 
 use super::bounds::{may_cross, reaching, Bounds};
-use super::eval::evaluate;
+use super::eval::{evaluate, upper_faces, FACE_POINTS};
 use super::faces::{Faces, Lower};
 use super::lanes::F4;
 use super::tables::{case_table, EDGES, MAX_TRIANGLES};
@@ -118,6 +118,41 @@ pub struct Mesher {
     general: Vec<SourceLane>,
     /// Interval bounds of all bricks at once (one blend set).
     bounds: Bounds,
+    /// F on the upper faces of evaluated one-group bricks, for the bricks above (see
+    /// [`evaluate`]).
+    values_up: FaceValues,
+}
+
+/// F on the upper z faces of the last layer of bricks (one per brick column) and the upper
+/// y faces of the last row (one per x), each with the brick that wrote it, the frame and the
+/// brick's group: a brick takes a face only from its neighbour below, evaluated this frame.
+#[derive(Default, Clone)]
+struct FaceValues {
+    z: Vec<[f32; FACE_POINTS]>,
+    z_owner: Vec<(u32, u32, u8)>,
+    y: Vec<[f32; FACE_POINTS]>,
+    y_owner: Vec<(u32, u32, u8)>,
+    frame: u32,
+}
+
+impl FaceValues {
+    fn begin(&mut self, bricks: [usize; 3]) {
+        let (nz, ny) = (bricks[0] * bricks[1], bricks[0]);
+        if self.z.len() < nz {
+            grow(&mut self.z, nz);
+            self.z.resize(nz, [0.0; FACE_POINTS]);
+            grow(&mut self.z_owner, nz);
+            self.z_owner.resize(nz, (u32::MAX, 0, 0));
+        }
+        if self.y.len() < ny {
+            grow(&mut self.y, ny);
+            self.y.resize(ny, [0.0; FACE_POINTS]);
+            grow(&mut self.y_owner, ny);
+            self.y_owner.resize(ny, (u32::MAX, 0, 0));
+        }
+        // Frame 0 never matches a stamp (owners start at frame 0 with no brick u32::MAX).
+        self.frame = self.frame.wrapping_add(1).max(1);
+    }
 }
 
 impl std::fmt::Debug for Mesher {
@@ -151,6 +186,8 @@ impl Mesher {
         };
         self.bin(&grid);
         self.faces.begin(grid.bricks);
+        self.values_up.begin(grid.bricks);
+        let frame = self.values_up.frame;
         let mut brick = self.brick.take().unwrap_or_default();
         let iso = settings.iso;
         let all_positive = field.sources().iter().all(|s| s.strength > 0.0);
@@ -186,7 +223,18 @@ impl Mesher {
                     }
                     let list = &self.active[..];
                     stats.bricks_evaluated += 1;
-                    evaluate(field, &self.profiles, &self.support, list, &grid, g0, &mut brick);
+                    let (zi, yi) = (bi + nbx * bj, bi);
+                    let up = &mut self.values_up;
+                    let below = |owner: (u32, u32, u8), face, nb: usize| (owner.0 == nb as u32 && owner.1 == frame).then_some((face, owner.2));
+                    let below_z = if bk > 0 { below(up.z_owner[zi], &up.z[zi], b - nbx * nby) } else { None };
+                    let below_y = if bj > 0 { below(up.y_owner[yi], &up.y[yi], b - nbx) } else { None };
+                    let (group, copied) = evaluate(field, &self.profiles, &self.support, list, &grid, g0, (below_z, below_y), &mut brick);
+                    stats.faces_copied += copied;
+                    if let Some(g) = group {
+                        upper_faces(&brick.value, &mut up.z[zi], &mut up.y[yi]);
+                        up.z_owner[zi] = (b as u32, frame, g);
+                        up.y_owner[yi] = (b as u32, frame, g);
+                    }
                     let at = Brick { index: b, pos: [bi, bj, bk], g0, ncell };
                     if !march(field, &self.profiles, &self.colors, list, &grid, at, iso, &mut brick, (&mut self.lanes, &mut self.general), &mut self.faces, out) {
                         out.overflow = true;

@@ -8,7 +8,7 @@
 //!    source by source);
 //! 3. the remaining bricks evaluate the field at their 512 points, 4 lanes at a time
 //!    (wasm simd128 when built with it), each source only over the rows its support reaches
-//!    (eval.rs);
+//!    (eval.rs); a one-group brick copies its lower z and y faces from the bricks below;
 //! 4. each crossed edge gets one vertex (made by the first brick that meets it and handed to
 //!    the bricks above through face planes, see faces.rs), with analytic normals (4 vertices
 //!    at a time over the brick's balls) and colours from the brick's sources; then the mixed
@@ -103,4 +103,7 @@ pub struct MeshStats {
     pub bricks_touched: usize,
     /// Bricks whose field was evaluated (not skipped by the interval bound).
     pub bricks_evaluated: usize,
+    /// Lower brick faces whose values were copied from the brick below instead of evaluated
+    /// (z and y faces of one-group bricks; at most 2 per evaluated brick).
+    pub faces_copied: usize,
 }

@@ -95,6 +95,29 @@ impl BrickScratch {
     fn next_brick(&mut self) {
         self.pend_n = 0;
     }
+
+    /// The inside bits of layer k (rows j = 0 … 7 at z = k) as one word: row j in byte j.
+    #[inline(always)]
+    fn layer(&self, k: usize) -> u64 {
+        let k = k & (P - 1);
+        u64::from_le_bytes(self.rows[P * k..P * k + P].try_into().expect("8 rows"))
+    }
+}
+
+/// Each byte of a word set to `b`.
+#[inline(always)]
+fn bytes(b: u8) -> u64 {
+    b as u64 * 0x0101_0101_0101_0101
+}
+
+/// The low `n` bytes of a word set (n ≤ 8).
+#[inline(always)]
+fn low_bytes(n: usize) -> u64 {
+    if n >= 8 {
+        u64::MAX
+    } else {
+        (1u64 << (8 * n)) - 1
+    }
 }
 
 /// The polygoniser and its reusable scratch. Create once, call [`Mesher::polygonize`] every
@@ -469,9 +492,11 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
     let (o, h) = (ctx.grid.origin, ctx.grid.h);
     // The same expression as `Grid::point` (bit-identical lattice coordinates).
     let xs: [f32; P] = std::array::from_fn(|i| o.x + (ctx.g0[0] + i) as f32 * h);
+    let ys: [f32; P] = std::array::from_fn(|j| o.y + (ctx.g0[1] + j) as f32 * h);
     let mut maker = Maker {
         ctx,
         xs,
+        ys,
         color: ctx.uniform.unwrap_or(crate::field::DEFAULT_COLOR),
         base_x: lower.base[0],
         base_y: lower.base[1],
@@ -483,24 +508,25 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
         base: out.vertex_count,
         deferred: ctx.balls.is_some() || ctx.general.is_some(),
     };
+    // Per layer k, the crossed edges of all its rows as one word per axis (row j in byte j):
+    // x edges between neighbouring bits, y edges between neighbouring bytes, z edges between
+    // layers; only the rows and points of the brick's cells.
+    let (cells_x, points_x) = (bytes(cell_mask), bytes(point_mask));
+    let (rows_in, rows_y) = (low_bytes(ncell[1] + 1), low_bytes(ncell[1]));
     for k in 0..=ncell[2] {
         let z = o.z + (ctx.g0[2] + k) as f32 * h;
-        for j in 0..=ncell[1] {
-            let y = o.y + (ctx.g0[1] + j) as f32 * h;
-            let r = j + P * k;
-            let row = brick.rows[r];
-            let bx = (row ^ row >> 1) & cell_mask;
-            let by = if j < ncell[1] { (row ^ brick.rows[r + 1]) & point_mask } else { 0 };
-            let bz = if k < ncell[2] { (row ^ brick.rows[r + P]) & point_mask } else { 0 };
-            if bx != 0 && !maker.row::<0>(bx, j, k, y, z, brick, faces, out) {
-                return false;
-            }
-            if by != 0 && !maker.row::<1>(by, j, k, y, z, brick, faces, out) {
-                return false;
-            }
-            if bz != 0 && !maker.row::<2>(bz, j, k, y, z, brick, faces, out) {
-                return false;
-            }
+        let layer = brick.layer(k);
+        let wx = (layer ^ layer >> 1) & cells_x & rows_in;
+        let wy = (layer ^ layer >> 8) & points_x & rows_y;
+        let wz = if k < ncell[2] { (layer ^ brick.layer(k + 1)) & points_x & rows_in } else { 0 };
+        if wx != 0 && !maker.layer::<0>(wx, k, z, brick, faces, out) {
+            return false;
+        }
+        if wy != 0 && !maker.layer::<1>(wy, k, z, brick, faces, out) {
+            return false;
+        }
+        if wz != 0 && !maker.layer::<2>(wz, k, z, brick, faces, out) {
+            return false;
         }
     }
     brick.pend_base = maker.base;
@@ -513,8 +539,9 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
 /// What `make_vertices` needs per crossed edge (plain fields: WASM keeps them in locals).
 struct Maker<'c, 'a> {
     ctx: &'c VertexCtx<'a>,
-    /// Lattice x of the brick's points.
+    /// Lattice x and y of the brick's points.
     xs: [f32; P],
+    ys: [f32; P],
     color: [f32; 3],
     /// Slot bases of the face planes normal to x, y, z (see [`Faces`]).
     base_x: usize,
@@ -533,25 +560,28 @@ struct Maker<'c, 'a> {
 }
 
 impl Maker<'_, '_> {
-    /// The crossed edges along AXIS from the points `bits` of row (j, k), at lattice y, z.
+    /// The crossed edges along AXIS from the points `bits` of layer k (bit i + 8j: point
+    /// (i, j)), at lattice z. Bits run in j, then i order: a lower face's slot is read before
+    /// the same slot of the upper face is written.
     ///
     /// An edge along AXIS lies in two face planes, normal to the two other axes (a, b);
     /// `ca`, `cb` are its coordinates along those normals (0: on the lower face, P − 1: on
     /// the upper one) and `sa`, `sb` its slots in the two planes (see [`Faces`]: in-plane
     /// point u + 8v, plus 64 for the second in-plane axis).
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn row<const AXIS: usize>(&mut self, bits: u8, j: usize, k: usize, y: f32, z: f32, brick: &mut BrickScratch, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
+    fn layer<const AXIS: usize>(&mut self, bits: u64, k: usize, z: f32, brick: &mut BrickScratch, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
         let (base_a, base_b, serial_a, serial_b) = match AXIS {
             0 => (self.base_y, self.base_z, self.serial_y, self.serial_z),
             1 => (self.base_x, self.base_z, self.serial_x, self.serial_z),
             _ => (self.base_x, self.base_y, self.serial_x, self.serial_y),
         };
-        let r = j + P * k;
         let mut m = bits;
         while m != 0 {
-            let i = m.trailing_zeros() as usize;
+            let bit = m.trailing_zeros() as usize;
             m &= m - 1;
+            let (i, j) = (bit & (P - 1), bit >> 3);
+            let r = j + P * k;
+            let y = self.ys[j & (P - 1)];
             let (ca, cb, sa, sb) = match AXIS {
                 0 => (j, k, i + P * k, i + P * j),
                 1 => (i, k, j + P * k, P * P + i + P * j),
@@ -645,31 +675,32 @@ fn emit(ncell: [usize; 3], brick: &BrickScratch, out: &mut MeshBuffers) -> bool 
     let max = out.max_triangles();
     let mut t = out.triangle_count;
     let indices = &mut out.indices[..];
+    // A layer's cells at once: rows j (byte j) of layers k and k + 1, and the rows above them.
+    let (points_x, cells) = (bytes(point_mask), bytes(cell_mask) & low_bytes(ncell[1]));
     for k in 0..ncell[2] {
-        for j in 0..ncell[1] {
-            let r = j + P * k;
-            let (r00, r10, r01, r11) = (brick.rows[r], brick.rows[r + 1], brick.rows[r + P], brick.rows[r + P + 1]);
-            let all = r00 & r10 & r01 & r11 & point_mask;
-            let any = (r00 | r10 | r01 | r11) & point_mask;
-            // A cell is mixed when its corner columns differ among the 4 rows, or one column
-            // is all inside and the next all outside.
-            let diff = all ^ any;
-            let mut mixed = (diff | diff >> 1 | (all ^ all >> 1)) & cell_mask;
-            while mixed != 0 {
-                let i = mixed.trailing_zeros() as usize;
-                mixed &= mixed - 1;
-                let case = ((r00 >> i) & 3 | ((r10 >> i) & 3) << 2 | ((r01 >> i) & 3) << 4 | ((r11 >> i) & 3) << 6) as usize;
-                let n = 3 * table.tri_count[case] as usize;
-                if 3 * t + n > 3 * max {
-                    out.triangle_count = t;
-                    return false;
-                }
-                let c3 = 3 * (i + P * r);
-                for (slot, &o) in indices[3 * t..3 * t + n].iter_mut().zip(&slots[case][..n]) {
-                    *slot = brick.edge_vertex[(c3 + o as usize) & (SLOTS3 - 1)];
-                }
-                t += n / 3;
+        let (r00, r01) = (brick.layer(k), brick.layer(k + 1));
+        let (r10, r11) = (r00 >> 8, r01 >> 8);
+        let all = r00 & r10 & r01 & r11 & points_x;
+        let any = (r00 | r10 | r01 | r11) & points_x;
+        // A cell is mixed when its corner columns differ among the 4 rows, or one column is
+        // all inside and the next all outside.
+        let diff = all ^ any;
+        let mut mixed = (diff | diff >> 1 | (all ^ all >> 1)) & cells;
+        while mixed != 0 {
+            let bit = mixed.trailing_zeros() as usize;
+            mixed &= mixed - 1;
+            let case = ((r00 >> bit) & 3 | ((r10 >> bit) & 3) << 2 | ((r01 >> bit) & 3) << 4 | ((r11 >> bit) & 3) << 6) as usize;
+            let n = 3 * table.tri_count[case] as usize;
+            if 3 * t + n > 3 * max {
+                out.triangle_count = t;
+                return false;
             }
+            // Cell (i, j, k) = point bit + 64k.
+            let c3 = 3 * (bit + P * P * k);
+            for (slot, &o) in indices[3 * t..3 * t + n].iter_mut().zip(&slots[case][..n]) {
+                *slot = brick.edge_vertex[(c3 + o as usize) & (SLOTS3 - 1)];
+            }
+            t += n / 3;
         }
     }
     out.triangle_count = t;

@@ -697,8 +697,25 @@ fn emit(ncell: [usize; 3], brick: &BrickScratch, out: &mut MeshBuffers) -> bool 
             }
             // Cell (i, j, k) = point bit + 64k.
             let c3 = 3 * (bit + P * P * k);
-            for (slot, &o) in indices[3 * t..3 * t + n].iter_mut().zip(&slots[case][..n]) {
-                *slot = brick.edge_vertex[(c3 + o as usize) & (SLOTS3 - 1)];
+            let corners = &slots[case];
+            let at = 3 * t;
+            if at + 16 <= indices.len() {
+                // A fixed 8 corners (most cells have 1 or 2 triangles), then 8 more if needed:
+                // no loop whose length changes from cell to cell. Entries past n are written
+                // and then overwritten by the next cell (or lie past the draw range).
+                let run: &mut [u32; 16] = (&mut indices[at..at + 16]).try_into().expect("16 indices");
+                for q in 0..8 {
+                    run[q] = brick.edge_vertex[(c3 + corners[q] as usize) & (SLOTS3 - 1)];
+                }
+                if n > 8 {
+                    for q in 8..16 {
+                        run[q] = brick.edge_vertex[(c3 + corners[q] as usize) & (SLOTS3 - 1)];
+                    }
+                }
+            } else {
+                for (slot, &o) in indices[at..at + n].iter_mut().zip(&corners[..n]) {
+                    *slot = brick.edge_vertex[(c3 + o as usize) & (SLOTS3 - 1)];
+                }
             }
             t += n / 3;
         }

@@ -79,6 +79,22 @@ mod imp {
         pub fn sum(self) -> f32 {
             (f32x4_extract_lane::<0>(self.0) + f32x4_extract_lane::<1>(self.0)) + (f32x4_extract_lane::<2>(self.0) + f32x4_extract_lane::<3>(self.0))
         }
+        /// Lane-wise `self < t` as a 4-bit mask.
+        #[inline(always)]
+        pub fn lt_mask(self, t: F4) -> u32 {
+            i32x4_bitmask(f32x4_lt(self.0, t.0)) as u32
+        }
+        /// Stores 4 points given as x, y, z lanes as 12 interleaved floats (x0 y0 z0 x1 …).
+        #[inline(always)]
+        pub fn store3(x: F4, y: F4, z: F4, s: &mut [f32]) {
+            let (x, y, z) = (x.0, y.0, z.0);
+            let xy_lo = i32x4_shuffle::<0, 4, 1, 5>(x, y);
+            let xy_hi = i32x4_shuffle::<2, 6, 3, 7>(x, y);
+            let yz = i32x4_shuffle::<1, 5, 1, 5>(y, z);
+            F4(i32x4_shuffle::<0, 1, 4, 2>(xy_lo, z)).store(&mut s[0..4]);
+            F4(i32x4_shuffle::<0, 1, 4, 5>(yz, xy_hi)).store(&mut s[4..8]);
+            F4(i32x4_shuffle::<2, 6, 7, 3>(z, xy_hi)).store(&mut s[8..12]);
+        }
     }
 }
 
@@ -158,6 +174,16 @@ mod imp {
         pub fn sum(self) -> f32 {
             (self.0[0] + self.0[1]) + (self.0[2] + self.0[3])
         }
+        #[inline(always)]
+        pub fn lt_mask(self, t: F4) -> u32 {
+            (0..4).fold(0, |m, i| m | ((self.0[i] < t.0[i]) as u32) << i)
+        }
+        #[inline(always)]
+        pub fn store3(x: F4, y: F4, z: F4, s: &mut [f32]) {
+            for i in 0..4 {
+                s[3 * i..3 * i + 3].copy_from_slice(&[x.0[i], y.0[i], z.0[i]]);
+            }
+        }
     }
 }
 
@@ -180,5 +206,9 @@ mod tests {
         assert_eq!(out, [1.0, 2.0, 3.0, 4.0]);
         a.keep_lt(a, F4::splat(3.0)).store(&mut out);
         assert_eq!(out, [1.0, 2.0, 0.0, 0.0]);
+        assert_eq!(a.lt_mask(F4::splat(2.5)), 0b0011);
+        let mut xyz = [0.0; 12];
+        F4::store3(a, a.mul(b), a.add(b), &mut xyz);
+        assert_eq!(xyz, [1.0, 2.0, 3.0, 2.0, 4.0, 4.0, 3.0, 6.0, 5.0, 4.0, 8.0, 6.0]);
     }
 }

@@ -758,11 +758,20 @@ fn flush_kernel<const K: u8>(sources: &[[F4; LANE_FIELDS]], brick: &mut BrickScr
             gz = gz.add(dz.mul(s2));
         }
         let len = gx.mul(gx).add(gy.mul(gy)).add(gz.mul(gz)).sqrt();
-        let (mut nx, mut ny, mut nz, mut ls) = ([0f32; 4], [0f32; 4], [0f32; 4], [0f32; 4]);
-        zero.sub(gx).div(len).store(&mut nx);
-        zero.sub(gy).div(len).store(&mut ny);
-        zero.sub(gz).div(len).store(&mut nz);
+        let (nx, ny, nz) = (zero.sub(gx).div(len), zero.sub(gy).div(len), zero.sub(gz).div(len));
+        let at = 3 * (brick.pend_base + q);
+        if len.gt_mask(zero) & len.lt_mask(F4::splat(f32::INFINITY)) == 0b1111 && at + 12 <= normals.len() {
+            // 4 normals in 3 stores. Past the brick's last vertex (n − q < 4) they land on the
+            // next vertices, which the next brick writes (or past the mesh's end).
+            F4::store3(nx, ny, nz, &mut normals[at..at + 12]);
+            continue;
+        }
+        let (mut nxs, mut nys, mut nzs, mut ls) = ([0f32; 4], [0f32; 4], [0f32; 4], [0f32; 4]);
+        nx.store(&mut nxs);
+        ny.store(&mut nys);
+        nz.store(&mut nzs);
         len.store(&mut ls);
+        let (nx, ny, nz) = (nxs, nys, nzs);
         for k in 0..(n - q).min(4) {
             let mut nv = [nx[k], ny[k], nz[k]];
             if !(ls[k] > 0.0 && ls[k].is_finite()) {

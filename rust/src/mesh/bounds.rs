@@ -1,6 +1,7 @@
 //! Interval bounds on F over a brick: which bricks the surface may cross (the others are
 //! wholly inside or outside and are skipped), and which sources reach a brick at all.
 
+use super::lanes::F4;
 use super::mesher::{grow, Grid, B};
 use crate::field::{Field, Profile, Shape, MAX_GROUPS};
 use glam::Vec3;
@@ -132,15 +133,30 @@ fn box_distances(shape: Shape, lo: Vec3, hi: Vec3) -> (f32, f32) {
 
 /// The sources of `list` whose support reaches the box [lo, hi] into `active` (see
 /// [`may_cross`]); true when there is any.
+///
+/// Branch-free for balls: V8 compiles a scalar float choice (`if x < l …`) to a jump, which
+/// mispredicts here about every other source; the lanes' max is one instruction, and the
+/// list is compacted by index arithmetic.
 pub(super) fn reaching(field: &Field, profiles: &[Profile], list: &[u32], (lo, hi): (Vec3, Vec3), active: &mut Vec<u32>) -> bool {
     active.clear();
+    active.resize(list.len(), 0);
+    let (lo4, hi4, zero) = (F4::new(lo.x, lo.y, lo.z, 0.0), F4::new(hi.x, hi.y, hi.z, 0.0), F4::splat(0.0));
+    let mut n = 0;
     for &i in list {
-        let (near2, _) = box_distances(field.sources()[i as usize].shape, lo, hi);
-        if near2 * (1.0 - 1e-4) < profiles[i as usize].r2 {
-            active.push(i);
-        }
+        let near2 = match field.sources()[i as usize].shape {
+            Shape::Ball(c) => {
+                // Per axis: distance to the box (0 inside its slab); summed x² + y² + z².
+                let c4 = F4::new(c.x, c.y, c.z, 0.0);
+                let d = lo4.sub(c4).max(c4.sub(hi4)).max(zero);
+                d.mul(d).sum()
+            }
+            shape => box_distances(shape, lo, hi).0,
+        };
+        active[n] = i; // n ≤ this entry's index: in bounds
+        n += (near2 * (1.0 - 1e-4) < profiles[i as usize].r2) as usize;
     }
-    !active.is_empty()
+    active.truncate(n);
+    n > 0
 }
 
 /// Whether the surface may cross the brick box [lo, hi]: an interval bound on F from each

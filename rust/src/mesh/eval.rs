@@ -158,10 +158,16 @@ fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], z
         Shape::Ball(c) => {
             let dxs = [xs[0].sub(F4::splat(c.x)), xs[1].sub(F4::splat(c.x))];
             let dx2 = [dxs[0].mul(dxs[0]), dxs[1].mul(dxs[1])];
-            add_rows(out, ys, zs, rows, |h, y, z| {
-                let (dy, dz) = (y - c.y, z - c.z);
-                kernel(dx2[h].add(F4::splat(dy * dy + dz * dz)))
-            });
+            // dy² + dz² once per row (dz² once per layer), splat for both halves.
+            add_rows(
+                out,
+                ys,
+                zs,
+                rows,
+                |z| (z - c.z) * (z - c.z),
+                |y, dz2| F4::splat((y - c.y) * (y - c.y) + dz2),
+                |h, dyz| kernel(dx2[h].add(*dyz)),
+            );
         }
         Shape::Capsule(a, b) => {
             let ab = b - a;
@@ -170,36 +176,49 @@ fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], z
             let (abx, aby, abz, invl) = (F4::splat(ab.x), F4::splat(ab.y), F4::splat(ab.z), F4::splat(inv));
             let apx = [xs[0].sub(F4::splat(a.x)), xs[1].sub(F4::splat(a.x))];
             let (zero, one) = (F4::splat(0.0), F4::splat(1.0));
-            add_rows(out, ys, zs, rows, |h, y, z| {
-                let (apy, apz) = (y - a.y, z - a.z);
-                let dyz = F4::splat(apy * ab.y + apz * ab.z);
-                let t = apx[h].mul(abx).add(dyz).mul(invl).max(zero).min(one);
-                let dx = apx[h].sub(t.mul(abx));
-                let dy = F4::splat(apy).sub(t.mul(aby));
-                let dz = F4::splat(apz).sub(t.mul(abz));
-                kernel(dx.mul(dx).add(dy.mul(dy)).add(dz.mul(dz)))
-            });
+            add_rows(
+                out,
+                ys,
+                zs,
+                rows,
+                |z| z - a.z,
+                |y, apz| {
+                    let apy = y - a.y;
+                    (F4::splat(apy * ab.y + apz * ab.z), F4::splat(apy), F4::splat(apz))
+                },
+                |h, &(dyz, apy, apz)| {
+                    let t = apx[h].mul(abx).add(dyz).mul(invl).max(zero).min(one);
+                    let dx = apx[h].sub(t.mul(abx));
+                    let dy = apy.sub(t.mul(aby));
+                    let dz = apz.sub(t.mul(abz));
+                    kernel(dx.mul(dx).add(dy.mul(dy)).add(dz.mul(dz)))
+                },
+            );
         }
     }
 }
 
-/// Adds `term(h, y, z)` (the 4 lanes of half h of the row at lattice y, z) to `out` over the
-/// reached rows and halves.
+/// Adds `term(h, row)` (the 4 lanes of half h of a row) to `out` over the reached rows and
+/// halves, where `row = per_row(y, per_layer(z))` at lattice y, z: what does not change along
+/// a row is computed once for both halves (V8 does not hoist it on its own).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // j, k index the value rows as well as ys, zs
-fn add_rows(out: &mut [f32; PTS], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, term: impl Fn(usize, f32, f32) -> F4) {
+#[allow(clippy::too_many_arguments)]
+fn add_rows<L: Copy, R>(out: &mut [f32; PTS], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, per_layer: impl Fn(f32) -> L, per_row: impl Fn(f32, L) -> R, term: impl Fn(usize, &R) -> F4) {
     let halves = [rows.x.0, rows.x.1];
     for k in rows.z.0..=rows.z.1 {
         // k, j < P already (the ranges are clamped): the masks change nothing but let the
         // compiler drop the bounds checks.
         let k = k & (P - 1);
+        let layer = per_layer(zs[k]);
         for j in rows.y.0..=rows.y.1 {
             let j = j & (P - 1);
             let row = P * j + P * P * k;
+            let r = per_row(ys[j], layer);
             for h in 0..2 {
                 if halves[h] {
                     let at = &mut out[row + 4 * h..row + 4 * h + 4];
-                    F4::load(at).add(term(h, ys[j], zs[k])).store(at);
+                    F4::load(at).add(term(h, &r)).store(at);
                 }
             }
         }

@@ -506,6 +506,8 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
         serial_z: lower.serial[2],
         own: (lower.own as u64) << 32,
         base: out.vertex_count,
+        next: out.vertex_count,
+        cap: out.max_vertices(),
         deferred: ctx.balls.is_some() || ctx.general.is_some(),
     };
     // Per layer k, the crossed edges of all its rows as one word per axis (row j in byte j):
@@ -519,20 +521,14 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
         let wx = (layer ^ layer >> 1) & cells_x & rows_in;
         let wy = (layer ^ layer >> 8) & points_x & rows_y;
         let wz = if k < ncell[2] { (layer ^ brick.layer(k + 1)) & points_x & rows_in } else { 0 };
-        if wx != 0 && !maker.layer::<0>(wx, k, z, brick, faces, out) {
-            return false;
-        }
-        if wy != 0 && !maker.layer::<1>(wy, k, z, brick, faces, out) {
-            return false;
-        }
-        if wz != 0 && !maker.layer::<2>(wz, k, z, brick, faces, out) {
+        if wx != 0 && !maker.layer::<0>(wx, k, z, brick, faces, out) || wy != 0 && !maker.layer::<1>(wy, k, z, brick, faces, out) || wz != 0 && !maker.layer::<2>(wz, k, z, brick, faces, out) {
+            out.vertex_count = maker.next;
             return false;
         }
     }
+    out.vertex_count = maker.next;
     brick.pend_base = maker.base;
-    if !maker.deferred {
-        brick.pend_n = 0;
-    }
+    brick.pend_n = if maker.deferred { maker.next - maker.base } else { 0 };
     true
 }
 
@@ -555,6 +551,10 @@ struct Maker<'c, 'a> {
     own: u64,
     /// First vertex made by this brick.
     base: usize,
+    /// The next vertex to make (the buffers' count is written back at the end) and the
+    /// buffers' capacity in vertices.
+    next: usize,
+    cap: usize,
     /// Normals come later, 4 at a time (ball lanes).
     deferred: bool,
 }
@@ -623,8 +623,8 @@ impl Maker<'_, '_> {
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn make<const AXIS: usize>(&mut self, i: usize, j: usize, k: usize, y: f32, z: f32, brick: &mut BrickScratch, out: &mut MeshBuffers) -> Option<u32> {
-        let v = out.vertex_count;
-        if v >= out.max_vertices() {
+        let v = self.next;
+        if v >= self.cap {
             return None;
         }
         let pt = i + P * j + P * P * k;
@@ -644,14 +644,13 @@ impl Maker<'_, '_> {
             brick.pend_p[1][q] = p[1];
             brick.pend_p[2][q] = p[2];
             brick.pend_f[q] = (2 * AXIS) as u8 | (v1 > v0) as u8;
-            brick.pend_n = q + 1;
             out.colors[3 * v..3 * v + 3].copy_from_slice(&self.color);
         } else {
             let (n, c) = normal_color(self.ctx, Vec3::from(p), AXIS, v1 > v0);
             out.normals[3 * v..3 * v + 3].copy_from_slice(&n);
             out.colors[3 * v..3 * v + 3].copy_from_slice(&c);
         }
-        out.vertex_count = v + 1;
+        self.next = v + 1;
         Some(v as u32)
     }
 }

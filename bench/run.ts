@@ -34,7 +34,7 @@ const LIBRARIES = `
 | dense solve in the IK (Cholesky of the m×m JJᵀ + λ²I, m = 3 × goals) | nalgebra | a hand-written Cholesky was 1.6× faster at 3×3 and ~5 % at 12×12, but factorising is ~2 % of an iteration: not worth owning |
 | 3-D math (vectors, quaternions) | glam (DVec3/DQuat in the solver, Vec3A/Vec4 lanes with simd128) | |
 | JSON documents | serde + serde_json | precise error positions (line, column) for the messages |
-| marching cubes | hand-written sparse bricks (rust/src/mesh/) | three.js MarchingCubes is the anchor above (6–40× slower by grid and ball count in the table above, dense grid, triangle soup); no crate does sparse bricks with blend groups, shared vertices and analytic normals |
+| marching cubes | hand-written sparse bricks (rust/src/mesh/) | three.js MarchingCubes is the anchor above (about 10× to 55× slower by grid and ball count in the table above, dense grid, triangle soup); no crate does sparse bricks with blend groups, shared vertices and analytic normals |
 | camera, export, import tests | three.js OrbitControls, GLTFExporter, GLTFLoader | |
 | settings panel | lil-gui | |
 | video | the browser's MediaRecorder over canvas.captureStream() | |

@@ -173,8 +173,13 @@ impl FaceValues {
             grow(&mut self.y_owner, ny);
             self.y_owner.resize(ny, (u32::MAX, 0, 0));
         }
-        // Frame 0 never matches a stamp (owners start at frame 0 with no brick u32::MAX).
-        self.frame = self.frame.wrapping_add(1).max(1);
+        self.frame = self.frame.wrapping_add(1);
+        if self.frame == 0 {
+            // Frames would repeat: forget every stamp (frame 0 is never used).
+            self.z_owner.fill((u32::MAX, 0, 0));
+            self.y_owner.fill((u32::MAX, 0, 0));
+            self.frame = 1;
+        }
     }
 }
 

@@ -89,7 +89,7 @@ impl Bounds {
                             for i in range[0].0..=range[0].1 {
                                 let lo = Vec3::new(self.slabs[0][i].0, self.slabs[1][j].0, self.slabs[2][k].0);
                                 let hi = Vec3::new(self.slabs[0][i].1, self.slabs[1][j].1, self.slabs[2][k].1);
-                                let (near2, far2) = box_distances(s.shape, lo, hi);
+                                let (near2, far2) = capsule_box_distances(s.shape, lo, hi);
                                 if near2 >= p.r2 {
                                     continue;
                                 }
@@ -107,36 +107,24 @@ impl Bounds {
     }
 }
 
-/// Squared nearest and farthest distances from a source's core to the box [lo, hi] (for a
-/// capsule, bounds from the box centre's distance ± half the diagonal).
+/// Squared nearest and farthest distances from a capsule's axis to the box [lo, hi]: bounds
+/// from the box centre's distance ± half the diagonal. (Balls split the distance by axis,
+/// see `scatter` and `reaching`.)
 #[inline(always)]
-fn box_distances(shape: Shape, lo: Vec3, hi: Vec3) -> (f32, f32) {
-    match shape {
-        Shape::Ball(c) => {
-            // Per axis: distance to the box (0 inside its slab) and to its far side.
-            // Comparisons, not f32::max (a libm call in WASM).
-            let near = |x: f32, l: f32, h: f32| if x < l { l - x } else if x > h { x - h } else { 0.0 };
-            let far = |x: f32, l: f32, h: f32| if x - l > h - x { x - l } else { h - x };
-            let (nx, ny, nz) = (near(c.x, lo.x, hi.x), near(c.y, lo.y, hi.y), near(c.z, lo.z, hi.z));
-            let (fx, fy, fz) = (far(c.x, lo.x, hi.x), far(c.y, lo.y, hi.y), far(c.z, lo.z, hi.z));
-            (nx * nx + ny * ny + nz * nz, fx * fx + fy * fy + fz * fz)
-        }
-        Shape::Capsule(..) => {
-            let center = (lo + hi) * 0.5;
-            let half_diag = (hi - lo).length() * 0.5;
-            let d = (center - shape.nearest(center)).length();
-            let near = if d > half_diag { d - half_diag } else { 0.0 };
-            (near * near, (d + half_diag) * (d + half_diag))
-        }
-    }
+fn capsule_box_distances(capsule: Shape, lo: Vec3, hi: Vec3) -> (f32, f32) {
+    let center = (lo + hi) * 0.5;
+    let half_diag = (hi - lo).length() * 0.5;
+    let d = (center - capsule.nearest(center)).length();
+    let near = if d > half_diag { d - half_diag } else { 0.0 };
+    (near * near, (d + half_diag) * (d + half_diag))
 }
 
 /// The sources of `list` whose support reaches the box [lo, hi] into `active` (see
 /// [`may_cross`]); true when there is any.
 ///
 /// Branch-free for balls: V8 compiles a scalar float choice (`if x < l …`) to a jump, which
-/// mispredicts here about every other source; the lanes' max is one instruction, and the
-/// list is compacted by index arithmetic.
+/// mispredicts often here (sources lie on all sides of a brick); the lanes' max is one
+/// instruction, and the list is compacted by index arithmetic.
 pub(super) fn reaching(field: &Field, profiles: &[Profile], list: &[u32], (lo, hi): (Vec3, Vec3), active: &mut Vec<u32>) -> bool {
     active.clear();
     active.resize(list.len(), 0);
@@ -150,7 +138,7 @@ pub(super) fn reaching(field: &Field, profiles: &[Profile], list: &[u32], (lo, h
                 let d = lo4.sub(c4).max(c4.sub(hi4)).max(zero);
                 d.mul(d).sum()
             }
-            shape => box_distances(shape, lo, hi).0,
+            capsule => capsule_box_distances(capsule, lo, hi).0,
         };
         active[n] = i; // n ≤ this entry's index: in bounds
         n += (near2 * (1.0 - 1e-4) < profiles[i as usize].r2) as usize;
@@ -173,8 +161,6 @@ pub(super) fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], (lo, 
     let mut present = 0u32;
     let mut negative = false;
     active.clear();
-    let center = (lo + hi) * 0.5;
-    let half_diag = (hi - lo).length() * 0.5;
     // Rounding slack: the bound must never skip a brick the exact evaluation would mesh.
     let slack = 1e-4 * iso;
     for &i in list {
@@ -198,11 +184,7 @@ pub(super) fn may_cross(field: &Field, profiles: &[Profile], list: &[u32], (lo, 
                 let (fx, fy, fz) = (far(c.x, lo.x, hi.x), far(c.y, lo.y, hi.y), far(c.z, lo.z, hi.z));
                 (near2, fx * fx + fy * fy + fz * fz)
             }
-            Shape::Capsule(..) => {
-                let d = (center - s.shape.nearest(center)).length();
-                let near = if d > half_diag { d - half_diag } else { 0.0 };
-                (near * near, (d + half_diag) * (d + half_diag))
-            }
+            capsule => capsule_box_distances(capsule, lo, hi),
         };
         if near2 * (1.0 - 1e-4) < p.r2 {
             active.push(i);

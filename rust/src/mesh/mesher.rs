@@ -92,10 +92,6 @@ impl Default for BrickScratch {
 }
 
 impl BrickScratch {
-    fn next_brick(&mut self) {
-        self.pend_n = 0;
-    }
-
     /// The inside bits of layer k (rows j = 0 … 7 at z = k) as one word: row j in byte j.
     #[inline(always)]
     fn layer(&self, k: usize) -> u64 {
@@ -450,7 +446,6 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
     if count == 0 || count == PTS as u32 {
         return true;
     }
-    brick.next_brick();
     let first = colors[list[0] as usize];
     let uniform = list.iter().all(|&i| colors[i as usize] == first).then_some(first);
     let mut present = 0u32;
@@ -520,6 +515,7 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
     // layers; only the rows and points of the brick's cells.
     let (cells_x, points_x) = (bytes(cell_mask), bytes(point_mask));
     let (rows_in, rows_y) = (low_bytes(ncell[1] + 1), low_bytes(ncell[1]));
+    let mut made = true;
     for k in 0..=ncell[2] {
         let z = o.z + (ctx.g0[2] + k) as f32 * h;
         let layer = brick.layer(k);
@@ -527,14 +523,15 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
         let wy = (layer ^ layer >> 8) & points_x & rows_y;
         let wz = if k < ncell[2] { (layer ^ brick.layer(k + 1)) & points_x & rows_in } else { 0 };
         if wx != 0 && !maker.layer::<0>(wx, k, z, brick, faces, out) || wy != 0 && !maker.layer::<1>(wy, k, z, brick, faces, out) || wz != 0 && !maker.layer::<2>(wz, k, z, brick, faces, out) {
-            out.vertex_count = maker.next;
-            return false;
+            made = false;
+            break;
         }
     }
+    // Also when the buffers filled up: the vertices made so far still get their normals.
     out.vertex_count = maker.next;
     brick.pend_base = maker.base;
     brick.pend_n = if maker.deferred { maker.next - maker.base } else { 0 };
-    true
+    made
 }
 
 /// What `make_vertices` needs per crossed edge (plain fields: WASM keeps them in locals).

@@ -9,6 +9,7 @@ import { MarchingCubes } from 'three/examples/jsm/objects/MarchingCubes.js';
 import { Body } from '../web/src/body.js';
 import { Rig } from '../web/src/rig.js';
 import { loadSkeg } from '../tests/support/wasm-node.js';
+import { MeshPool, threadedBuilt, type ThreadedRawBody } from '../tests/support/threads-node.js';
 import { summarize, table } from './stats.js';
 import { ballAt, ISO, measure, measureSideBySide, strengthFor, SUBTRACT, wasmFrame, type Frame, type RawLike, type Run } from './scene.js';
 
@@ -51,6 +52,11 @@ export default async function metaballs(): Promise<{ title: string; markdown: st
   const { RawBody } = await import('../rust/pkg/skeg.js');
   const simdMake = () => new RawBody(400_000, 800_000) as unknown as RawLike;
   const noSimd = await noSimdFactory();
+  // The threaded build: this thread and one worker thread (the machine's 2 cores). Here the
+  // worker spins between its frames (longer than a three.js frame at 128³): it is awake when
+  // the next frame comes. The sleeping worker is measured after the table.
+  const pool = threadedBuilt() ? await MeshPool.start(1, { spinMs: 400 }) : null;
+  if (!pool) console.warn('no threaded build (rust/pkg-threads): the 2-thread column is n/a');
   const rows: (string | number)[][] = [];
   const medians = new Map<string, number>();
   for (const n of [10, 30]) {
@@ -58,20 +64,31 @@ export default async function metaballs(): Promise<{ title: string; markdown: st
       const frames = res === 128 ? 40 : res === 64 ? 100 : 200;
       const simdRaw = simdMake();
       const plainRaw = noSimd ? noSimd() : null;
+      const threadedRaw = pool ? new pool.skeg.RawBody(400_000, 800_000) : null;
       const impls = [threeFrame(res, n), wasmFrame(simdRaw, res, n)];
+      if (threadedRaw) impls.push(wasmFrame(threadedRaw as unknown as RawLike, res, n, (r) => pool!.mesh(r as unknown as ThreadedRawBody, ISO, 0, res - 3)));
       if (plainRaw) impls.push(wasmFrame(plainRaw, res, n));
-      const [three, wasm, plain] = measureSideBySide(frames, 8, impls) as [Run, Run, Run | undefined];
+      const runs = measureSideBySide(frames, 8, impls);
+      const [three, wasm] = runs as [Run, Run];
+      const threaded = threadedRaw ? runs[2] : undefined;
+      const plain = plainRaw ? runs[threadedRaw ? 3 : 2] : undefined;
       simdRaw.free();
       plainRaw?.free();
+      threadedRaw?.free();
       const t = summarize(three.ms);
       const w = summarize(wasm.ms);
       const p = plain ? summarize(plain.ms) : null;
+      const th = threaded ? summarize(threaded.ms) : null;
+      if (threaded && Math.abs(threaded.triangles - wasm.triangles) > 0.5) throw new Error(`threaded mesh differs: ${threaded.triangles} vs ${wasm.triangles} triangles`);
       medians.set(`${n}/${res}`, w.median);
+      if (th) medians.set(`${n}/${res}/threads`, th.median);
       rows.push([
         `${res}³ / ${n}`,
         `${fmt(t.median)} / ${fmt(t.p95)}`,
         `${fmt(w.median)} / ${fmt(w.p95)}`,
         `**${(t.median / w.median).toFixed(1)}×**`,
+        th ? `${fmt(th.median)} / ${fmt(th.p95)}` : 'n/a',
+        th ? `**${(t.median / th.median).toFixed(1)}×**` : 'n/a',
         p ? `${fmt(p.median)} (simd ${(p.median / w.median).toFixed(2)}×)` : 'n/a',
         Math.round(three.triangles),
         Math.round(wasm.triangles),
@@ -79,6 +96,23 @@ export default async function metaballs(): Promise<{ title: string; markdown: st
       console.log(rows[rows.length - 1]!.join(' | '));
     }
   }
+  await pool?.close();
+
+  // The same with a worker that sleeps between frames (Atomics.wait), woken at each frame.
+  const sleepRows: (string | number)[][] = [];
+  const sleeping = threadedBuilt() ? await MeshPool.start(1, { spinMs: 0 }) : null;
+  for (const res of sleeping ? [64, 128] : []) {
+    const n = 30;
+    const simdRaw = simdMake();
+    const threadedRaw = new sleeping!.skeg.RawBody(400_000, 800_000);
+    const runs = measureSideBySide(res === 128 ? 40 : 100, 8, [threeFrame(res, n), wasmFrame(simdRaw, res, n), wasmFrame(threadedRaw as unknown as RawLike, res, n, (r) => sleeping!.mesh(r as unknown as ThreadedRawBody, ISO, 0, res - 3))]);
+    simdRaw.free();
+    threadedRaw.free();
+    const [t, w, th] = runs.map((r) => summarize(r.ms)) as [ReturnType<typeof summarize>, ReturnType<typeof summarize>, ReturnType<typeof summarize>];
+    sleepRows.push([`${res}³ / ${n}`, `${fmt(t.median)} / ${fmt(t.p95)}`, `${fmt(w.median)} / ${fmt(w.p95)}`, `**${(t.median / w.median).toFixed(1)}×**`, `${fmt(th.median)} / ${fmt(th.p95)}`, `**${(t.median / th.median).toFixed(1)}×**`]);
+    console.log(sleepRows[sleepRows.length - 1]!.join(' | '));
+  }
+  await sleeping?.close();
   const growth = [10, 30].map((n) => `${n} balls: 28→64 ${(medians.get(`${n}/64`)! / medians.get(`${n}/28`)!).toFixed(2)}× (×2.3 res), 64→128 ${(medians.get(`${n}/128`)! / medians.get(`${n}/64`)!).toFixed(2)}× (×2 res)`);
 
   // The penguin's body (public/characters/penguin.json), rest pose, 64 cells along its longest side.
@@ -104,12 +138,21 @@ export default async function metaballs(): Promise<{ title: string; markdown: st
     "(the `three` kernel in three's normalised coordinates and grid: points 1 … res−2 of res³ over [0, 1]³).",
     'Both make positions, normals and per-vertex colours (three.js: `enableColors` on, `enableUvs` off); three.js outputs',
     'a triangle soup, the WASM Body an indexed mesh (each vertex once).',
-    'Frames are interleaved (three.js, WASM, WASM without simd128 on the same balls, the order rotating each frame, after',
+    'WASM, 2 threads: the threaded build (rust/pkg-threads: shared memory, atomics) making each frame in two slabs of brick',
+    'layers, one on the Node main thread and one on a worker thread, welded where they meet (RawBody.polygonizeBegin /',
+    'meshPart / polygonizeFinish; the same triangles as one thread). three.js and the other WASM columns use one thread.',
+    'Frames are interleaved (three.js, WASM, WASM on 2 threads, WASM without simd128 on the same balls, the order rotating each frame, after',
     '8 warm-up frames), so machine noise hits all alike. ms per frame, median / p95; ratio = three.js median / WASM median.',
     '',
-    table(['grid / balls', 'three.js MarchingCubes', 'WASM Body (simd128)', 'ratio', 'WASM without simd128', 'three.js triangles', 'WASM triangles'], rows),
+    table(['grid / balls', 'three.js MarchingCubes', 'WASM Body (simd128)', 'ratio', 'WASM, 2 threads', 'ratio (2 threads)', 'WASM without simd128', 'three.js triangles', 'WASM triangles'], rows),
     '',
     `WASM cost growth: ${growth.join('; ')}.`,
+    '',
+    'WASM on 2 threads with a worker that sleeps between frames (`MeshPool` `spinMs: 0`, woken by `Atomics.notify` at',
+    "each frame while the main thread plans it); the table above keeps the worker spinning between frames (`spinMs: 400`).",
+    'On this VM a vCPU woken from sleep runs slowly for a while, so the sleeping worker gains less:',
+    '',
+    sleepRows.length ? table(['grid / balls', 'three.js MarchingCubes', 'WASM Body (simd128)', 'ratio', 'WASM, 2 threads, sleeping worker', 'ratio (2 threads)'], sleepRows) : '(no threaded build)',
     '',
     "Penguin body (public/characters/penguin.json, rest pose; `place()` + `polygonize()` per frame):",
     '',

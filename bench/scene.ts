@@ -63,7 +63,7 @@ export interface RawLike {
 }
 
 /** Same grid as three.js: points 1 … res−2 of a res³ lattice over [0, 1]³, cell 1/res. */
-export function wasmFrame(raw: RawLike, res: number, n: number): Frame {
+export function wasmFrame(raw: RawLike, res: number, n: number, mesh: (raw: RawLike) => number = (r) => r.polygonize(ISO, 0, res - 3)): Frame {
   const lo = 1 / res;
   const hi = (res - 2) / res;
   raw.setBounds(lo, lo, lo, hi, hi, hi);
@@ -74,6 +74,6 @@ export function wasmFrame(raw: RawLike, res: number, n: number): Frame {
       const [x, y, z] = ballAt(i, time);
       raw.addBall(x, y, z, s, 0, SUBTRACT, 0, 2, -1, 0, 0);
     }
-    return raw.polygonize(ISO, 0, res - 3);
+    return mesh(raw);
   };
 }

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs what the build and the tests need and is missing; fast (a few checks) when all is
 # present. Idempotent. Called by the npm scripts (prestart, pretest, prebench, build).
-#   scripts/setup.sh            Rust wasm32 target, wasm-pack, wasm-bindgen-cli (pinned)
+#   scripts/setup.sh            Rust wasm32 target, wasm-pack, wasm-bindgen-cli (pinned), and
+#                               the pinned nightly with rust-src for the threaded build
+#                               (optional: warns when it cannot be installed)
 #   scripts/setup.sh --browser  the same, plus a Chromium for the browser tests
 # Versions are pinned here and must match rust/Cargo.toml (wasm-bindgen "=0.2.130").
 set -euo pipefail
@@ -38,6 +40,24 @@ else
   # Not --locked: its lockfile wants a crate version the registry lacks (TOOLCHAIN.md).
   say "installing wasm-bindgen-cli $WASM_BINDGEN_VERSION (cargo install, ~4 min)"
   cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
+fi
+
+# The threaded build's nightly (scripts/nightly.sh): optional, so a failure here warns and
+# the rest goes on (the threaded build is then skipped, and its tests say so).
+source "$(dirname "$0")/nightly.sh"
+if nightly_ready; then
+  say "$NIGHTLY (threaded build) with rust-src and wasm32: present"
+else
+  if ! nightly_find; then
+    say "installing $NIGHTLY_PINNED for the threaded build (rustup, minimal profile)"
+    rustup toolchain install "$NIGHTLY_PINNED" --profile minimal || true
+  fi
+  if nightly_find; then
+    say "adding rust-src and the wasm32 target to $NIGHTLY (threaded build)"
+    rustup component add rust-src --toolchain "$NIGHTLY" || true
+    rustup target add wasm32-unknown-unknown --toolchain "$NIGHTLY" || true
+  fi
+  nightly_ready && say "$NIGHTLY (threaded build): ready" || say "warning: no threaded build: $NIGHTLY_MISSING"
 fi
 
 if [ "${1:-}" = "--browser" ]; then

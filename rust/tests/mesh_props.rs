@@ -88,7 +88,8 @@ fn find(parent: &mut [u32], mut x: u32) -> u32 {
 }
 
 fn topology(m: &MeshBuffers, min_area: f32) -> Topology {
-    let nv = m.vertex_count();
+    // A mesh made in parts numbers its vertices over the whole capacity.
+    let nv = if m.part_count() > 1 { m.max_vertices() } else { m.vertex_count() };
     let mut t = Topology::default();
     let mut directed: HashMap<(u32, u32), i32> = HashMap::new();
     let mut parent: Vec<u32> = (0..nv as u32).collect();
@@ -114,7 +115,11 @@ fn topology(m: &MeshBuffers, min_area: f32) -> Topology {
         undirected.insert((x.min(y), x.max(y)), find(&mut parent, x));
     }
     let mut comp: HashMap<u32, (usize, usize, usize)> = HashMap::new();
-    for v in 0..nv as u32 {
+    let made = (0..m.part_count()).flat_map(|q| {
+        let r = m.part(q);
+        r.first_vertex as u32..(r.first_vertex + r.vertices) as u32
+    });
+    for v in made {
         if used[v as usize] {
             comp.entry(find(&mut parent, v)).or_default().0 += 1;
         } else {
@@ -353,6 +358,30 @@ fn steady_state_polygonize_allocates_nothing() {
     assert!(tris > 10_000);
     assert_eq!(n, 0, "allocations in 10 steady-state frames");
     assert_eq!(out.positions().as_ptr(), ptr);
+
+    // A frame made in 3 parts (run here one after the other; threads are the caller's).
+    let in_parts = |mesher: &mut Mesher, f: &Field, out: &mut MeshBuffers| {
+        assert_eq!(mesher.begin(f, &settings, out, 3).unwrap(), 3);
+        for job in mesher.jobs(f, out) {
+            job.run();
+        }
+        let stats = mesher.finish(out);
+        assert!(stats.seam_welds > 0);
+        stats.triangles
+    };
+    for w in 0..3 {
+        frame(&mut f, w as f32 * 0.1);
+        in_parts(&mut mesher, &f, &mut out);
+    }
+    let mut tris = 0;
+    let n = allocations_during(|| {
+        for w in 0..10 {
+            frame(&mut f, 0.2 + w as f32 * 0.01);
+            tris += in_parts(&mut mesher, &f, &mut out);
+        }
+    });
+    assert!(tris > 10_000);
+    assert_eq!(n, 0, "allocations in 10 steady-state frames made in parts");
 }
 
 #[test]
@@ -460,6 +489,100 @@ fn a_reused_mesher_gives_what_a_fresh_one_gives() {
         assert!(out.indices()[..nt] == fresh.indices()[..nt], "frame {frame}: indices differ");
         assert!(out.positions()[..nv] == fresh.positions()[..nv], "frame {frame}: positions differ");
         assert!(out.normals()[..nv] == fresh.normals()[..nv], "frame {frame}: normals differ");
+    }
+}
+
+/// Makes `field` in `n` parts on `n` threads.
+fn polygonize_in_parts(mesher: &mut Mesher, field: &Field, settings: &MeshSettings, out: &mut MeshBuffers, n: usize) -> skeg::mesh::MeshStats {
+    let parts = mesher.begin(field, settings, out, n).unwrap();
+    assert_eq!(parts, n);
+    std::thread::scope(|s| {
+        for job in mesher.jobs(field, out) {
+            s.spawn(move || job.run());
+        }
+    });
+    mesher.finish(out)
+}
+
+/// Each corner of each triangle as (position, normal, colour) bits, triangles rotated to
+/// start at their least corner, sorted.
+fn corner_bits(m: &MeshBuffers) -> Vec<[[u32; 9]; 3]> {
+    let corner = |v: u32| {
+        let v = v as usize;
+        let (c, n, q) = (m.position(v), m.normal(v), &m.colors()[3 * v..3 * v + 3]);
+        [c[0], c[1], c[2], n[0], n[1], n[2], q[0], q[1], q[2]].map(f32::to_bits)
+    };
+    let mut tris: Vec<[[u32; 9]; 3]> = m
+        .triangles()
+        .map(|t| {
+            let mut c = t.map(corner);
+            let first = (0..3).min_by_key(|&i| c[i]).unwrap();
+            c.rotate_left(first);
+            c
+        })
+        .collect();
+    tris.sort_unstable();
+    tris
+}
+
+#[test]
+fn a_frame_made_in_parts_on_threads_equals_one_made_whole() {
+    // 30 balls of the three.js kernel, and a body with capsules, groups that do not blend,
+    // colours and a negative source: the same triangles, normals and colours, closed across
+    // the slabs (every seam vertex welded to the one below: no more open edges than the
+    // whole mesh has).
+    // The three.js example's scene (bench/scene.ts) at time 1.
+    let mut balls = Field::new();
+    let strength = 1.2 / ((30f32.sqrt() - 1.0) / 4.0 + 1.0);
+    for i in 0..30 {
+        let (fi, time) = (i as f32, 1.0f32);
+        let c = Vec3::new(
+            (fi + 1.26 * time * (1.03 + 0.5 * (0.21 * fi).cos())).sin() * 0.27 + 0.5,
+            (fi + 1.12 * time * (1.22 + 0.1424 * fi).cos()).cos().abs() * 0.77,
+            (fi + 1.32 * time * 0.1 * (0.92 + 0.53 * fi).sin()).cos() * 0.27 + 0.5,
+        );
+        balls.add(Source::three_ball(c, strength, 12.0)).unwrap();
+    }
+    let three = |res: u32| MeshSettings { iso: 80.0, resolution: Resolution::Cells(res - 3), bounds: Some((Vec3::splat(1.0 / res as f32), Vec3::splat((res - 2) as f32 / res as f32))) };
+    let mut body = Field::with_groups(&["body", "left", "right"]).unwrap();
+    body.add(Source::capsule(Vec3::new(0.0, -0.3, 0.0), Vec3::new(0.0, 0.35, 0.05), 1.0, 0.35)).unwrap();
+    body.add(Source::ball(Vec3::new(-0.09, -0.55, 0.05), 1.0, 0.2).in_group(1)).unwrap();
+    body.add(Source::ball(Vec3::new(0.09, -0.55, 0.05), 1.0, 0.2).in_group(2)).unwrap();
+    body.add(Source::ball(Vec3::new(0.0, 0.1, 0.3), -0.4, 0.15)).unwrap();
+    body.set_blend(0, 1).unwrap();
+    body.set_blend(0, 2).unwrap();
+    for (name, field, settings) in [
+        ("balls 64", &balls, three(64)),
+        ("balls 128", &balls, three(128)),
+        ("body", &body, MeshSettings::new(0.5, Resolution::CellSize(0.012))),
+    ] {
+        let whole = polygonize(field, settings);
+        let expected = corner_bits(&whole);
+        // The balls' box cuts the surface at its floor: those edges are open in both.
+        let open = topology(&whole, 0.0).bad_edges;
+        assert_eq!(open == 0, name == "body", "{name}: {open} open edges");
+        assert!(expected.len() > 5_000, "{name}: {} triangles", expected.len());
+        let mut mesher = Mesher::new();
+        let mut out = MeshBuffers::new(400_000, 800_000).unwrap();
+        for n in [2, 3, 4, 2] {
+            let stats = polygonize_in_parts(&mut mesher, field, &settings, &mut out, n);
+            assert!(!stats.overflow, "{name} in {n}");
+            assert_eq!(out.part_count(), n);
+            assert_eq!(stats.triangles, whole.triangle_count(), "{name} in {n} parts");
+            assert!(stats.seam_welds > 0, "{name} in {n}: the surface crosses the slabs");
+            assert_eq!(stats.vertices, whole.vertex_count() + stats.seam_welds, "{name} in {n}: one copy per weld left over");
+            assert!(corner_bits(&out) == expected, "{name} in {n} parts: different triangles, normals or colours");
+            let t = topology(&out, 0.0);
+            assert_eq!(t.bad_edges, open, "{name} in {n}: {t:?}");
+            assert_eq!(t.unused_vertices, stats.seam_welds, "{name} in {n}");
+            // Each part's triangles use its own vertices or, on the seam, the part below's.
+            for q in 0..n {
+                let r = out.part(q);
+                let lowest = if q > 0 { out.part(q - 1).first_vertex } else { 0 };
+                let ids = &out.indices()[3 * r.first_triangle..3 * (r.first_triangle + r.triangles)];
+                assert!(ids.iter().all(|&v| (lowest..r.first_vertex + r.vertices).contains(&(v as usize))), "{name} in {n}: part {q}");
+            }
+        }
     }
 }
 

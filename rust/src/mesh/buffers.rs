@@ -9,6 +9,10 @@
 /// `triangle_count()` triangles are valid. When a mesh does not fit, the mesher stops at the
 /// last complete cell and sets [`MeshBuffers::overflow`]: the output is a valid (partial)
 /// mesh, never corrupt indices.
+///
+/// A mesh made in parts (see [`crate::mesh::Mesher::begin`]) lies in up to [`MAX_PARTS`]
+/// ranges: part p owns vertices and triangles from [`MeshBuffers::part`]`(p)`, 1/n of the
+/// capacity each. A one-part mesh starts at 0.
 #[derive(Debug, Clone)]
 pub struct MeshBuffers {
     pub(crate) positions: Vec<f32>,
@@ -18,6 +22,57 @@ pub struct MeshBuffers {
     pub(crate) vertex_count: usize,
     pub(crate) triangle_count: usize,
     pub(crate) overflow: bool,
+    pub(crate) parts: [PartRange; MAX_PARTS],
+    pub(crate) part_count: usize,
+}
+
+/// Most parts a mesh is made in (threads).
+pub const MAX_PARTS: usize = 4;
+
+/// Where one part of a mesh lies in the buffers: its first vertex and triangle and how many
+/// it made.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PartRange {
+    pub first_vertex: usize,
+    pub vertices: usize,
+    pub first_triangle: usize,
+    pub triangles: usize,
+}
+
+/// One part's window on the buffers: what the mesher writes through. Vertex numbers in the
+/// indices are global (`first_vertex` + the local number).
+pub(crate) struct Out<'a> {
+    pub(crate) positions: &'a mut [f32],
+    pub(crate) normals: &'a mut [f32],
+    pub(crate) colors: &'a mut [f32],
+    pub(crate) indices: &'a mut [u32],
+    /// Vertices and triangles made (local counts).
+    pub(crate) vertex_count: usize,
+    pub(crate) triangle_count: usize,
+    pub(crate) first_vertex: u32,
+}
+
+impl Out<'_> {
+    pub(crate) fn max_vertices(&self) -> usize {
+        self.positions.len() / 3
+    }
+
+    pub(crate) fn max_triangles(&self) -> usize {
+        self.indices.len() / 3
+    }
+}
+
+/// The first `len` items of `s`, which keeps the rest.
+fn take<'a, T>(s: &mut &'a mut [T], len: usize) -> &'a mut [T] {
+    let (a, b) = std::mem::take(s).split_at_mut(len);
+    *s = b;
+    a
+}
+
+/// Part p of n of `len` items: (first, count).
+fn share(len: usize, p: usize, n: usize) -> (usize, usize) {
+    let first = len * p / n;
+    (first, len * (p + 1) / n - first)
 }
 
 impl MeshBuffers {
@@ -42,6 +97,8 @@ impl MeshBuffers {
             vertex_count: 0,
             triangle_count: 0,
             overflow: false,
+            parts: [PartRange::default(); MAX_PARTS],
+            part_count: 1,
         })
     }
 
@@ -50,6 +107,52 @@ impl MeshBuffers {
         self.vertex_count = 0;
         self.triangle_count = 0;
         self.overflow = false;
+        self.parts = [PartRange::default(); MAX_PARTS];
+        self.part_count = 1;
+    }
+
+    /// Empties the mesh and cuts the buffers into `n` (1 ..= MAX_PARTS) equal parts.
+    pub(crate) fn reset_parts(&mut self, n: usize) {
+        self.reset();
+        self.part_count = n;
+        for p in 0..n {
+            let (first_vertex, _) = share(self.max_vertices(), p, n);
+            let (first_triangle, _) = share(self.max_triangles(), p, n);
+            self.parts[p] = PartRange { first_vertex, vertices: 0, first_triangle, triangles: 0 };
+        }
+    }
+
+    /// The windows of the parts (see [`MeshBuffers::reset_parts`]); those past the part count
+    /// are empty.
+    pub(crate) fn windows(&mut self) -> [Out<'_>; MAX_PARTS] {
+        let (n, nv, nt) = (self.part_count, self.max_vertices(), self.max_triangles());
+        let (mut pos, mut nor, mut col, mut ind) = (&mut self.positions[..], &mut self.normals[..], &mut self.colors[..], &mut self.indices[..]);
+        std::array::from_fn(|p| {
+            let ((v0, v), (_, t)) = if p < n { (share(nv, p, n), share(nt, p, n)) } else { ((nv, 0), (nt, 0)) };
+            let (positions, normals, colors) = (take(&mut pos, 3 * v), take(&mut nor, 3 * v), take(&mut col, 3 * v));
+            let indices = take(&mut ind, 3 * t);
+            Out { positions, normals, colors, indices, vertex_count: 0, triangle_count: 0, first_vertex: v0 as u32 }
+        })
+    }
+
+    /// Records what the parts made (counts from their windows).
+    pub(crate) fn set_made(&mut self, p: usize, vertices: usize, triangles: usize, overflow: bool) {
+        self.parts[p].vertices = vertices;
+        self.parts[p].triangles = triangles;
+        self.overflow |= overflow;
+        self.vertex_count = self.parts[..self.part_count].iter().map(|r| r.vertices).sum();
+        self.triangle_count = self.parts[..self.part_count].iter().map(|r| r.triangles).sum();
+    }
+
+    /// How many parts the last mesh was made in (1 unless [`crate::mesh::Mesher::begin`]
+    /// split it).
+    pub fn part_count(&self) -> usize {
+        self.part_count
+    }
+
+    /// Where part `p` lies (see [`MeshBuffers`]).
+    pub fn part(&self, p: usize) -> PartRange {
+        self.parts[p]
     }
 
     pub fn max_vertices(&self) -> usize {
@@ -60,10 +163,12 @@ impl MeshBuffers {
         self.indices.len() / 3
     }
 
+    /// Vertices made, over all parts (with one part: the first `vertex_count` vertices).
     pub fn vertex_count(&self) -> usize {
         self.vertex_count
     }
 
+    /// Triangles made, over all parts (with one part: the first `triangle_count` triangles).
     pub fn triangle_count(&self) -> usize {
         self.triangle_count
     }
@@ -93,9 +198,9 @@ impl MeshBuffers {
         &self.indices
     }
 
-    /// The valid triangles.
+    /// The valid triangles (of every part).
     pub fn triangles(&self) -> impl Iterator<Item = [u32; 3]> + '_ {
-        self.indices[..3 * self.triangle_count].chunks_exact(3).map(|t| [t[0], t[1], t[2]])
+        self.parts[..self.part_count].iter().flat_map(|r| self.indices[3 * r.first_triangle..3 * (r.first_triangle + r.triangles)].chunks_exact(3).map(|t| [t[0], t[1], t[2]]))
     }
 
     /// Vertex `i`'s position.

@@ -88,3 +88,14 @@ impl Lower {
         lower
     }
 }
+
+impl Faces {
+    /// The slots brick `b` left on its upper z face (column `column` = bi + nbx · bj) when it
+    /// marched this frame and is still that plane's last writer: its serial and the plane's
+    /// 128 slots (a slot holds a vertex of `b` when its upper half is that serial).
+    pub(super) fn upper_z(&self, column: usize, b: usize) -> Option<(u32, &[u64])> {
+        let plane = 1 + self.nbx + column;
+        let (owner, serial) = *self.owner.get(plane)?;
+        (owner == b as u32 && serial > self.frame_start).then(|| (serial, &self.slots[plane * FACE..plane * FACE + FACE]))
+    }
+}

@@ -5,6 +5,7 @@ use super::eval::{evaluate, upper_faces, FACE_POINTS};
 use super::faces::{Faces, Lower};
 use super::lanes::F4;
 use super::tables::{case_table, EDGES, MAX_TRIANGLES};
+use super::buffers::{Out, MAX_PARTS};
 use super::{MeshBuffers, MeshSettings, MeshStats, Resolution, MAX_CELLS_PER_AXIS};
 use crate::field::{Field, Kernel, Profile, Shape, MAX_GROUPS};
 use glam::Vec3;
@@ -20,6 +21,8 @@ pub(super) const PTS: usize = P * P * P;
 const CORNER: [usize; 8] = [0, 1, P, P + 1, P * P, P * P + 1, P * P + P, P * P + P + 1];
 /// Index step along each axis.
 const STEP: [usize; 3] = [1, P, P * P];
+/// A brick's weight in the slab split, besides one per source in its bin.
+const WEIGHT_BRICK: u32 = 4;
 /// Most bricks in a grid.
 pub(super) const MAX_BRICKS: usize = 1 << 21;
 /// Interpolation parameters are kept this far from the corners so no triangle collapses.
@@ -119,14 +122,50 @@ fn low_bytes(n: usize) -> u64 {
 /// The polygoniser and its reusable scratch. Create once, call [`Mesher::polygonize`] every
 /// frame: after the first calls have sized the scratch, it allocates nothing. Cloning copies
 /// the scratch (a fresh `Mesher::new()` is as good).
+///
+/// A frame can also be made in parts on several threads: [`Mesher::begin`] plans it and cuts
+/// the grid into slabs of brick layers, [`Mesher::jobs`] hands out one job per slab (each
+/// writes its own range of the buffers), [`Mesher::finish`] welds the vertices where slabs
+/// meet and sums the statistics. The mesh is the same as one `polygonize` makes, up to the
+/// order of vertices and triangles.
 #[derive(Default, Clone)]
 pub struct Mesher {
+    shared: Shared,
+    parts: Vec<Part>,
+}
+
+/// What every part reads: per-source data, the bins, the bounds and the plan of the frame.
+#[derive(Default, Clone)]
+struct Shared {
     profiles: Vec<Profile>,
     colors: Vec<[f32; 3]>,
     support: Vec<(Vec3, Vec3)>,
     brick_range: Vec<[u16; 6]>,
     brick_start: Vec<u32>,
     brick_list: Vec<u32>,
+    /// Interval bounds of all bricks at once (one blend set).
+    bounds: Bounds,
+    plan: Option<Plan>,
+    /// Bricks to march per layer (the weights that cut the slabs).
+    layer_weight: Vec<u32>,
+}
+
+/// One frame's lattice and settings.
+#[derive(Clone, Copy)]
+struct Plan {
+    grid: Grid,
+    iso: f32,
+    /// One blend set: the bounds were scattered for all bricks at once.
+    scattered: bool,
+    all_positive: bool,
+    stats: MeshStats,
+}
+
+/// The scratch of one slab of brick layers (one per thread).
+#[derive(Default, Clone)]
+struct Part {
+    /// Brick layers [first, end).
+    layers: (usize, usize),
     /// The current brick's sources that reach it (see [`may_cross`]).
     active: Vec<u32>,
     faces: Faces,
@@ -135,16 +174,39 @@ pub struct Mesher {
     lanes: Vec<[F4; LANE_FIELDS]>,
     /// The current brick's sources as lanes for the general normal path (see [`SourceLane`]).
     general: Vec<SourceLane>,
-    /// Interval bounds of all bricks at once (one blend set).
-    bounds: Bounds,
     /// F on the upper faces of evaluated one-group bricks, for the bricks above (see
     /// [`evaluate`]).
     values_up: FaceValues,
+    /// Vertices this part made on the lower z faces of its first layer (slots as in
+    /// [`Faces`], u32::MAX: none), per brick column, for the weld with the slab below;
+    /// `seam_frame`: the frame each column was written.
+    seam: Vec<[u32; 2 * P * P]>,
+    seam_frame: Vec<u32>,
+    /// Vertices and triangles made in the first layer (local counts).
+    first_layer: (usize, usize),
+    /// The last run's counts and whether it ran out of room.
+    made: (usize, usize, bool),
+    stats: MeshStats,
+    remap: Vec<u32>,
 }
 
-/// F on the upper z faces of the last layer of bricks (one per brick column) and the upper
-/// y faces of the last row (one per x), each with the brick that wrote it, the frame and the
-/// brick's group: a brick takes a face only from its neighbour below, evaluated this frame.
+/// One slab of a frame made in parts, ready to run on any thread ([`Job::run`]).
+pub struct Job<'a> {
+    shared: &'a Shared,
+    field: &'a Field,
+    part: &'a mut Part,
+    out: Out<'a>,
+    seam: bool,
+}
+
+impl Job<'_> {
+    /// Meshes the slab into its range of the buffers.
+    pub fn run(mut self) {
+        let made = self.part.run(self.shared, self.field, self.seam, &mut self.out);
+        self.part.made = (self.out.vertex_count, self.out.triangle_count, !made);
+    }
+}
+
 #[derive(Default, Clone)]
 struct FaceValues {
     z: Vec<[f32; FACE_POINTS]>,
@@ -181,7 +243,7 @@ impl FaceValues {
 
 impl std::fmt::Debug for Mesher {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Mesher").field("sources", &self.profiles.len()).finish()
+        f.debug_struct("Mesher").field("sources", &self.shared.profiles.len()).field("parts", &self.parts.len()).finish()
     }
 }
 
@@ -190,90 +252,246 @@ impl Mesher {
         Mesher::default()
     }
 
-    /// Polygonises `field` into `out` (reset first).
+    /// Polygonises `field` into `out` (reset first), on this thread.
     ///
     /// # Errors
     /// Invalid settings, or a grid larger than [`MAX_CELLS_PER_AXIS`] along an axis (use a
     /// larger cell size). `out` is then empty.
     pub fn polygonize(&mut self, field: &Field, settings: &MeshSettings, out: &mut MeshBuffers) -> Result<MeshStats, String> {
+        self.begin(field, settings, out, 1)?;
+        for job in self.jobs(field, out) {
+            job.run();
+        }
+        Ok(self.finish(out))
+    }
+
+    /// Plans a frame to be made in up to `parts` (1 ..= [`MAX_PARTS`]) slabs: resets `out`,
+    /// derives the grid, bins the sources, bounds the bricks and cuts the brick layers into
+    /// slabs of about equal work. Returns the number of slabs (fewer when the grid has fewer
+    /// layers; 0 when there is nothing to mesh). Then run every one of [`Mesher::jobs`] and
+    /// call [`Mesher::finish`], with the same field and buffers.
+    ///
+    /// # Errors
+    /// As [`Mesher::polygonize`]; `out` is then empty.
+    pub fn begin(&mut self, field: &Field, settings: &MeshSettings, out: &mut MeshBuffers, parts: usize) -> Result<usize, String> {
         out.reset();
+        let sh = &mut self.shared;
+        sh.plan = None;
         settings.validate()?;
-        self.prepare(field);
-        let Some(grid) = self.grid(field, settings)? else {
-            return Ok(MeshStats::default());
+        sh.prepare(field);
+        let Some(grid) = sh.grid(field, settings)? else {
+            return Ok(0);
         };
-        let mut stats = MeshStats {
-            cells: grid.cells,
-            cell_size: grid.h,
-            bricks: grid.bricks.iter().product(),
-            ..MeshStats::default()
-        };
-        self.bin(&grid);
-        self.faces.begin(grid.bricks);
-        self.values_up.begin(grid.bricks);
-        let frame = self.values_up.frame;
-        let mut brick = self.brick.take().unwrap_or_default();
-        let iso = settings.iso;
-        let all_positive = field.sources().iter().all(|s| s.strength > 0.0);
-        // With one blend set, F is a plain sum: the bound is computed for all bricks at once,
-        // source by source (cheaper than brick by brick).
+        let stats = MeshStats { cells: grid.cells, cell_size: grid.h, bricks: grid.bricks.iter().product(), ..MeshStats::default() };
+        sh.bin(&grid);
         let scattered = field.blend_sets().len() == 1;
         if scattered {
-            self.bounds.scatter(field, &self.profiles, &self.brick_range, &grid);
+            // With one blend set, F is a plain sum: the bound is computed for all bricks at
+            // once, source by source (cheaper than brick by brick).
+            sh.bounds.scatter(field, &sh.profiles, &sh.brick_range, &grid);
         }
-        let slack = 1e-4 * iso;
+        let iso = settings.iso;
+        sh.plan = Some(Plan { grid, iso, scattered, all_positive: field.sources().iter().all(|s| s.strength > 0.0), stats });
+        // Slabs of about equal weight: per layer, the bricks some source touches (and, with
+        // scattered bounds, that the bound does not skip), each a fixed cost plus one per
+        // source in its bin.
         let [nbx, nby, nbz] = grid.bricks;
-        'all: for bk in 0..nbz {
+        let n = parts.clamp(1, MAX_PARTS).min(nbz);
+        sh.layer_weight.clear();
+        let slack = 1e-4 * iso;
+        for bk in 0..nbz {
+            let mut w = 0;
+            for b in nbx * nby * bk..nbx * nby * (bk + 1) {
+                let sources = sh.brick_start[b + 1] - sh.brick_start[b];
+                if sources > 0 && (!scattered || sh.bounds.up[b] > iso - slack && sh.bounds.down[b] <= iso + slack) {
+                    w += WEIGHT_BRICK + sources;
+                }
+            }
+            sh.layer_weight.push(w);
+        }
+        if self.parts.len() < n {
+            self.parts.resize_with(n, Part::default);
+        }
+        let total: u64 = sh.layer_weight.iter().map(|&w| w as u64).sum();
+        let (mut at, mut acc) = (0, 0u64);
+        for p in 0..n {
+            let start = at;
+            if p + 1 == n {
+                at = nbz;
+            } else {
+                // Leave at least one layer for each later slab.
+                let goal = total * (p as u64 + 1) / n as u64;
+                while at < nbz - (n - 1 - p) && (at == start || acc + (sh.layer_weight[at] as u64) / 2 < goal) {
+                    acc += sh.layer_weight[at] as u64;
+                    at += 1;
+                }
+            }
+            self.parts[p].layers = (start, at);
+        }
+        out.reset_parts(n);
+        Ok(n)
+    }
+
+    /// The slabs planned by [`Mesher::begin`], one job each (run them on any threads, each
+    /// once). Empty when there is nothing to mesh.
+    pub fn jobs<'a>(&'a mut self, field: &'a Field, out: &'a mut MeshBuffers) -> impl Iterator<Item = Job<'a>> {
+        let n = if self.shared.plan.is_some() { out.part_count() } else { 0 };
+        let shared = &self.shared;
+        self.parts.iter_mut().zip(out.windows()).take(n).enumerate().map(move |(p, (part, out))| Job { shared, field, part, out, seam: p > 0 })
+    }
+
+    /// Ends a frame made by [`Mesher::begin`] and its jobs: welds each slab's first-layer
+    /// vertices to the ones the slab below made on the same edges, records the counts in
+    /// `out` and returns the statistics.
+    pub fn finish(&mut self, out: &mut MeshBuffers) -> MeshStats {
+        let Some(plan) = self.shared.plan else {
+            return MeshStats::default();
+        };
+        let n = out.part_count();
+        let mut stats = plan.stats;
+        for p in 0..n {
+            let part = &self.parts[p];
+            let (v, t, overflow) = part.made;
+            out.set_made(p, v, t, overflow);
+            stats.bricks_touched += part.stats.bricks_touched;
+            stats.bricks_evaluated += part.stats.bricks_evaluated;
+            stats.faces_copied += part.stats.faces_copied;
+        }
+        for p in 1..n {
+            stats.seam_welds += self.weld(p, &plan.grid, out);
+        }
+        stats.vertices = out.vertex_count();
+        stats.triangles = out.triangle_count();
+        stats.overflow = out.overflow();
+        stats
+    }
+
+    /// Points part p's first-layer triangles at the vertices part p − 1 made on the shared
+    /// edges (its own copies stay in the buffers, unused). Returns how many were welded.
+    fn weld(&mut self, p: usize, grid: &Grid, out: &mut MeshBuffers) -> usize {
+        let [nbx, nby, _] = grid.bricks;
+        let (below, above) = self.parts.split_at_mut(p);
+        let (below, part) = (&below[p - 1], &mut above[0]);
+        let range = out.part(p);
+        let (nv, nt) = part.first_layer;
+        let layer = part.layers.0;
+        part.remap.clear();
+        grow(&mut part.remap, nv);
+        part.remap.extend((0..nv as u32).map(|v| v + range.first_vertex as u32));
+        let mut welds = 0;
+        for c in 0..nbx * nby {
+            if part.seam_frame.get(c) != Some(&part.values_up.frame) {
+                continue;
+            }
+            let Some((serial, slots)) = below.faces.upper_z(c, c + nbx * nby * (layer - 1)) else { continue };
+            for (s, &mine) in part.seam[c].iter().enumerate() {
+                let theirs = slots[s];
+                if mine != u32::MAX && (theirs >> 32) as u32 == serial {
+                    let local = mine as usize - range.first_vertex;
+                    // An edge on a column's side is in both columns' tables: count it once.
+                    if local < nv && part.remap[local] == mine {
+                        part.remap[local] = theirs as u32;
+                        welds += 1;
+                    }
+                }
+            }
+        }
+        if welds > 0 {
+            for i in &mut out.indices[3 * range.first_triangle..3 * (range.first_triangle + nt)] {
+                let local = (*i as usize).wrapping_sub(range.first_vertex);
+                if local < nv {
+                    *i = part.remap[local];
+                }
+            }
+        }
+        welds
+    }
+}
+
+impl Part {
+    /// Meshes this part's brick layers into `out`. False when the buffers filled up.
+    fn run(&mut self, shared: &Shared, field: &Field, seam: bool, out: &mut Out) -> bool {
+        let plan = shared.plan.as_ref().expect("a planned frame");
+        let grid = plan.grid;
+        let iso = plan.iso;
+        let slack = 1e-4 * iso;
+        self.faces.begin(grid.bricks);
+        self.values_up.begin(grid.bricks);
+        self.stats = MeshStats::default();
+        self.first_layer = (0, 0);
+        let frame = self.values_up.frame;
+        let mut brick = self.brick.take().unwrap_or_default();
+        let [nbx, nby, _] = grid.bricks;
+        if seam && self.seam.len() < nbx * nby {
+            grow(&mut self.seam, nbx * nby);
+            self.seam.resize(nbx * nby, [u32::MAX; 2 * P * P]);
+            grow(&mut self.seam_frame, nbx * nby);
+            self.seam_frame.resize(nbx * nby, 0);
+        }
+        let mut made = true;
+        'all: for bk in self.layers.0..self.layers.1 {
             for bj in 0..nby {
                 for bi in 0..nbx {
                     let b = bi + nbx * (bj + nby * bk);
-                    let (s0, s1) = (self.brick_start[b] as usize, self.brick_start[b + 1] as usize);
+                    let (s0, s1) = (shared.brick_start[b] as usize, shared.brick_start[b + 1] as usize);
                     if s0 == s1 {
                         continue;
                     }
-                    stats.bricks_touched += 1;
+                    self.stats.bricks_touched += 1;
                     let g0 = [bi * B, bj * B, bk * B];
                     let ncell = [0, 1, 2].map(|a| B.min(grid.cells[a] as usize - g0[a]));
                     let lo = grid.point(g0);
                     let hi = grid.point([g0[0] + ncell[0], g0[1] + ncell[1], g0[2] + ncell[2]]);
-                    let list = &self.brick_list[s0..s1];
-                    let crosses = if scattered {
-                        self.bounds.up[b] > iso - slack && self.bounds.down[b] <= iso + slack && reaching(field, &self.profiles, list, (lo, hi), &mut self.active)
+                    let list = &shared.brick_list[s0..s1];
+                    let crosses = if plan.scattered {
+                        shared.bounds.up[b] > iso - slack && shared.bounds.down[b] <= iso + slack && reaching(field, &shared.profiles, list, (lo, hi), &mut self.active)
                     } else {
-                        may_cross(field, &self.profiles, list, (lo, hi), iso, all_positive, &mut self.active)
+                        may_cross(field, &shared.profiles, list, (lo, hi), iso, plan.all_positive, &mut self.active)
                     };
                     if !crosses {
                         continue;
                     }
                     let list = &self.active[..];
-                    stats.bricks_evaluated += 1;
+                    self.stats.bricks_evaluated += 1;
                     let (zi, yi) = (bi + nbx * bj, bi);
                     let up = &mut self.values_up;
                     let below = |owner: (u32, u32, u8), face, nb: usize| (owner.0 == nb as u32 && owner.1 == frame).then_some((face, owner.2));
                     let below_z = if bk > 0 { below(up.z_owner[zi], &up.z[zi], b - nbx * nby) } else { None };
                     let below_y = if bj > 0 { below(up.y_owner[yi], &up.y[yi], b - nbx) } else { None };
-                    let (group, copied) = evaluate(field, &self.profiles, &self.support, list, &grid, g0, (below_z, below_y), &mut brick);
-                    stats.faces_copied += copied;
+                    let (group, copied) = evaluate(field, &shared.profiles, &shared.support, list, &grid, g0, (below_z, below_y), &mut brick);
+                    self.stats.faces_copied += copied;
                     if let Some(g) = group {
                         upper_faces(&brick.value, &mut up.z[zi], &mut up.y[yi]);
                         up.z_owner[zi] = (b as u32, frame, g);
                         up.y_owner[yi] = (b as u32, frame, g);
                     }
                     let at = Brick { index: b, pos: [bi, bj, bk], g0, ncell };
-                    if !march(field, &self.profiles, &self.colors, list, &grid, at, iso, &mut brick, (&mut self.lanes, &mut self.general), &mut self.faces, out) {
-                        out.overflow = true;
+                    let seam = if seam && bk == self.layers.0 && bk > 0 {
+                        self.seam_frame[zi] = frame;
+                        self.seam[zi].fill(u32::MAX);
+                        Some(&mut self.seam[zi])
+                    } else {
+                        None
+                    };
+                    if !march(field, &shared.profiles, &shared.colors, list, &grid, at, iso, &mut brick, (&mut self.lanes, &mut self.general), &mut self.faces, seam, out) {
+                        made = false;
                         break 'all;
                     }
                 }
             }
+            if bk == self.layers.0 {
+                self.first_layer = (out.vertex_count, out.triangle_count);
+            }
+        }
+        if !made && self.first_layer == (0, 0) {
+            self.first_layer = (out.vertex_count, out.triangle_count);
         }
         self.brick = Some(brick);
-        stats.vertices = out.vertex_count;
-        stats.triangles = out.triangle_count;
-        stats.overflow = out.overflow;
-        Ok(stats)
+        made
     }
+}
 
+impl Shared {
     fn prepare(&mut self, field: &Field) {
         self.profiles.clear();
         self.support.clear();
@@ -433,7 +651,7 @@ const EDGE_SLOT: [usize; 12] = {
 /// the table. False when the buffers are full (the brick's triangles are then dropped whole,
 /// so the output stays a valid mesh).
 #[allow(clippy::too_many_arguments)]
-fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, at: Brick, iso: f32, brick: &mut BrickScratch, (lanes, general): (&mut Vec<[F4; LANE_FIELDS]>, &mut Vec<SourceLane>), faces: &mut Faces, out: &mut MeshBuffers) -> bool {
+fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, at: Brick, iso: f32, brick: &mut BrickScratch, (lanes, general): (&mut Vec<[F4; LANE_FIELDS]>, &mut Vec<SourceLane>), faces: &mut Faces, seam: Option<&mut [u32; 2 * P * P]>, out: &mut Out) -> bool {
     let isos = F4::splat(iso);
     let mut count = 0u32;
     for r in 0..P * P {
@@ -455,10 +673,10 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
     let balls = if present.count_ones() == 1 && uniform.is_some() { BallLanes::new(field, profiles, list, lanes) } else { None };
     let ctx = VertexCtx { field, profiles, colors, list, grid, g0: at.g0, iso, single: true, uniform, slots: SlotMap::default(), balls, general: None };
     if ctx.balls.is_none() {
-        return march_general(ctx, present, at, brick, general, faces, out);
+        return march_general(ctx, present, at, brick, general, faces, seam, out);
     }
     let lower = Lower::claim(faces, at.index, at.pos, grid.bricks);
-    let made = make_vertices(&ctx, at.ncell, lower, brick, faces, out);
+    let made = make_vertices(&ctx, at.ncell, lower, brick, faces, seam, out);
     flush(&ctx, brick, out);
     made && emit(at.ncell, brick, out)
 }
@@ -468,7 +686,8 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
 /// ([`flush_general`]), or vertex by vertex past [`SLOTS`] groups. Out of line, so that the
 /// common ball path keeps its own compact code.
 #[inline(never)]
-fn march_general<'a>(mut ctx: VertexCtx<'a>, present: u32, at: Brick, brick: &mut BrickScratch, general: &'a mut Vec<SourceLane>, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
+#[allow(clippy::too_many_arguments)]
+fn march_general<'a>(mut ctx: VertexCtx<'a>, present: u32, at: Brick, brick: &mut BrickScratch, general: &'a mut Vec<SourceLane>, faces: &mut Faces, seam: Option<&mut [u32; 2 * P * P]>, out: &mut Out) -> bool {
     if present.count_ones() > 1 {
         ctx.single = false;
         ctx.slots = SlotMap::new(ctx.field, present);
@@ -477,7 +696,7 @@ fn march_general<'a>(mut ctx: VertexCtx<'a>, present: u32, at: Brick, brick: &mu
         ctx.general = Some(SourceLane::fill(&ctx, general));
     }
     let lower = Lower::claim(faces, at.index, at.pos, ctx.grid.bricks);
-    let made = make_vertices(&ctx, at.ncell, lower, brick, faces, out);
+    let made = make_vertices(&ctx, at.ncell, lower, brick, faces, seam, out);
     flush(&ctx, brick, out);
     made && emit(at.ncell, brick, out)
 }
@@ -486,7 +705,7 @@ fn march_general<'a>(mut ctx: VertexCtx<'a>, present: u32, at: Brick, brick: &mu
 /// an edge on a lower face takes the vertex the neighbour below made. Rows run in z, then y
 /// order and points in x order, so a lower face's slots are read before the same plane's
 /// slots are overwritten with this brick's upper face.
-fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut BrickScratch, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
+fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut BrickScratch, faces: &mut Faces, seam: Option<&mut [u32; 2 * P * P]>, out: &mut Out) -> bool {
     let point_mask = ((1u32 << (ncell[0] + 1)) - 1) as u8;
     let cell_mask = ((1u32 << ncell[0]) - 1) as u8;
     let (o, h) = (ctx.grid.origin, ctx.grid.h);
@@ -505,6 +724,7 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
         serial_y: lower.serial[1],
         serial_z: lower.serial[2],
         own: (lower.own as u64) << 32,
+        first: out.first_vertex,
         base: out.vertex_count,
         next: out.vertex_count,
         cap: out.max_vertices(),
@@ -531,6 +751,21 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
     out.vertex_count = maker.next;
     brick.pend_base = maker.base;
     brick.pend_n = if maker.deferred { maker.next - maker.base } else { 0 };
+    if let Some(seam) = seam {
+        // The vertices on the lower z face (x and y edges of layer 0), for the weld with the
+        // slab below (the brick below ran on another part: see [`Mesher::finish`]).
+        let layer = brick.layer(0);
+        let wx = (layer ^ layer >> 1) & cells_x & rows_in;
+        let wy = (layer ^ layer >> 8) & points_x & rows_y;
+        for (axis, w) in [(0, wx), (1, wy)] {
+            let mut m = w;
+            while m != 0 {
+                let bit = m.trailing_zeros() as usize;
+                m &= m - 1;
+                seam[(P * P * axis + bit) & (2 * P * P - 1)] = brick.edge_vertex[(3 * bit + axis) & (SLOTS3 - 1)];
+            }
+        }
+    }
     made
 }
 
@@ -551,6 +786,8 @@ struct Maker<'c, 'a> {
     serial_z: u32,
     /// This brick's serial, shifted into a slot's upper half.
     own: u64,
+    /// Global number of the part's local vertex 0.
+    first: u32,
     /// First vertex made by this brick.
     base: usize,
     /// The next vertex to make (the buffers' count is written back at the end) and the
@@ -571,7 +808,7 @@ impl Maker<'_, '_> {
     /// the upper one) and `sa`, `sb` its slots in the two planes (see [`Faces`]: in-plane
     /// point u + 8v, plus 64 for the second in-plane axis).
     #[inline(always)]
-    fn layer<const AXIS: usize>(&mut self, bits: u64, k: usize, z: f32, brick: &mut BrickScratch, faces: &mut Faces, out: &mut MeshBuffers) -> bool {
+    fn layer<const AXIS: usize>(&mut self, bits: u64, k: usize, z: f32, brick: &mut BrickScratch, faces: &mut Faces, out: &mut Out) -> bool {
         let (base_a, base_b, serial_a, serial_b) = match AXIS {
             0 => (self.base_y, self.base_z, self.serial_y, self.serial_z),
             1 => (self.base_x, self.base_z, self.serial_x, self.serial_z),
@@ -624,7 +861,7 @@ impl Maker<'_, '_> {
     /// Makes the vertex on the crossed edge along AXIS from point (i, j, k) at lattice y, z.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn make<const AXIS: usize>(&mut self, i: usize, j: usize, k: usize, y: f32, z: f32, brick: &mut BrickScratch, out: &mut MeshBuffers) -> Option<u32> {
+    fn make<const AXIS: usize>(&mut self, i: usize, j: usize, k: usize, y: f32, z: f32, brick: &mut BrickScratch, out: &mut Out) -> Option<u32> {
         let v = self.next;
         if v >= self.cap {
             return None;
@@ -653,7 +890,7 @@ impl Maker<'_, '_> {
             out.colors[3 * v..3 * v + 3].copy_from_slice(&c);
         }
         self.next = v + 1;
-        Some(v as u32)
+        Some(v as u32 + self.first)
     }
 }
 
@@ -668,7 +905,7 @@ fn corner_slots() -> &'static [[u16; 3 * MAX_TRIANGLES]; 256] {
 }
 
 /// Triangles of the brick's mixed cells, from the vertices of `make_vertices`.
-fn emit(ncell: [usize; 3], brick: &BrickScratch, out: &mut MeshBuffers) -> bool {
+fn emit(ncell: [usize; 3], brick: &BrickScratch, out: &mut Out) -> bool {
     let table = case_table();
     let slots = corner_slots();
     let point_mask = ((1u32 << (ncell[0] + 1)) - 1) as u8;
@@ -726,7 +963,7 @@ fn emit(ncell: [usize; 3], brick: &BrickScratch, out: &mut MeshBuffers) -> bool 
 }
 
 /// Normals of the brick's pending vertices, 4 vertices per step over the brick's balls.
-fn flush(ctx: &VertexCtx, brick: &mut BrickScratch, out: &mut MeshBuffers) {
+fn flush(ctx: &VertexCtx, brick: &mut BrickScratch, out: &mut Out) {
     if let Some(sources) = ctx.general {
         flush_general(ctx, sources, brick, out);
         brick.pend_n = 0;
@@ -742,7 +979,7 @@ fn flush(ctx: &VertexCtx, brick: &mut BrickScratch, out: &mut MeshBuffers) {
 }
 
 #[inline(always)]
-fn flush_kernel<const K: u8>(sources: &[[F4; LANE_FIELDS]], brick: &mut BrickScratch, out: &mut MeshBuffers) {
+fn flush_kernel<const K: u8>(sources: &[[F4; LANE_FIELDS]], brick: &mut BrickScratch, out: &mut Out) {
     let n = brick.pend_n;
     let zero = F4::splat(0.0);
     let [xs, ys, zs] = &brick.pend_p;
@@ -1009,7 +1246,7 @@ impl SourceLane {
 /// blend set with the largest F gives the gradient and colour (as [`Field::sample_subset`],
 /// without its 32-group scratch).
 #[allow(clippy::needless_range_loop)] // e indexes the lanes of several arrays
-fn flush_general(ctx: &VertexCtx, sources: &[SourceLane], brick: &BrickScratch, out: &mut MeshBuffers) {
+fn flush_general(ctx: &VertexCtx, sources: &[SourceLane], brick: &BrickScratch, out: &mut Out) {
     let n = brick.pend_n;
     let zero = F4::splat(0.0);
     let nslots = if ctx.single { 1 } else { ctx.slots.n };

@@ -25,8 +25,8 @@ pub mod lanes;
 mod mesher;
 pub mod tables;
 
-pub use buffers::MeshBuffers;
-pub use mesher::Mesher;
+pub use buffers::{MeshBuffers, PartRange, MAX_PARTS};
+pub use mesher::{Job, Mesher};
 
 use glam::Vec3;
 
@@ -106,4 +106,7 @@ pub struct MeshStats {
     /// Lower brick faces whose values were copied from the brick below instead of evaluated
     /// (z and y faces of one-group bricks; at most 2 per evaluated brick).
     pub faces_copied: usize,
+    /// Vertices of a slab's first layer replaced by the slab below's (a frame made in parts;
+    /// the replaced copies stay in the buffers, unused).
+    pub seam_welds: usize,
 }

@@ -7,7 +7,7 @@
 
 use crate::field::{BodyDoc, Binding, Field, Kernel, Shape, Source};
 use crate::mesh::lanes::F4;
-use crate::mesh::{MeshBuffers, MeshSettings, MeshStats, Mesher, Resolution};
+use crate::mesh::{Job, MeshBuffers, MeshSettings, MeshStats, Mesher, Resolution, MAX_PARTS};
 use glam::Vec3;
 use wasm_bindgen::prelude::*;
 
@@ -34,6 +34,30 @@ pub struct RawBody {
     resolution: u32,
     bounds: Option<(Vec3, Vec3)>,
     stats: MeshStats,
+    /// The jobs of a frame made in parts (see `polygonizeBegin`), taken by `meshPart`.
+    jobs: Option<Box<[Option<Job<'static>>; MAX_PARTS]>>,
+    started: bool,
+}
+
+/// Runs part `part` of the frame whose jobs are at `jobs` (`RawBody.jobsPtr`), on the
+/// calling thread. Returns false when that part has already run or does not exist.
+///
+/// Each part runs once; parts may run at the same time on different threads.
+#[wasm_bindgen(js_name = meshPart)]
+pub fn mesh_part(jobs: usize, part: u32) -> bool {
+    if jobs == 0 || part as usize >= MAX_PARTS || !jobs.is_multiple_of(std::mem::align_of::<Option<Job<'static>>>()) {
+        return false;
+    }
+    // SAFETY: `jobs` is the address of a body's job table (`jobsPtr`), alive until its
+    // `polygonizeFinish`; each slot is touched only by the one call that takes its job.
+    let slot = unsafe { &mut *(jobs as *mut Option<Job<'static>>).add(part as usize) };
+    match slot.take() {
+        Some(job) => {
+            job.run();
+            true
+        }
+        None => false,
+    }
 }
 
 impl RawBody {
@@ -54,6 +78,8 @@ impl RawBody {
             resolution: 64,
             bounds: None,
             stats: MeshStats::default(),
+            jobs: None,
+            started: false,
         })
     }
 
@@ -136,9 +162,14 @@ impl RawBody {
     }
 
     /// Removes every source (keeps groups) and drops the rig binding.
-    pub fn clear(&mut self) {
+    ///
+    /// # Errors
+    /// A frame made in parts is running (see `polygonizeBegin`).
+    pub fn clear(&mut self) -> Result<(), JsError> {
+        self.idle()?;
         self.field.clear();
         self.binding = None;
+        Ok(())
     }
 
     /// Adds a group; returns its index.
@@ -147,6 +178,7 @@ impl RawBody {
     /// A repeated name, more than 32 groups, or a non-finite colour.
     #[wasm_bindgen(js_name = addGroup)]
     pub fn add_group(&mut self, name: &str, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
+        self.idle()?;
         let c = RawBody::color(r, g, b)?.unwrap_or(crate::field::DEFAULT_COLOR);
         self.field.add_group(name, c).map(u32::from).map_err(|e| js(e.0))
     }
@@ -154,6 +186,7 @@ impl RawBody {
     /// Makes groups `a` and `b` blend (sum) with each other.
     #[wasm_bindgen(js_name = setBlend)]
     pub fn set_blend(&mut self, a: f64, b: f64) -> Result<(), JsError> {
+        self.idle()?;
         let (a, b) = (super::whole("group", a, u32::MAX)?, super::whole("group", b, u32::MAX)?);
         let (a, b) = (u8::try_from(a).unwrap_or(u8::MAX), u8::try_from(b).unwrap_or(u8::MAX));
         self.field.set_blend(a, b).map_err(|e| js(e.0))
@@ -184,6 +217,7 @@ impl RawBody {
     #[wasm_bindgen(js_name = addBall)]
     #[allow(clippy::too_many_arguments)]
     pub fn add_ball(&mut self, x: f32, y: f32, z: f32, strength: f32, radius: f32, subtract: f32, group: f64, kernel: f64, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
+        self.idle()?;
         let group = super::whole("group", group, u32::MAX)?;
         self.add_source(Shape::Ball(Vec3::new(x, y, z)), strength, radius, subtract, group, kernel, [r, g, b])
     }
@@ -192,6 +226,7 @@ impl RawBody {
     #[wasm_bindgen(js_name = addCapsule)]
     #[allow(clippy::too_many_arguments)]
     pub fn add_capsule(&mut self, ax: f32, ay: f32, az: f32, bx: f32, by: f32, bz: f32, strength: f32, radius: f32, subtract: f32, group: f64, kernel: f64, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
+        self.idle()?;
         let group = super::whole("group", group, u32::MAX)?;
         self.add_source(Shape::Capsule(Vec3::new(ax, ay, az), Vec3::new(bx, by, bz)), strength, radius, subtract, group, kernel, [r, g, b])
     }
@@ -208,6 +243,7 @@ impl RawBody {
     /// Not bound, or NaN in the pose (the sources then keep their previous place).
     #[wasm_bindgen(js_name = placeFromPose)]
     pub fn place_from_pose(&mut self) -> Result<(), JsError> {
+        self.idle()?;
         let binding = self.binding.as_ref().ok_or_else(|| js("this body is not bound to a rig (use Body.forRig)"))?;
         binding.place(&mut self.field, &self.pose_positions, &self.pose_rotations).map_err(|e| js(e.0))
     }
@@ -217,6 +253,7 @@ impl RawBody {
     /// # Errors
     /// As `placeFromPose`, plus wrong lengths.
     pub fn place(&mut self, positions: &[f32], rotations: &[f32]) -> Result<(), JsError> {
+        self.idle()?;
         let binding = self.binding.as_ref().ok_or_else(|| js("this body is not bound to a rig (use Body.forRig)"))?;
         binding.place(&mut self.field, positions, rotations).map_err(|e| js(e.0))?;
         self.pose_positions.copy_from_slice(positions);
@@ -249,6 +286,105 @@ impl RawBody {
     /// # Errors
     /// Bad numbers (the last mesh stays) or a grid too large (the mesh is then empty).
     pub fn polygonize(&mut self, iso: f32, cell_size: f32, resolution: f64) -> Result<u32, JsError> {
+        self.idle()?;
+        let settings = self.settings(iso, cell_size, resolution)?;
+        match self.mesher.polygonize(&self.field, &settings, &mut self.out) {
+            Ok(s) => {
+                self.stats = s;
+                Ok(s.triangles as u32)
+            }
+            Err(e) => {
+                self.stats = MeshStats::default();
+                Err(js(e))
+            }
+        }
+    }
+
+    /// Starts a frame made in up to `parts` slabs on several threads (the arguments as
+    /// [`RawBody::polygonize`]): returns the number of slabs n (0: nothing to mesh). Then
+    /// call `meshPart(jobsPtr, p)` once for each p < n, from any threads sharing this
+    /// module's memory, and `polygonizeFinish()` when all have returned. Until then, call
+    /// nothing else on this body. Part p's mesh lies in `partRange(p)`.
+    ///
+    /// # Errors
+    /// As `polygonize`; and a frame already started.
+    #[wasm_bindgen(js_name = polygonizeBegin)]
+    pub fn polygonize_begin(&mut self, iso: f32, cell_size: f32, resolution: f64, parts: u32) -> Result<u32, JsError> {
+        self.idle()?;
+        if parts == 0 || parts as usize > MAX_PARTS {
+            return Err(js(format!("parts must be between 1 and {MAX_PARTS}, got {parts}")));
+        }
+        let settings = self.settings(iso, cell_size, resolution)?;
+        let n = match self.mesher.begin(&self.field, &settings, &mut self.out, parts as usize) {
+            Ok(n) => n,
+            Err(e) => {
+                self.stats = MeshStats::default();
+                return Err(js(e));
+            }
+        };
+        let mut jobs = self.mesher.jobs(&self.field, &mut self.out);
+        let table = self.jobs.get_or_insert_with(Default::default);
+        for slot in table.iter_mut() {
+            // SAFETY: the jobs borrow this body's field, mesher and buffers, which stay in
+            // place (the body is boxed by wasm-bindgen) and untouched until
+            // `polygonizeFinish` drops the jobs: every other method checks `idle` first.
+            *slot = jobs.next().map(|job| unsafe { std::mem::transmute::<Job<'_>, Job<'static>>(job) });
+        }
+        self.started = true;
+        Ok(n as u32)
+    }
+
+    /// Address of the jobs of the frame started by `polygonizeBegin` (for `meshPart`).
+    #[wasm_bindgen(js_name = jobsPtr)]
+    pub fn jobs_ptr(&self) -> usize {
+        self.jobs.as_ref().map_or(0, |t| t.as_ptr() as usize)
+    }
+
+    /// Ends a frame started by `polygonizeBegin` once every part has run: welds the slabs
+    /// and returns the triangle count.
+    ///
+    /// # Errors
+    /// No frame started, or a part that has not run.
+    #[wasm_bindgen(js_name = polygonizeFinish)]
+    pub fn polygonize_finish(&mut self) -> Result<u32, JsError> {
+        if !self.started {
+            return Err(js("no frame started: call polygonizeBegin first"));
+        }
+        let pending = self.jobs.as_ref().map_or(0, |t| t.iter().filter(|j| j.is_some()).count());
+        if pending > 0 {
+            return Err(js(format!("{pending} part(s) of the frame have not run: call meshPart for each")));
+        }
+        self.started = false;
+        self.stats = self.mesher.finish(&mut self.out);
+        Ok(self.stats.triangles as u32)
+    }
+
+    /// How many parts the last mesh was made in (1 after `polygonize`).
+    #[wasm_bindgen(getter, js_name = partCount)]
+    pub fn part_count(&self) -> u32 {
+        self.out.part_count() as u32
+    }
+
+    /// Part p's range: first vertex, vertices, first triangle, triangles.
+    #[wasm_bindgen(js_name = partRange)]
+    pub fn part_range(&self, p: u32) -> Result<Vec<u32>, JsError> {
+        if p as usize >= self.out.part_count() {
+            return Err(js(format!("part {p} out of range (the mesh has {} parts)", self.out.part_count())));
+        }
+        let r = self.out.part(p as usize);
+        Ok(vec![r.first_vertex as u32, r.vertices as u32, r.first_triangle as u32, r.triangles as u32])
+    }
+
+    /// Refuses calls while a frame made in parts runs (see `polygonizeBegin`).
+    fn idle(&self) -> Result<(), JsError> {
+        if self.started {
+            return Err(js("a frame made in parts is running: call polygonizeFinish first"));
+        }
+        Ok(())
+    }
+
+    /// The mesh settings from `polygonize`'s arguments.
+    fn settings(&self, iso: f32, cell_size: f32, resolution: f64) -> Result<MeshSettings, JsError> {
         let resolution = super::whole("resolution", resolution, u32::MAX)?;
         if iso.is_nan() || cell_size.is_nan() {
             return Err(js(format!("iso and cell size must be numbers (0: the body's), got {iso} and {cell_size}")));
@@ -269,16 +405,7 @@ impl RawBody {
         let settings = MeshSettings { iso, resolution: res, bounds: self.bounds };
         // Refused settings leave the last mesh as it was.
         settings.validate().map_err(js)?;
-        match self.mesher.polygonize(&self.field, &settings, &mut self.out) {
-            Ok(s) => {
-                self.stats = s;
-                Ok(s.triangles as u32)
-            }
-            Err(e) => {
-                self.stats = MeshStats::default();
-                Err(js(e))
-            }
-        }
+        Ok(settings)
     }
 
     #[wasm_bindgen(getter, js_name = vertexCount)]

@@ -1,0 +1,44 @@
+// A Node worker thread of the threaded build (rust/pkg-threads): instantiates the module on
+// the shared memory it is given, then runs the parts it is sent (see threads-node.ts) until
+// told to stop. Plain JavaScript: worker_threads loads it without a TypeScript loader.
+import { parentPort, workerData } from 'node:worker_threads';
+
+const { glue, module, memory, control, slot, spinMs } = workerData;
+const { initSync, meshPart } = await import(glue);
+initSync({ module, memory });
+
+// This worker's control words (threads-node.ts): wake, jobs address, part, done, go, µs.
+const ctrl = new Int32Array(control);
+const [WAKE, JOBS, PART, DONE, GO, MICROS] = [0, 1, 2, 3, 4, 5].map((w) => 8 * slot + w);
+// From 0, not the current word: a frame woken before this loop started is not missed.
+let seen = 0;
+parentPort.postMessage('ready');
+for (;;) {
+  // Between frames: spin for spinMs (the next frame then finds this thread awake: on a VM, a
+  // vCPU woken from sleep runs slowly for a while), then sleep.
+  const awake = performance.now() + spinMs;
+  while (Atomics.load(ctrl, WAKE) === seen && performance.now() < awake);
+  Atomics.wait(ctrl, WAKE, seen);
+  seen = Atomics.load(ctrl, WAKE);
+  if (seen < 0) break;
+  // Woken at the start of a frame, while the main thread plans it: spin (briefly) until
+  // the part is there rather than sleep again.
+  const until = performance.now() + 20;
+  while (Atomics.load(ctrl, GO) !== seen && performance.now() < until);
+  if (Atomics.load(ctrl, GO) !== seen) Atomics.wait(ctrl, GO, Atomics.load(ctrl, GO));
+  if (Atomics.load(ctrl, GO) !== seen) continue; // a frame given up (the main thread threw)
+  let ok = true;
+  const t0 = performance.now();
+  const part = Atomics.load(ctrl, PART);
+  if (part >= 0) {
+    try {
+      ok = meshPart(Atomics.load(ctrl, JOBS), part);
+    } catch (e) {
+      ok = false;
+      console.error(`mesh worker ${slot}: ${e?.stack ?? e}`);
+    }
+  }
+  Atomics.store(ctrl, MICROS, Math.round(1000 * (performance.now() - t0)));
+  Atomics.store(ctrl, DONE, ok ? seen : -seen);
+  Atomics.notify(ctrl, DONE);
+}

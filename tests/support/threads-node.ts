@@ -1,0 +1,139 @@
+// The threaded build (rust/pkg-threads, `npm run build:wasm:threads`) in Node: the module on
+// a shared memory, worker threads that run the slabs of a frame (RawBody.polygonizeBegin /
+// meshPart / polygonizeFinish) while this thread runs the first. Shared by the unit tests and
+// the benchmarks.
+import { existsSync, readFileSync } from 'node:fs';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { Worker } from 'node:worker_threads';
+
+export const THREADS_DIR = fileURLToPath(new URL('../../rust/pkg-threads/', import.meta.url));
+const GLUE = pathToFileURL(`${THREADS_DIR}skeg.js`).href;
+
+/** What the threaded module exports that the pool and its users need. */
+export interface ThreadedRawBody {
+  clear(): void;
+  addBall(x: number, y: number, z: number, s: number, r: number, sub: number, g: number, k: number, cr: number, cg: number, cb: number): number;
+  setBounds(a: number, b: number, c: number, d: number, e: number, f: number): void;
+  polygonize(iso: number, cellSize: number, resolution: number): number;
+  polygonizeBegin(iso: number, cellSize: number, resolution: number, parts: number): number;
+  polygonizeFinish(): number;
+  jobsPtr(): number;
+  readonly partCount: number;
+  partRange(p: number): Uint32Array;
+  readonly vertexCount: number;
+  readonly triangleCount: number;
+  positionsPtr(): number;
+  indicesPtr(): number;
+  normalsPtr(): number;
+  readonly maxVertices: number;
+  readonly maxTriangles: number;
+  free(): void;
+}
+
+export interface ThreadedSkeg {
+  RawBody: { new (maxVertices: number, maxTriangles: number): ThreadedRawBody; simd(): boolean };
+  meshPart(jobs: number, part: number): boolean;
+  memory: WebAssembly.Memory;
+}
+
+/** True when the threaded build is there (the nightly toolchain may be missing). */
+export function threadedBuilt(): boolean {
+  return existsSync(`${THREADS_DIR}skeg_bg.wasm`);
+}
+
+/**
+ * The module on this thread plus `workers` worker threads on the same memory. `mesh(body,
+ * …)` makes one frame in 1 + workers slabs: this thread runs the first while each worker runs
+ * one more, then the slabs are welded.
+ */
+export class MeshPool {
+  private constructor(
+    readonly skeg: ThreadedSkeg,
+    private readonly workers: Worker[],
+    private readonly ctrl: Int32Array,
+  ) {}
+
+  /**
+   * `spinMs`: how long a worker spins after a frame before it sleeps (0: sleeps at once). A
+   * worker kept spinning between frames wakes instantly and at full speed; one that sleeps
+   * pays the wake-up (on this VM, a vCPU woken from sleep runs slowly for a while).
+   */
+  static async start(workers: number, { spinMs = 0 }: { spinMs?: number } = {}): Promise<MeshPool> {
+    if (!threadedBuilt()) throw new Error(`no threaded build in ${THREADS_DIR}: run npm run build:wasm:threads`);
+    const glue = (await import(GLUE)) as { initSync(o: { module: WebAssembly.Module }): { memory: WebAssembly.Memory } } & Omit<ThreadedSkeg, 'memory'>;
+    const module = new WebAssembly.Module(readFileSync(`${THREADS_DIR}skeg_bg.wasm`));
+    const exports = glue.initSync({ module });
+    const memory = exports.memory;
+    if (!(memory.buffer instanceof SharedArrayBuffer)) throw new Error('the threaded build has no shared memory');
+    // 8 words per worker: wake, jobs address, part, done, go, µs (see mesh-worker.mjs).
+    const control = new SharedArrayBuffer(32 * Math.max(1, workers));
+    const ctrl = new Int32Array(control);
+    const pool: Worker[] = [];
+    const ready: Promise<void>[] = [];
+    for (let slot = 0; slot < workers; slot++) {
+      const w = new Worker(new URL('./mesh-worker.mjs', import.meta.url), { workerData: { glue: GLUE, module, memory, control, slot, spinMs } });
+      ready.push(new Promise((resolve, reject) => {
+        w.once('message', (m) => (m === 'ready' ? resolve() : reject(new Error(`mesh worker ${slot}: ${String(m)}`))));
+        w.once('error', reject);
+      }));
+      pool.push(w);
+    }
+    await Promise.all(ready);
+    return new MeshPool({ RawBody: glue.RawBody, meshPart: glue.meshPart, memory }, pool, ctrl);
+  }
+
+  /** Time the last frame's parts took (ms): this thread's, then each worker's. */
+  readonly partMs: number[] = [];
+
+  /**
+   * Meshes `body` in up to 1 + workers slabs; returns the triangle count. The workers are
+   * woken first, so that they are up by the time the frame is planned.
+   */
+  mesh(body: ThreadedRawBody, iso: number, cellSize: number, resolution: number): number {
+    const ctrl = this.ctrl;
+    const k = this.workers.length;
+    const seq: number[] = [];
+    for (let w = 0; w < k; w++) {
+      seq.push(Atomics.add(ctrl, 8 * w, 1) + 1);
+      Atomics.notify(ctrl, 8 * w);
+    }
+    let n = 0;
+    try {
+      n = body.polygonizeBegin(iso, cellSize, resolution, 1 + k);
+    } finally {
+      // Worker w runs part w + 1 (-1: none this frame).
+      const jobs = n > 0 ? body.jobsPtr() : 0;
+      for (let w = 0; w < k; w++) {
+        ctrl[8 * w + 1] = jobs;
+        ctrl[8 * w + 2] = w + 1 < n ? w + 1 : -1;
+        Atomics.store(ctrl, 8 * w + 4, seq[w]!);
+        Atomics.notify(ctrl, 8 * w + 4);
+      }
+    }
+    const t0 = performance.now();
+    if (n > 0) this.skeg.meshPart(body.jobsPtr(), 0);
+    this.partMs[0] = performance.now() - t0;
+    const deadline = performance.now() + 10_000;
+    for (let w = 0; w < k; w++) {
+      for (let spins = 0; ; spins++) {
+        const done = Atomics.load(ctrl, 8 * w + 3);
+        if (done === seq[w]) break;
+        // The worker's console (its error message) reaches this thread once it is free again.
+        if (done === -seq[w]!) throw new Error(`worker ${w} could not run part ${w + 1} (see its error above)`);
+        if (performance.now() > deadline) throw new Error(`worker ${w} did not finish part ${w + 1} within 10 s`);
+        // Spin first (the worker is usually about done), then sleep.
+        if (spins > 20_000) Atomics.wait(ctrl, 8 * w + 3, done, 1);
+      }
+      this.partMs[w + 1] = Atomics.load(ctrl, 8 * w + 5) / 1000;
+    }
+    return body.polygonizeFinish();
+  }
+
+  async close(): Promise<void> {
+    for (let w = 0; w < this.workers.length; w++) {
+      Atomics.store(this.ctrl, 8 * w, -1);
+      Atomics.notify(this.ctrl, 8 * w);
+    }
+    await Promise.all(this.workers.map((w) => w.terminate()));
+  }
+}

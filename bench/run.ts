@@ -34,14 +34,15 @@ const LIBRARIES = `
 | dense solve in the IK (Cholesky of the m×m JJᵀ + λ²I, m = 3 × goals) | nalgebra | a hand-written Cholesky was 1.6× faster at 3×3 and ~5 % at 12×12, but factorising is ~2 % of an iteration: not worth owning |
 | 3-D math (vectors, quaternions) | glam (DVec3/DQuat in the solver, Vec3A/Vec4 lanes with simd128) | |
 | JSON documents | serde + serde_json | precise error positions (line, column) for the messages |
-| marching cubes | hand-written sparse bricks (rust/src/mesh/) | three.js MarchingCubes is the anchor above (about 10× to 55× slower by grid and ball count in the table above, dense grid, triangle soup); no crate does sparse bricks with blend groups, shared vertices and analytic normals |
+| marching cubes | hand-written sparse bricks (rust/src/mesh/) | three.js MarchingCubes is the anchor above (about 8× to 55× slower than one WASM thread by grid and ball count, dense grid, triangle soup); no crate does sparse bricks with blend groups, shared vertices and analytic normals |
+| threads | the threaded build's own pool over `worker_threads` and `Atomics` (tests/support/threads-node.ts) | wasm-bindgen-rayon targets browsers (Web Workers) and a work-stealing pool; a frame here is 2–4 fixed slabs, woken and joined with a few `Atomics` words |
 | camera, export, import tests | three.js OrbitControls, GLTFExporter, GLTFLoader | |
 | settings panel | lil-gui | |
 | video | the browser's MediaRecorder over canvas.captureStream() | |
 `;
 
 const machine = `${cpus().length} × ${cpus()[0]?.model ?? 'unknown CPU'}, Node ${process.version}`;
-const header = `# Benchmarks\n\nWritten by \`npm run bench\` on ${new Date().toISOString().slice(0, 10)} (${machine}).\nSingle-threaded; WASM is the release build (simd128). Each anchor runs in the same Node process on the same inputs.\n`;
+const header = `# Benchmarks\n\nWritten by \`npm run bench\` on ${new Date().toISOString().slice(0, 10)} (${machine}).\nSingle-threaded unless a column says \`2 threads\`; WASM is the release build (simd128), the threaded build for the 2-thread columns. Each anchor runs in the same Node process on the same inputs.\n`;
 if (only.length === 0) {
   writeFileSync(new URL('../BENCHMARKS.md', import.meta.url), header + sections.map((s) => `\n## ${s.title}\n\n${s.markdown}\n`).join('') + LIBRARIES);
   console.log('\nwrote BENCHMARKS.md');

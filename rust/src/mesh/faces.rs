@@ -99,3 +99,12 @@ impl Faces {
         (owner == b as u32 && serial > self.frame_start).then(|| (serial, &self.slots[plane * FACE..plane * FACE + FACE]))
     }
 }
+
+impl Faces {
+    /// As [`Faces::upper_z`], for brick `b`'s upper y face (in x position `bi` of its row).
+    pub(super) fn upper_y(&self, bi: usize, b: usize) -> Option<(u32, &[u64])> {
+        let plane = 1 + bi;
+        let (owner, serial) = *self.owner.get(plane)?;
+        (owner == b as u32 && serial > self.frame_start).then(|| (serial, &self.slots[plane * FACE..plane * FACE + FACE]))
+    }
+}

@@ -124,7 +124,7 @@ fn low_bytes(n: usize) -> u64 {
 /// the scratch (a fresh `Mesher::new()` is as good).
 ///
 /// A frame can also be made in parts on several threads: [`Mesher::begin`] plans it and cuts
-/// the grid into slabs of brick layers, [`Mesher::jobs`] hands out one job per slab (each
+/// the grid into slabs of brick rows, [`Mesher::jobs`] hands out one job per slab (each
 /// writes its own range of the buffers), [`Mesher::finish`] welds the vertices where slabs
 /// meet and sums the statistics. The mesh is the same as one `polygonize` makes, up to the
 /// order of vertices and triangles.
@@ -146,8 +146,8 @@ struct Shared {
     /// Interval bounds of all bricks at once (one blend set).
     bounds: Bounds,
     plan: Option<Plan>,
-    /// Bricks to march per layer (the weights that cut the slabs).
-    layer_weight: Vec<u32>,
+    /// Work per brick row (the weights that cut the slabs).
+    row_weight: Vec<u32>,
 }
 
 /// One frame's lattice and settings.
@@ -161,11 +161,11 @@ struct Plan {
     stats: MeshStats,
 }
 
-/// The scratch of one slab of brick layers (one per thread).
+/// The scratch of one slab of brick rows (one per thread).
 #[derive(Default, Clone)]
 struct Part {
-    /// Brick layers [first, end).
-    layers: (usize, usize),
+    /// Brick rows [first, end), row r = bj + nby · bk (at least a layer's worth, nby rows).
+    rows: (usize, usize),
     /// The current brick's sources that reach it (see [`may_cross`]).
     active: Vec<u32>,
     faces: Faces,
@@ -177,12 +177,16 @@ struct Part {
     /// F on the upper faces of evaluated one-group bricks, for the bricks above (see
     /// [`evaluate`]).
     values_up: FaceValues,
-    /// Vertices this part made on the lower z faces of its first layer (slots as in
-    /// [`Faces`], u32::MAX: none), per brick column, for the weld with the slab below;
-    /// `seam_frame`: the frame each column was written.
+    /// Vertices this part made on the lower z faces of its first nby rows (one per brick
+    /// column), and on the lower y faces of its first row (one per x), for the weld with the
+    /// slab below (slots as in [`Faces`], u32::MAX: none); `*_frame`: the frame each was
+    /// written.
     seam: Vec<[u32; 2 * P * P]>,
     seam_frame: Vec<u32>,
-    /// Vertices and triangles made in the first layer (local counts).
+    seam_y: Vec<[u32; 2 * P * P]>,
+    seam_y_frame: Vec<u32>,
+    /// Vertices and triangles made in the first nby + 1 rows (local counts): the triangles
+    /// that may use the seam vertices.
     first_layer: (usize, usize),
     /// The last run's counts and whether it ran out of room.
     made: (usize, usize, bool),
@@ -243,7 +247,7 @@ impl FaceValues {
 
 impl std::fmt::Debug for Mesher {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Mesher").field("sources", &self.shared.profiles.len()).field("parts", &self.parts.len()).finish()
+        f.debug_struct("Mesher").field("sources", &self.shared.profiles.len()).field("parts", &self.parts.iter().map(|p| p.rows).collect::<Vec<_>>()).finish()
     }
 }
 
@@ -266,8 +270,8 @@ impl Mesher {
     }
 
     /// Plans a frame to be made in up to `parts` (1 ..= [`MAX_PARTS`]) slabs: resets `out`,
-    /// derives the grid, bins the sources, bounds the bricks and cuts the brick layers into
-    /// slabs of about equal work. Returns the number of slabs (fewer when the grid has fewer
+    /// derives the grid, bins the sources, bounds the bricks and cuts the brick rows (in z,
+    /// then y order; at least a layer of rows each) into slabs of about equal work. Returns the number of slabs (fewer when the grid has fewer
     /// layers; 0 when there is nothing to mesh). Then run every one of [`Mesher::jobs`] and
     /// call [`Mesher::finish`], with the same field and buffers.
     ///
@@ -297,36 +301,37 @@ impl Mesher {
         // source in its bin.
         let [nbx, nby, nbz] = grid.bricks;
         let n = parts.clamp(1, MAX_PARTS).min(nbz);
-        sh.layer_weight.clear();
+        sh.row_weight.clear();
         let slack = 1e-4 * iso;
-        for bk in 0..nbz {
+        let rows = nby * nbz;
+        for r in 0..rows {
             let mut w = 0;
-            for b in nbx * nby * bk..nbx * nby * (bk + 1) {
+            for b in nbx * r..nbx * (r + 1) {
                 let sources = sh.brick_start[b + 1] - sh.brick_start[b];
                 if sources > 0 && (!scattered || sh.bounds.up[b] > iso - slack && sh.bounds.down[b] <= iso + slack) {
                     w += WEIGHT_BRICK + sources;
                 }
             }
-            sh.layer_weight.push(w);
+            sh.row_weight.push(w);
         }
         if self.parts.len() < n {
             self.parts.resize_with(n, Part::default);
         }
-        let total: u64 = sh.layer_weight.iter().map(|&w| w as u64).sum();
+        let total: u64 = sh.row_weight.iter().map(|&w| w as u64).sum();
         let (mut at, mut acc) = (0, 0u64);
         for p in 0..n {
             let start = at;
             if p + 1 == n {
-                at = nbz;
+                at = rows;
             } else {
-                // Leave at least one layer for each later slab.
+                // At least a layer of rows in each slab (the weld looks one slab down only).
                 let goal = total * (p as u64 + 1) / n as u64;
-                while at < nbz - (n - 1 - p) && (at == start || acc + (sh.layer_weight[at] as u64) / 2 < goal) {
-                    acc += sh.layer_weight[at] as u64;
+                while at < rows - (n - 1 - p) * nby && (at < start + nby || acc + (sh.row_weight[at] as u64) / 2 < goal) {
+                    acc += sh.row_weight[at] as u64;
                     at += 1;
                 }
             }
-            self.parts[p].layers = (start, at);
+            self.parts[p].rows = (start, at);
         }
         out.reset_parts(n);
         Ok(n)
@@ -340,7 +345,7 @@ impl Mesher {
         self.parts.iter_mut().zip(out.windows()).take(n).enumerate().map(move |(p, (part, out))| Job { shared, field, part, out, seam: p > 0 })
     }
 
-    /// Ends a frame made by [`Mesher::begin`] and its jobs: welds each slab's first-layer
+    /// Ends a frame made by [`Mesher::begin`] and its jobs: welds each slab's first rows'
     /// vertices to the ones the slab below made on the same edges, records the counts in
     /// `out` and returns the statistics.
     pub fn finish(&mut self, out: &mut MeshBuffers) -> MeshStats {
@@ -366,7 +371,7 @@ impl Mesher {
         stats
     }
 
-    /// Points part p's first-layer triangles at the vertices part p − 1 made on the shared
+    /// Points part p's first rows' triangles at the vertices part p − 1 made on the shared
     /// edges (its own copies stay in the buffers, unused). Returns how many were welded.
     fn weld(&mut self, p: usize, grid: &Grid, out: &mut MeshBuffers) -> usize {
         let [nbx, nby, _] = grid.bricks;
@@ -374,25 +379,42 @@ impl Mesher {
         let (below, part) = (&below[p - 1], &mut above[0]);
         let range = out.part(p);
         let (nv, nt) = part.first_layer;
-        let layer = part.layers.0;
+        let (r0, frame) = (part.rows.0, part.values_up.frame);
         part.remap.clear();
         grow(&mut part.remap, nv);
         part.remap.extend((0..nv as u32).map(|v| v + range.first_vertex as u32));
         let mut welds = 0;
-        for c in 0..nbx * nby {
-            if part.seam_frame.get(c) != Some(&part.values_up.frame) {
-                continue;
-            }
-            let Some((serial, slots)) = below.faces.upper_z(c, c + nbx * nby * (layer - 1)) else { continue };
-            for (s, &mine) in part.seam[c].iter().enumerate() {
-                let theirs = slots[s];
+        let mut weld = |mine: &[u32; 2 * P * P], serial: u32, slots: &[u64], remap: &mut [u32]| {
+            for (&mine, &theirs) in mine.iter().zip(slots) {
                 if mine != u32::MAX && (theirs >> 32) as u32 == serial {
-                    let local = mine as usize - range.first_vertex;
+                    let local = (mine as usize).wrapping_sub(range.first_vertex);
                     // An edge on a column's side is in both columns' tables: count it once.
-                    if local < nv && part.remap[local] == mine {
-                        part.remap[local] = theirs as u32;
+                    if local < nv && remap[local] == mine {
+                        remap[local] = theirs as u32;
                         welds += 1;
                     }
+                }
+            }
+        };
+        // Lower z faces: brick (bi, bj) of the first nby rows sits on row r − nby below.
+        for c in 0..nbx * nby {
+            if part.seam_frame.get(c) != Some(&frame) {
+                continue;
+            }
+            let (bi, bj) = (c % nbx, c / nbx);
+            let r = r0 + (bj + nby - r0 % nby) % nby;
+            if let Some((serial, slots)) = below.faces.upper_z(c, bi + nbx * (r - nby)) {
+                weld(&part.seam[c], serial, slots, &mut part.remap);
+            }
+        }
+        // Lower y faces of the first row, when it does not start a layer.
+        if r0 % nby != 0 {
+            for bi in 0..nbx {
+                if part.seam_y_frame.get(bi) != Some(&frame) {
+                    continue;
+                }
+                if let Some((serial, slots)) = below.faces.upper_y(bi, bi + nbx * (r0 - 1)) {
+                    weld(&part.seam_y[bi], serial, slots, &mut part.remap);
                 }
             }
         }
@@ -409,7 +431,7 @@ impl Mesher {
 }
 
 impl Part {
-    /// Meshes this part's brick layers into `out`. False when the buffers filled up.
+    /// Meshes this part's brick rows into `out`. False when the buffers filled up.
     fn run(&mut self, shared: &Shared, field: &Field, seam: bool, out: &mut Out) -> bool {
         let plan = shared.plan.as_ref().expect("a planned frame");
         let grid = plan.grid;
@@ -422,15 +444,20 @@ impl Part {
         let frame = self.values_up.frame;
         let mut brick = self.brick.take().unwrap_or_default();
         let [nbx, nby, _] = grid.bricks;
-        if seam && self.seam.len() < nbx * nby {
-            grow(&mut self.seam, nbx * nby);
-            self.seam.resize(nbx * nby, [u32::MAX; 2 * P * P]);
-            grow(&mut self.seam_frame, nbx * nby);
-            self.seam_frame.resize(nbx * nby, 0);
+        if seam && (self.seam.len() < nbx * nby || self.seam_y.len() < nbx) {
+            for (table, stamps, n) in [(&mut self.seam, &mut self.seam_frame, nbx * nby), (&mut self.seam_y, &mut self.seam_y_frame, nbx)] {
+                grow(table, n);
+                table.resize(n.max(table.len()), [u32::MAX; 2 * P * P]);
+                grow(stamps, n);
+                stamps.resize(n.max(stamps.len()), 0);
+            }
         }
+        let (r0, r1) = self.rows;
         let mut made = true;
-        'all: for bk in self.layers.0..self.layers.1 {
-            for bj in 0..nby {
+        let mut first_done = false;
+        'all: for r in r0..r1 {
+            let (bj, bk) = (r % nby, r / nby);
+            {
                 for bi in 0..nbx {
                     let b = bi + nbx * (bj + nby * bk);
                     let (s0, s1) = (shared.brick_start[b] as usize, shared.brick_start[b + 1] as usize);
@@ -466,24 +493,35 @@ impl Part {
                         up.y_owner[yi] = (b as u32, frame, g);
                     }
                     let at = Brick { index: b, pos: [bi, bj, bk], g0, ncell };
-                    let seam = if seam && bk == self.layers.0 && bk > 0 {
+                    // The first nby rows of a slab above another record their lower faces
+                    // for the weld (z: all of them; y: the first row, inside a layer).
+                    let mut seams = Seams::default();
+                    if seam && r < r0 + nby {
                         self.seam_frame[zi] = frame;
                         self.seam[zi].fill(u32::MAX);
-                        Some(&mut self.seam[zi])
-                    } else {
-                        None
-                    };
-                    if !march(field, &shared.profiles, &shared.colors, list, &grid, at, iso, &mut brick, (&mut self.lanes, &mut self.general), &mut self.faces, seam, out) {
+                        seams.z = Some(&mut self.seam[zi]);
+                        if r == r0 && bj > 0 {
+                            self.seam_y_frame[bi] = frame;
+                            self.seam_y[bi].fill(u32::MAX);
+                            seams.y = Some(&mut self.seam_y[bi]);
+                        }
+                    }
+                    if !march(field, &shared.profiles, &shared.colors, list, &grid, at, iso, &mut brick, (&mut self.lanes, &mut self.general), &mut self.faces, seams, out) {
                         made = false;
                         break 'all;
                     }
                 }
             }
-            if bk == self.layers.0 {
+            // Seam vertices are used up to row r0 + nby: the first row of the next layer
+            // takes some through its lower y face (from row r0 + nby − 1, whose lower z face
+            // is a seam) and its lower z face (from row r0, whose lower y face is one).
+            if r == r0 + nby {
                 self.first_layer = (out.vertex_count, out.triangle_count);
+                first_done = true;
             }
         }
-        if !made && self.first_layer == (0, 0) {
+        if !first_done {
+            // A slab cut short (full buffers) or of just a layer of rows.
             self.first_layer = (out.vertex_count, out.triangle_count);
         }
         self.brick = Some(brick);
@@ -651,7 +689,7 @@ const EDGE_SLOT: [usize; 12] = {
 /// the table. False when the buffers are full (the brick's triangles are then dropped whole,
 /// so the output stays a valid mesh).
 #[allow(clippy::too_many_arguments)]
-fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, at: Brick, iso: f32, brick: &mut BrickScratch, (lanes, general): (&mut Vec<[F4; LANE_FIELDS]>, &mut Vec<SourceLane>), faces: &mut Faces, seam: Option<&mut [u32; 2 * P * P]>, out: &mut Out) -> bool {
+fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32], grid: &Grid, at: Brick, iso: f32, brick: &mut BrickScratch, (lanes, general): (&mut Vec<[F4; LANE_FIELDS]>, &mut Vec<SourceLane>), faces: &mut Faces, seam: Seams, out: &mut Out) -> bool {
     let isos = F4::splat(iso);
     let mut count = 0u32;
     for r in 0..P * P {
@@ -687,7 +725,7 @@ fn march(field: &Field, profiles: &[Profile], colors: &[[f32; 3]], list: &[u32],
 /// common ball path keeps its own compact code.
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
-fn march_general<'a>(mut ctx: VertexCtx<'a>, present: u32, at: Brick, brick: &mut BrickScratch, general: &'a mut Vec<SourceLane>, faces: &mut Faces, seam: Option<&mut [u32; 2 * P * P]>, out: &mut Out) -> bool {
+fn march_general<'a>(mut ctx: VertexCtx<'a>, present: u32, at: Brick, brick: &mut BrickScratch, general: &'a mut Vec<SourceLane>, faces: &mut Faces, seam: Seams, out: &mut Out) -> bool {
     if present.count_ones() > 1 {
         ctx.single = false;
         ctx.slots = SlotMap::new(ctx.field, present);
@@ -705,7 +743,7 @@ fn march_general<'a>(mut ctx: VertexCtx<'a>, present: u32, at: Brick, brick: &mu
 /// an edge on a lower face takes the vertex the neighbour below made. Rows run in z, then y
 /// order and points in x order, so a lower face's slots are read before the same plane's
 /// slots are overwritten with this brick's upper face.
-fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut BrickScratch, faces: &mut Faces, seam: Option<&mut [u32; 2 * P * P]>, out: &mut Out) -> bool {
+fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut BrickScratch, faces: &mut Faces, seam: Seams, out: &mut Out) -> bool {
     let point_mask = ((1u32 << (ncell[0] + 1)) - 1) as u8;
     let cell_mask = ((1u32 << ncell[0]) - 1) as u8;
     let (o, h) = (ctx.grid.origin, ctx.grid.h);
@@ -751,7 +789,7 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
     out.vertex_count = maker.next;
     brick.pend_base = maker.base;
     brick.pend_n = if maker.deferred { maker.next - maker.base } else { 0 };
-    if let Some(seam) = seam {
+    if let Some(seam) = seam.z {
         // The vertices on the lower z face (x and y edges of layer 0), for the weld with the
         // slab below (the brick below ran on another part: see [`Mesher::finish`]).
         let layer = brick.layer(0);
@@ -766,7 +804,32 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
             }
         }
     }
+    if let Some(seam) = seam.y {
+        // The vertices on the lower y face (row j = 0 of each layer: x edges, and z edges
+        // up to the next layer), slots i + 8k and 64 + i + 8k.
+        for k in 0..=ncell[2] {
+            let layer = brick.layer(k);
+            let wx = (layer ^ layer >> 1) & cells_x & 0xff;
+            let wz = if k < ncell[2] { (layer ^ brick.layer(k + 1)) & points_x & 0xff } else { 0 };
+            for (axis, w, slot) in [(0, wx, 0), (2, wz, P * P)] {
+                let mut m = w;
+                while m != 0 {
+                    let i = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    seam[(slot + i + P * k) & (2 * P * P - 1)] = brick.edge_vertex[(3 * (i + P * P * k) + axis) & (SLOTS3 - 1)];
+                }
+            }
+        }
+    }
     made
+}
+
+/// Where a brick records the vertices on its lower faces for the weld with the slab below
+/// (see [`Mesher::finish`]): z face, y face.
+#[derive(Default)]
+struct Seams<'a> {
+    z: Option<&'a mut [u32; 2 * P * P]>,
+    y: Option<&'a mut [u32; 2 * P * P]>,
 }
 
 /// What `make_vertices` needs per crossed edge (plain fields: WASM keeps them in locals).

@@ -35,7 +35,7 @@ const LIBRARIES = `
 | 3-D math (vectors, quaternions) | glam (DVec3/DQuat in the solver, Vec3A/Vec4 lanes with simd128) | |
 | JSON documents | serde + serde_json | precise error positions (line, column) for the messages |
 | marching cubes | hand-written sparse bricks (rust/src/mesh/) | three.js MarchingCubes is the anchor above (about 8× to 55× slower than one WASM thread by grid and ball count, dense grid, triangle soup); no crate does sparse bricks with blend groups, shared vertices and analytic normals |
-| threads | the threaded build's own pool over `worker_threads` and `Atomics` (tests/support/threads-node.ts) | wasm-bindgen-rayon targets browsers (Web Workers) and a work-stealing pool; a frame here is 2–4 fixed slabs, woken and joined with a few `Atomics` words |
+| threads | the threaded build's own pool over \`worker_threads\` and \`Atomics\` (tests/support/threads-node.ts) | wasm-bindgen-rayon targets browsers (Web Workers) and a work-stealing pool; a frame here is 2–4 fixed slabs, woken and joined with a few \`Atomics\` words |
 | camera, export, import tests | three.js OrbitControls, GLTFExporter, GLTFLoader | |
 | settings panel | lil-gui | |
 | video | the browser's MediaRecorder over canvas.captureStream() | |

@@ -18,7 +18,10 @@ fn main() {
     let mut out = MeshBuffers::new(400_000, 800_000).unwrap();
     let mut mesher = Mesher::new();
     let mut field = Field::new();
-    // SKEG_ONLY=128/30 runs one configuration; SKEG_FRAMES sets the frame count (profiling).
+    // SKEG_ONLY=128/30 runs one configuration; SKEG_FRAMES sets the frame count (profiling);
+    // SKEG_PARTS=n makes each frame in n slabs on n threads (std::thread::scope) and also
+    // reports the planning step (Mesher::begin) alone.
+    let parts: usize = std::env::var("SKEG_PARTS").ok().and_then(|p| p.parse().ok()).unwrap_or(0);
     let only = std::env::var("SKEG_ONLY").ok();
     let frames: usize = std::env::var("SKEG_FRAMES").ok().and_then(|f| f.parse().ok()).unwrap_or(200);
     for n in [10usize, 30] {
@@ -30,7 +33,7 @@ fn main() {
             let lo = 1.0 / res as f32;
             let hi = (res - 2) as f32 / res as f32;
             let settings = MeshSettings { iso: 80.0, resolution: Resolution::Cells(res - 3), bounds: Some((Vec3::splat(lo), Vec3::splat(hi))) };
-            let mut times = Vec::new();
+            let (mut times, mut begins) = (Vec::new(), Vec::new());
             let mut stats = Default::default();
             for f in 0..frames {
                 field.clear();
@@ -38,10 +41,25 @@ fn main() {
                     field.add(Source::three_ball(ball(i, f as f32 / 120.0), s, 12.0)).unwrap();
                 }
                 let t0 = Instant::now();
-                stats = mesher.polygonize(&field, &settings, &mut out).unwrap();
+                if parts == 0 {
+                    stats = mesher.polygonize(&field, &settings, &mut out).unwrap();
+                } else {
+                    mesher.begin(&field, &settings, &mut out, parts).unwrap();
+                    begins.push(t0.elapsed().as_secs_f64() * 1e3);
+                    std::thread::scope(|s| {
+                        for job in mesher.jobs(&field, &mut out) {
+                            s.spawn(move || job.run());
+                        }
+                    });
+                    stats = mesher.finish(&mut out);
+                }
                 times.push(t0.elapsed().as_secs_f64() * 1e3);
             }
             times.sort_by(f64::total_cmp);
+            begins.sort_by(f64::total_cmp);
+            if parts > 0 {
+                println!("  {parts} threads (spawned per frame); planning alone: median {:.3} ms; {} seam welds", begins[frames / 2], stats.seam_welds);
+            }
             println!("{res}³/{n}: min {:.3} median {:.3} ms, {} tris, bricks {} touched {} evaluated {}", times[0], times[frames / 2], stats.triangles, stats.bricks, stats.bricks_touched, stats.bricks_evaluated);
         }
     }

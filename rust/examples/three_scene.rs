@@ -33,7 +33,7 @@ fn main() {
             let lo = 1.0 / res as f32;
             let hi = (res - 2) as f32 / res as f32;
             let settings = MeshSettings { iso: 80.0, resolution: Resolution::Cells(res - 3), bounds: Some((Vec3::splat(lo), Vec3::splat(hi))) };
-            let (mut times, mut begins) = (Vec::new(), Vec::new());
+            let (mut times, mut begins, mut part_ms) = (Vec::new(), Vec::new(), Vec::<Vec<f64>>::new());
             let mut stats = Default::default();
             for f in 0..frames {
                 field.clear();
@@ -46,11 +46,20 @@ fn main() {
                 } else {
                     mesher.begin(&field, &settings, &mut out, parts).unwrap();
                     begins.push(t0.elapsed().as_secs_f64() * 1e3);
-                    std::thread::scope(|s| {
-                        for job in mesher.jobs(&field, &mut out) {
-                            s.spawn(move || job.run());
-                        }
+                    let spent: Vec<f64> = std::thread::scope(|s| {
+                        let running: Vec<_> = mesher
+                            .jobs(&field, &mut out)
+                            .map(|job| {
+                                s.spawn(move || {
+                                    let t = Instant::now();
+                                    job.run();
+                                    t.elapsed().as_secs_f64() * 1e3
+                                })
+                            })
+                            .collect();
+                        running.into_iter().map(|h| h.join().unwrap()).collect()
                     });
+                    part_ms.push(spent);
                     stats = mesher.finish(&mut out);
                 }
                 times.push(t0.elapsed().as_secs_f64() * 1e3);
@@ -58,7 +67,14 @@ fn main() {
             times.sort_by(f64::total_cmp);
             begins.sort_by(f64::total_cmp);
             if parts > 0 {
-                println!("  {parts} threads (spawned per frame); planning alone: median {:.3} ms; {} seam welds", begins[frames / 2], stats.seam_welds);
+                let per_part: Vec<String> = (0..parts)
+                    .map(|p| {
+                        let mut t: Vec<f64> = part_ms.iter().map(|v| v[p]).collect();
+                        t.sort_by(f64::total_cmp);
+                        format!("{:.3}", t[t.len() / 2])
+                    })
+                    .collect();
+                println!("  {parts} threads (spawned per frame); planning alone: median {:.3} ms; slabs {} ms; {} seam welds", begins[frames / 2], per_part.join(" / "), stats.seam_welds);
             }
             println!("{res}³/{n}: min {:.3} median {:.3} ms, {} tris, bricks {} touched {} evaluated {}", times[0], times[frames / 2], stats.triangles, stats.bricks, stats.bricks_touched, stats.bricks_evaluated);
         }

@@ -19,20 +19,28 @@ for (;;) {
   const awake = performance.now() + spinMs;
   while (Atomics.load(ctrl, WAKE) === seen && performance.now() < awake);
   Atomics.wait(ctrl, WAKE, seen);
-  seen = Atomics.load(ctrl, WAKE);
-  if (seen < 0) break;
-  // Woken at the start of a frame, while the main thread plans it: spin (briefly) until
-  // the part is there rather than sleep again.
+  if (Atomics.load(ctrl, WAKE) < 0) break;
+  // Woken at the start of a frame, while the main thread plans it: spin (briefly) until the
+  // part is there rather than sleep again. The frame to run is the latest one woken: GO
+  // catches up with WAKE once it is planned (frames whose planning threw are skipped, the
+  // main thread does not wait for them).
   const until = performance.now() + 20;
-  while (Atomics.load(ctrl, GO) !== seen && performance.now() < until);
-  if (Atomics.load(ctrl, GO) !== seen) Atomics.wait(ctrl, GO, Atomics.load(ctrl, GO));
-  if (Atomics.load(ctrl, GO) !== seen) continue; // a frame given up (the main thread threw)
+  for (;;) {
+    const go = Atomics.load(ctrl, GO);
+    seen = Atomics.load(ctrl, WAKE);
+    if (seen < 0 || go === seen) break;
+    if (performance.now() > until) Atomics.wait(ctrl, GO, go, 1);
+  }
+  if (seen < 0) break;
+  const part = Atomics.load(ctrl, PART);
+  const jobs = Atomics.load(ctrl, JOBS);
+  // Still that frame (the main thread writes a frame's part only after waking it)?
+  if (Atomics.load(ctrl, WAKE) !== seen) continue;
   let ok = true;
   const t0 = performance.now();
-  const part = Atomics.load(ctrl, PART);
   if (part >= 0) {
     try {
-      ok = meshPart(Atomics.load(ctrl, JOBS), part);
+      ok = meshPart(jobs, part);
     } catch (e) {
       ok = false;
       console.error(`mesh worker ${slot}: ${e?.stack ?? e}`);

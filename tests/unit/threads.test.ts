@@ -122,6 +122,36 @@ describe.skipIf(!threadedBuilt())('a frame made on two threads (threaded build)'
     one.free();
     two.free();
   });
+
+  it('refuses bad settings with a clear error and keeps working (the worker is released)', () => {
+    const body = new pool.skeg.RawBody(0, 0);
+    balls(body, 64, 0.25);
+    const good = pool.mesh(body, ISO, 0, 61);
+    expect(good).toBeGreaterThan(10_000);
+    expect(() => pool.mesh(body, Number.NaN, 0, 61)).toThrow(/iso and cell size must be numbers/);
+    expect(() => pool.mesh(body, ISO, -1, 61)).toThrow(/cell size must be a positive finite number/);
+    // A grid that is too small to cut: one slab, the worker has nothing to do this frame.
+    body.clear();
+    body.addBall(0.5, 0.5, 0.5, 4, 0, SUBTRACT, 0, 2, -1, 0, 0);
+    expect(pool.mesh(body, ISO, 0, 7)).toBeGreaterThan(0);
+    expect(body.partCount).toBe(1);
+    balls(body, 64, 0.25);
+    expect(pool.mesh(body, ISO, 0, 61)).toBe(good);
+    expect(body.partCount).toBe(2);
+    // Refused frames between good ones, many times over: no frame is lost or run twice.
+    const one = new pool.skeg.RawBody(0, 0);
+    for (let f = 0; f < 150; f++) {
+      balls(body, 28, f * 0.05);
+      if (f % 3 === 1) {
+        expect(() => pool.mesh(body, ISO, Number.NaN, 25)).toThrow(/must be numbers/);
+        continue;
+      }
+      balls(one, 28, f * 0.05);
+      expect(pool.mesh(body, ISO, 0, 25)).toBe(one.polygonize(ISO, 0, 25));
+    }
+    one.free();
+    body.free();
+  });
 });
 
 if (!threadedBuilt()) {

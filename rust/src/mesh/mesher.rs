@@ -21,8 +21,6 @@ pub(super) const PTS: usize = P * P * P;
 const CORNER: [usize; 8] = [0, 1, P, P + 1, P * P, P * P + 1, P * P + P, P * P + P + 1];
 /// Index step along each axis.
 const STEP: [usize; 3] = [1, P, P * P];
-/// A brick's weight in the slab split, besides one per source in its bin.
-const WEIGHT_BRICK: u32 = 4;
 /// Most bricks in a grid.
 pub(super) const MAX_BRICKS: usize = 1 << 21;
 /// Interpolation parameters are kept this far from the corners so no triangle collapses.
@@ -296,9 +294,9 @@ impl Mesher {
         }
         let iso = settings.iso;
         sh.plan = Some(Plan { grid, iso, scattered, all_positive: field.sources().iter().all(|s| s.strength > 0.0), stats });
-        // Slabs of about equal weight: per layer, the bricks some source touches (and, with
-        // scattered bounds, that the bound does not skip), each a fixed cost plus one per
-        // source in its bin.
+        // Slabs of about equal weight: the bricks some source touches (and, with scattered
+        // bounds, that the bound does not skip). Counting their sources too balanced no
+        // better (timed natively: the three_scene example with SKEG_PARTS=2).
         let [nbx, nby, nbz] = grid.bricks;
         let n = parts.clamp(1, MAX_PARTS).min(nbz);
         sh.row_weight.clear();
@@ -307,10 +305,8 @@ impl Mesher {
         for r in 0..rows {
             let mut w = 0;
             for b in nbx * r..nbx * (r + 1) {
-                let sources = sh.brick_start[b + 1] - sh.brick_start[b];
-                if sources > 0 && (!scattered || sh.bounds.up[b] > iso - slack && sh.bounds.down[b] <= iso + slack) {
-                    w += WEIGHT_BRICK + sources;
-                }
+                let touched = sh.brick_start[b + 1] != sh.brick_start[b];
+                w += (touched && (!scattered || sh.bounds.up[b] > iso - slack && sh.bounds.down[b] <= iso + slack)) as u32;
             }
             sh.row_weight.push(w);
         }

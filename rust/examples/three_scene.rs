@@ -22,6 +22,8 @@ fn main() {
     // SKEG_PARTS=n makes each frame in n slabs on n threads (std::thread::scope) and also
     // reports the planning step (Mesher::begin) alone.
     let parts: usize = std::env::var("SKEG_PARTS").ok().and_then(|p| p.parse().ok()).unwrap_or(0);
+    // SKEG_SEQ=1: the slabs one after the other on this thread (their cost without threads).
+    let sequential = std::env::var("SKEG_SEQ").is_ok_and(|v| v == "1");
     let only = std::env::var("SKEG_ONLY").ok();
     let frames: usize = std::env::var("SKEG_FRAMES").ok().and_then(|f| f.parse().ok()).unwrap_or(200);
     for n in [10usize, 30] {
@@ -46,7 +48,17 @@ fn main() {
                 } else {
                     mesher.begin(&field, &settings, &mut out, parts).unwrap();
                     begins.push(t0.elapsed().as_secs_f64() * 1e3);
-                    let spent: Vec<f64> = std::thread::scope(|s| {
+                    let spent: Vec<f64> = if sequential {
+                        mesher
+                            .jobs(&field, &mut out)
+                            .map(|job| {
+                                let t = Instant::now();
+                                job.run();
+                                t.elapsed().as_secs_f64() * 1e3
+                            })
+                            .collect()
+                    } else {
+                        std::thread::scope(|s| {
                         let running: Vec<_> = mesher
                             .jobs(&field, &mut out)
                             .map(|job| {
@@ -58,7 +70,8 @@ fn main() {
                             })
                             .collect();
                         running.into_iter().map(|h| h.join().unwrap()).collect()
-                    });
+                    })
+                    };
                     part_ms.push(spent);
                     stats = mesher.finish(&mut out);
                 }

@@ -7,9 +7,11 @@ const { glue, module, memory, control, slot, spinMs } = workerData;
 const { initSync, meshPart } = await import(glue);
 initSync({ module, memory });
 
-// This worker's control words (threads-node.ts): wake, jobs address, part, done, go, µs.
+// This worker's control words (threads-node.ts): wake, jobs address, slab count, done, go,
+// µs; and the shared next slab to take, after every worker's block.
 const ctrl = new Int32Array(control);
-const [WAKE, JOBS, PART, DONE, GO, MICROS] = [0, 1, 2, 3, 4, 5].map((w) => 8 * slot + w);
+const [WAKE, JOBS, SLABS, DONE, GO, MICROS] = [0, 1, 2, 3, 4, 5].map((w) => 8 * slot + w);
+const NEXT = ctrl.length - 1;
 // From 0, not the current word: a frame woken before this loop started is not missed.
 let seen = 0;
 parentPort.postMessage('ready');
@@ -32,19 +34,17 @@ for (;;) {
     if (performance.now() > until) Atomics.wait(ctrl, GO, go, 1);
   }
   if (seen < 0) break;
-  const part = Atomics.load(ctrl, PART);
+  const slabs = Atomics.load(ctrl, SLABS);
   const jobs = Atomics.load(ctrl, JOBS);
-  // Still that frame (the main thread writes a frame's part only after waking it)?
+  // Still that frame (the main thread writes a frame's slabs only after waking it)?
   if (Atomics.load(ctrl, WAKE) !== seen) continue;
   let ok = true;
   const t0 = performance.now();
-  if (part >= 0) {
-    try {
-      ok = meshPart(jobs, part);
-    } catch (e) {
-      ok = false;
-      console.error(`mesh worker ${slot}: ${e?.stack ?? e}`);
-    }
+  try {
+    for (let p = Atomics.add(ctrl, NEXT, 1); p < slabs; p = Atomics.add(ctrl, NEXT, 1)) ok &&= meshPart(jobs, p);
+  } catch (e) {
+    ok = false;
+    console.error(`mesh worker ${slot}: ${e?.stack ?? e}`);
   }
   Atomics.store(ctrl, MICROS, Math.round(1000 * (performance.now() - t0)));
   Atomics.store(ctrl, DONE, ok ? seen : -seen);

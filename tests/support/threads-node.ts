@@ -46,27 +46,47 @@ export function threadedBuilt(): boolean {
  * …)` makes one frame in 1 + workers slabs: this thread runs the first while each worker runs
  * one more, then the slabs are welded.
  */
+type Glue = { initSync(o: { module: WebAssembly.Module }): { memory: WebAssembly.Memory } } & Omit<ThreadedSkeg, 'memory'>;
+let loaded: Promise<{ glue: Glue; module: WebAssembly.Module; memory: WebAssembly.Memory }> | null = null;
+
+/** The threaded module on this thread, once per process (every pool's workers join it). */
+function loadThreaded(): Promise<{ glue: Glue; module: WebAssembly.Module; memory: WebAssembly.Memory }> {
+  loaded ??= (async () => {
+    const glue = (await import(GLUE)) as Glue;
+    const module = new WebAssembly.Module(readFileSync(`${THREADS_DIR}skeg_bg.wasm`));
+    const { memory } = glue.initSync({ module });
+    if (!(memory.buffer instanceof SharedArrayBuffer)) throw new Error('the threaded build has no shared memory');
+    return { glue, module, memory };
+  })();
+  return loaded;
+}
+
+/** The control word holding the next slab to take, after `workers` blocks of 8. */
+const NEXT = (workers: number) => 8 * workers;
+
 export class MeshPool {
   private constructor(
     readonly skeg: ThreadedSkeg,
     private readonly workers: Worker[],
     private readonly ctrl: Int32Array,
+    private readonly slabs: number,
   ) {}
 
   /**
    * `spinMs`: how long a worker spins after a frame before it sleeps (0: sleeps at once). A
    * worker kept spinning between frames wakes instantly and at full speed; one that sleeps
    * pays the wake-up (on this VM, a vCPU woken from sleep runs slowly for a while).
+   * `slabs` (1 … 4, default 1 + workers): how many slabs a frame is cut into. The threads
+   * take slabs in turn from a shared counter, so with more slabs than threads a thread that
+   * started late (a worker just woken) takes fewer; each slab boundary costs a seam.
    */
-  static async start(workers: number, { spinMs = 0 }: { spinMs?: number } = {}): Promise<MeshPool> {
+  static async start(workers: number, { spinMs = 0, slabs = 1 + workers }: { spinMs?: number; slabs?: number } = {}): Promise<MeshPool> {
+    if (!(Number.isInteger(slabs) && slabs >= 1 && slabs <= 4)) throw new Error(`slabs must be 1 … 4, got ${slabs}`);
     if (!threadedBuilt()) throw new Error(`no threaded build in ${THREADS_DIR}: run npm run build:wasm:threads`);
-    const glue = (await import(GLUE)) as { initSync(o: { module: WebAssembly.Module }): { memory: WebAssembly.Memory } } & Omit<ThreadedSkeg, 'memory'>;
-    const module = new WebAssembly.Module(readFileSync(`${THREADS_DIR}skeg_bg.wasm`));
-    const exports = glue.initSync({ module });
-    const memory = exports.memory;
-    if (!(memory.buffer instanceof SharedArrayBuffer)) throw new Error('the threaded build has no shared memory');
-    // 8 words per worker: wake, jobs address, part, done, go, µs (see mesh-worker.mjs).
-    const control = new SharedArrayBuffer(32 * Math.max(1, workers));
+    const { glue, module, memory } = await loadThreaded();
+    // 8 words per worker: wake, jobs address, slab count, done, go, µs; then the next slab
+    // to take (see mesh-worker.mjs).
+    const control = new SharedArrayBuffer(32 * workers + 4);
     const ctrl = new Int32Array(control);
     const pool: Worker[] = [];
     const ready: Promise<void>[] = [];
@@ -79,15 +99,16 @@ export class MeshPool {
       pool.push(w);
     }
     await Promise.all(ready);
-    return new MeshPool({ RawBody: glue.RawBody, meshPart: glue.meshPart, memory }, pool, ctrl);
+    return new MeshPool({ RawBody: glue.RawBody, meshPart: glue.meshPart, memory }, pool, ctrl, slabs);
   }
 
-  /** Time the last frame's parts took (ms): this thread's, then each worker's. */
+  /** Time the last frame's slabs took (ms) on each thread: this one's, then each worker's. */
   readonly partMs: number[] = [];
 
   /**
-   * Meshes `body` in up to 1 + workers slabs; returns the triangle count. The workers are
-   * woken first, so that they are up by the time the frame is planned.
+   * Meshes `body` in up to `slabs` slabs; returns the triangle count. The workers are woken
+   * first, so that they are up by the time the frame is planned; then every thread takes
+   * slabs until none is left.
    */
   mesh(body: ThreadedRawBody, iso: number, cellSize: number, resolution: number): number {
     const ctrl = this.ctrl;
@@ -99,19 +120,22 @@ export class MeshPool {
     }
     let n = 0;
     try {
-      n = body.polygonizeBegin(iso, cellSize, resolution, 1 + k);
+      n = body.polygonizeBegin(iso, cellSize, resolution, this.slabs);
     } finally {
-      // Worker w runs part w + 1 (-1: none this frame).
+      // The slabs of this frame (0 when planning threw), taken from the counter.
       const jobs = n > 0 ? body.jobsPtr() : 0;
+      Atomics.store(ctrl, NEXT(k), 0);
       for (let w = 0; w < k; w++) {
         ctrl[8 * w + 1] = jobs;
-        ctrl[8 * w + 2] = w + 1 < n ? w + 1 : -1;
+        ctrl[8 * w + 2] = n;
         Atomics.store(ctrl, 8 * w + 4, seq[w]!);
         Atomics.notify(ctrl, 8 * w + 4);
       }
     }
     const t0 = performance.now();
-    if (n > 0) this.skeg.meshPart(body.jobsPtr(), 0);
+    for (let p = Atomics.add(ctrl, NEXT(k), 1); p < n; p = Atomics.add(ctrl, NEXT(k), 1)) {
+      if (!this.skeg.meshPart(body.jobsPtr(), p)) throw new Error(`slab ${p} of the frame was already taken`);
+    }
     this.partMs[0] = performance.now() - t0;
     const deadline = performance.now() + 10_000;
     for (let w = 0; w < k; w++) {
@@ -119,8 +143,8 @@ export class MeshPool {
         const done = Atomics.load(ctrl, 8 * w + 3);
         if (done === seq[w]) break;
         // The worker's console (its error message) reaches this thread once it is free again.
-        if (done === -seq[w]!) throw new Error(`worker ${w} could not run part ${w + 1} (see its error above)`);
-        if (performance.now() > deadline) throw new Error(`worker ${w} did not finish part ${w + 1} within 10 s`);
+        if (done === -seq[w]!) throw new Error(`worker ${w} could not run its slabs (see its error above)`);
+        if (performance.now() > deadline) throw new Error(`worker ${w} did not finish its slabs within 10 s`);
         // Spin first (the worker is usually about done), then sleep.
         if (spins > 20_000) Atomics.wait(ctrl, 8 * w + 3, done, 1);
       }

@@ -123,6 +123,27 @@ describe.skipIf(!threadedBuilt())('a frame made on two threads (threaded build)'
     two.free();
   });
 
+  it('takes 4 slabs on 2 threads from the shared counter: the same mesh', async () => {
+    const four = await MeshPool.start(1, { slabs: 4 });
+    try {
+      const { RawBody: Threaded, memory } = four.skeg;
+      const one = new Threaded(400_000, 800_000);
+      const many = new Threaded(400_000, 800_000);
+      for (const [res, time] of [[64, 0.75], [128, 1.25]] as const) {
+        balls(one, res, time);
+        balls(many, res, time);
+        expect(four.mesh(many, ISO, 0, res - 3)).toBe(one.polygonize(ISO, 0, res - 3));
+        expect(many.partCount).toBe(4);
+        expect(triangles(many, memory.buffer).tris).toEqual(triangles(one, memory.buffer).tris);
+      }
+      one.free();
+      many.free();
+    } finally {
+      await four.close();
+    }
+    await expect(MeshPool.start(1, { slabs: 5 })).rejects.toThrow(/slabs must be 1 … 4, got 5/);
+  });
+
   it('refuses bad settings with a clear error and keeps working (the worker is released)', () => {
     const body = new pool.skeg.RawBody(0, 0);
     balls(body, 64, 0.25);

@@ -325,6 +325,12 @@ fn overflow_is_reported_and_output_stays_valid() {
         assert!(s.vertices <= mv && s.triangles <= mt);
         assert!(s.triangles > 0);
         assert!(small.triangles().all(|t| t.iter().all(|&v| (v as usize) < s.vertices)), "indices stay in range");
+        // In 3 parts on threads: each part stops at its own capacity; every index points at a
+        // vertex made this frame (its part's, or the part below's on a seam), none degenerate.
+        let s = polygonize_in_parts(&mut mesher, &f, &settings, &mut small, 3);
+        assert!(s.overflow && small.overflow() && s.triangles > 0);
+        let made = |v: u32| (0..3).any(|q| (small.part(q).first_vertex..small.part(q).first_vertex + small.part(q).vertices).contains(&(v as usize)));
+        assert!(small.triangles().all(|t| t.iter().all(|&v| made(v)) && t[0] != t[1] && t[1] != t[2] && t[0] != t[2]), "indices stay in range");
     }
 }
 

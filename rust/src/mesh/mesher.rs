@@ -209,6 +209,9 @@ impl Job<'_> {
     }
 }
 
+/// F on the upper z faces of the last layer of bricks (one per brick column) and the upper
+/// y faces of the last row (one per x), each with the brick that wrote it, the frame and the
+/// brick's group: a brick takes a face only from its neighbour below, evaluated this frame.
 #[derive(Default, Clone)]
 struct FaceValues {
     z: Vec<[f32; FACE_POINTS]>,
@@ -269,9 +272,10 @@ impl Mesher {
 
     /// Plans a frame to be made in up to `parts` (1 ..= [`MAX_PARTS`]) slabs: resets `out`,
     /// derives the grid, bins the sources, bounds the bricks and cuts the brick rows (in z,
-    /// then y order; at least a layer of rows each) into slabs of about equal work. Returns the number of slabs (fewer when the grid has fewer
-    /// layers; 0 when there is nothing to mesh). Then run every one of [`Mesher::jobs`] and
-    /// call [`Mesher::finish`], with the same field and buffers.
+    /// then y order; at least a layer of rows each) into slabs of about equal work. Returns
+    /// the number of slabs (fewer when the grid has fewer layers; 0 when there is nothing to
+    /// mesh). Then run every one of [`Mesher::jobs`] and call [`Mesher::finish`], with the
+    /// same field and buffers.
     ///
     /// # Errors
     /// As [`Mesher::polygonize`]; `out` is then empty.
@@ -453,59 +457,57 @@ impl Part {
         let mut first_done = false;
         'all: for r in r0..r1 {
             let (bj, bk) = (r % nby, r / nby);
-            {
-                for bi in 0..nbx {
-                    let b = bi + nbx * (bj + nby * bk);
-                    let (s0, s1) = (shared.brick_start[b] as usize, shared.brick_start[b + 1] as usize);
-                    if s0 == s1 {
-                        continue;
+            for bi in 0..nbx {
+                let b = bi + nbx * (bj + nby * bk);
+                let (s0, s1) = (shared.brick_start[b] as usize, shared.brick_start[b + 1] as usize);
+                if s0 == s1 {
+                    continue;
+                }
+                self.stats.bricks_touched += 1;
+                let g0 = [bi * B, bj * B, bk * B];
+                let ncell = [0, 1, 2].map(|a| B.min(grid.cells[a] as usize - g0[a]));
+                let lo = grid.point(g0);
+                let hi = grid.point([g0[0] + ncell[0], g0[1] + ncell[1], g0[2] + ncell[2]]);
+                let list = &shared.brick_list[s0..s1];
+                let crosses = if plan.scattered {
+                    shared.bounds.up[b] > iso - slack && shared.bounds.down[b] <= iso + slack && reaching(field, &shared.profiles, list, (lo, hi), &mut self.active)
+                } else {
+                    may_cross(field, &shared.profiles, list, (lo, hi), iso, plan.all_positive, &mut self.active)
+                };
+                if !crosses {
+                    continue;
+                }
+                let list = &self.active[..];
+                self.stats.bricks_evaluated += 1;
+                let (zi, yi) = (bi + nbx * bj, bi);
+                let up = &mut self.values_up;
+                let below = |owner: (u32, u32, u8), face, nb: usize| (owner.0 == nb as u32 && owner.1 == frame).then_some((face, owner.2));
+                let below_z = if bk > 0 { below(up.z_owner[zi], &up.z[zi], b - nbx * nby) } else { None };
+                let below_y = if bj > 0 { below(up.y_owner[yi], &up.y[yi], b - nbx) } else { None };
+                let (group, copied) = evaluate(field, &shared.profiles, &shared.support, list, &grid, g0, (below_z, below_y), &mut brick);
+                self.stats.faces_copied += copied;
+                if let Some(g) = group {
+                    upper_faces(&brick.value, &mut up.z[zi], &mut up.y[yi]);
+                    up.z_owner[zi] = (b as u32, frame, g);
+                    up.y_owner[yi] = (b as u32, frame, g);
+                }
+                let at = Brick { index: b, pos: [bi, bj, bk], g0, ncell };
+                // The first nby rows of a slab above another record their lower faces
+                // for the weld (z: all of them; y: the first row, inside a layer).
+                let mut seams = Seams::default();
+                if seam && r < r0 + nby {
+                    self.seam_frame[zi] = frame;
+                    self.seam[zi].fill(u32::MAX);
+                    seams.z = Some(&mut self.seam[zi]);
+                    if r == r0 && bj > 0 {
+                        self.seam_y_frame[bi] = frame;
+                        self.seam_y[bi].fill(u32::MAX);
+                        seams.y = Some(&mut self.seam_y[bi]);
                     }
-                    self.stats.bricks_touched += 1;
-                    let g0 = [bi * B, bj * B, bk * B];
-                    let ncell = [0, 1, 2].map(|a| B.min(grid.cells[a] as usize - g0[a]));
-                    let lo = grid.point(g0);
-                    let hi = grid.point([g0[0] + ncell[0], g0[1] + ncell[1], g0[2] + ncell[2]]);
-                    let list = &shared.brick_list[s0..s1];
-                    let crosses = if plan.scattered {
-                        shared.bounds.up[b] > iso - slack && shared.bounds.down[b] <= iso + slack && reaching(field, &shared.profiles, list, (lo, hi), &mut self.active)
-                    } else {
-                        may_cross(field, &shared.profiles, list, (lo, hi), iso, plan.all_positive, &mut self.active)
-                    };
-                    if !crosses {
-                        continue;
-                    }
-                    let list = &self.active[..];
-                    self.stats.bricks_evaluated += 1;
-                    let (zi, yi) = (bi + nbx * bj, bi);
-                    let up = &mut self.values_up;
-                    let below = |owner: (u32, u32, u8), face, nb: usize| (owner.0 == nb as u32 && owner.1 == frame).then_some((face, owner.2));
-                    let below_z = if bk > 0 { below(up.z_owner[zi], &up.z[zi], b - nbx * nby) } else { None };
-                    let below_y = if bj > 0 { below(up.y_owner[yi], &up.y[yi], b - nbx) } else { None };
-                    let (group, copied) = evaluate(field, &shared.profiles, &shared.support, list, &grid, g0, (below_z, below_y), &mut brick);
-                    self.stats.faces_copied += copied;
-                    if let Some(g) = group {
-                        upper_faces(&brick.value, &mut up.z[zi], &mut up.y[yi]);
-                        up.z_owner[zi] = (b as u32, frame, g);
-                        up.y_owner[yi] = (b as u32, frame, g);
-                    }
-                    let at = Brick { index: b, pos: [bi, bj, bk], g0, ncell };
-                    // The first nby rows of a slab above another record their lower faces
-                    // for the weld (z: all of them; y: the first row, inside a layer).
-                    let mut seams = Seams::default();
-                    if seam && r < r0 + nby {
-                        self.seam_frame[zi] = frame;
-                        self.seam[zi].fill(u32::MAX);
-                        seams.z = Some(&mut self.seam[zi]);
-                        if r == r0 && bj > 0 {
-                            self.seam_y_frame[bi] = frame;
-                            self.seam_y[bi].fill(u32::MAX);
-                            seams.y = Some(&mut self.seam_y[bi]);
-                        }
-                    }
-                    if !march(field, &shared.profiles, &shared.colors, list, &grid, at, iso, &mut brick, (&mut self.lanes, &mut self.general), &mut self.faces, seams, out) {
-                        made = false;
-                        break 'all;
-                    }
+                }
+                if !march(field, &shared.profiles, &shared.colors, list, &grid, at, iso, &mut brick, (&mut self.lanes, &mut self.general), &mut self.faces, seams, out) {
+                    made = false;
+                    break 'all;
                 }
             }
             // Seam vertices are used up to row r0 + nby: the first row of the next layer
@@ -785,6 +787,10 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
     out.vertex_count = maker.next;
     brick.pend_base = maker.base;
     brick.pend_n = if maker.deferred { maker.next - maker.base } else { 0 };
+    if !made {
+        // Some crossed edges have no vertex: record no seam (its triangles are dropped).
+        return false;
+    }
     if let Some(seam) = seam.z {
         // The vertices on the lower z face (x and y edges of layer 0), for the weld with the
         // slab below (the brick below ran on another part: see [`Mesher::finish`]).
@@ -817,7 +823,7 @@ fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, brick: &mut B
             }
         }
     }
-    made
+    true
 }
 
 /// Where a brick records the vertices on its lower faces for the weld with the slab below

@@ -94,16 +94,15 @@ impl Faces {
     /// marched this frame and is still that plane's last writer: its serial and the plane's
     /// 128 slots (a slot holds a vertex of `b` when its upper half is that serial).
     pub(super) fn upper_z(&self, column: usize, b: usize) -> Option<(u32, &[u64])> {
-        let plane = 1 + self.nbx + column;
-        let (owner, serial) = *self.owner.get(plane)?;
-        (owner == b as u32 && serial > self.frame_start).then(|| (serial, &self.slots[plane * FACE..plane * FACE + FACE]))
+        self.last_written(1 + self.nbx + column, b)
     }
-}
 
-impl Faces {
     /// As [`Faces::upper_z`], for brick `b`'s upper y face (in x position `bi` of its row).
     pub(super) fn upper_y(&self, bi: usize, b: usize) -> Option<(u32, &[u64])> {
-        let plane = 1 + bi;
+        self.last_written(1 + bi, b)
+    }
+
+    fn last_written(&self, plane: usize, b: usize) -> Option<(u32, &[u64])> {
         let (owner, serial) = *self.owner.get(plane)?;
         (owner == b as u32 && serial > self.frame_start).then(|| (serial, &self.slots[plane * FACE..plane * FACE + FACE]))
     }

@@ -440,7 +440,6 @@ impl Part {
         self.faces.begin(grid.bricks);
         self.values_up.begin(grid.bricks);
         self.stats = MeshStats::default();
-        self.first_layer = (0, 0);
         let frame = self.values_up.frame;
         let mut brick = self.brick.take().unwrap_or_default();
         let [nbx, nby, _] = grid.bricks;

@@ -1,0 +1,102 @@
+// Skeg's solved pose written into the joint nodes of a glTF made by others
+// (RobotExpressive.glb, Fox.glb): the nodes land exactly on Skeg's joints, the rest pose
+// reproduces the file's own transforms, and the skinned meshes follow a dragged hand.
+import { readFileSync } from 'node:fs';
+import { Vector3, type SkinnedMesh } from 'three';
+import { beforeAll, describe, expect, it, vi } from 'vitest';
+import { Rig } from '../../web/src/rig.js';
+import { loadRiggedGltf, type RiggedGltf } from '../../web/src/gltf/load.js';
+import { SkinPoser } from '../../web/src/gltf/skin-pose.js';
+import { loadSkeg } from '../support/wasm-node.js';
+
+async function load(name: string): Promise<RiggedGltf> {
+  const b = readFileSync(new URL(`../../../shared/assets/${name}`, import.meta.url));
+  (globalThis as { self?: unknown }).self ??= globalThis;
+  const quiet = vi.spyOn(console, 'error').mockImplementation(() => {});
+  try {
+    return await loadRiggedGltf(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer, name);
+  } finally {
+    quiet.mockRestore();
+  }
+}
+
+const w = new Vector3();
+
+/** Largest distance between each joint's first node (world) and Skeg's joint position. */
+function nodeError(imported: RiggedGltf, rig: Rig): number {
+  const p = rig.positions();
+  let worst = 0;
+  for (const [j, joint] of imported.rig.joints.entries()) {
+    joint.nodes[0]!.getWorldPosition(w);
+    worst = Math.max(worst, Math.hypot(w.x - p[3 * j]!, w.y - p[3 * j + 1]!, w.z - p[3 * j + 2]!));
+  }
+  return worst;
+}
+
+beforeAll(loadSkeg);
+
+describe.each(['RobotExpressive.glb', 'Fox.glb'])('%s posed by Skeg', (file) => {
+  it('at rest, every joint node keeps the file\'s own local transform', async () => {
+    const imported = await load(file);
+    const before = imported.rig.joints.flatMap((j) => j.nodes.map((n) => [n.position.clone(), n.quaternion.clone()] as const));
+    const rig = Rig.fromJSON(imported.rig.skeleton);
+    new SkinPoser(imported.rig).apply(rig.boneRotations(), rig.positions());
+    const after = imported.rig.joints.flatMap((j) => j.nodes.map((n) => [n.position, n.quaternion] as const));
+    for (const [k, [p, q]] of before.entries()) {
+      expect(after[k]![0].distanceTo(p)).toBeLessThan(1e-4 * Math.max(1, p.length()));
+      expect(Math.abs(after[k]![1].dot(q))).toBeGreaterThan(1 - 1e-6);
+    }
+    rig.dispose();
+  });
+
+  it('after a drag, every joint node sits on its Skeg joint', async () => {
+    const imported = await load(file);
+    const rig = Rig.fromJSON(imported.rig.skeleton);
+    const poser = new SkinPoser(imported.rig);
+    const size = Math.max(...imported.rig.skeleton.joints.map((j) => j.position[1]));
+    const leaf = imported.rig.skeleton.bones[imported.rig.skeleton.bones.length - 1]![1];
+    const start = rig.jointPosition(leaf);
+    // A leaf reachable by the rig's own chain: move it towards its grandparent's side.
+    rig.setGoal(leaf, [start[0] + 0.1 * size, start[1] + 0.1 * size, start[2]]);
+    rig.solve({ maxSteps: 50, tolerance: 1e-4 * size });
+    poser.apply(rig.boneRotations(), rig.positions());
+    expect(nodeError(imported, rig)).toBeLessThan(1e-5 * size);
+    rig.dispose();
+  });
+});
+
+describe('the skin follows', () => {
+  it('RobotExpressive.glb: dragging the left palm 0.2 m moves the vertices around it about as far', async () => {
+    const imported = await load('RobotExpressive.glb');
+    const rig = Rig.fromJSON(imported.rig.skeleton);
+    const poser = new SkinPoser(imported.rig);
+    const palm = rig.jointPosition('Palm2.L');
+    // The skinned vertices nearest the palm at rest (the left hand's meshes).
+    const meshes: SkinnedMesh[] = [];
+    imported.gltf.scene.traverse((o) => { if ((o as SkinnedMesh).isSkinnedMesh) meshes.push(o as SkinnedMesh); });
+    const near: { mesh: SkinnedMesh; i: number; rest: Vector3 }[] = [];
+    for (const mesh of meshes) {
+      const count = mesh.geometry.getAttribute('position').count;
+      for (let i = 0; i < count; i++) {
+        const v = mesh.getVertexPosition(i, new Vector3()).applyMatrix4(mesh.matrixWorld);
+        if (Math.hypot(v.x - palm[0], v.y - palm[1], v.z - palm[2]) < 0.25) near.push({ mesh, i, rest: v });
+      }
+    }
+    expect(near.length).toBeGreaterThan(10);
+    const target: [number, number, number] = [palm[0], palm[1] + 0.2, palm[2]];
+    rig.setGoal('Palm2.L', target);
+    expect(rig.solve({ maxSteps: 50, tolerance: 1e-4 }).status).toBe('converged');
+    poser.apply(rig.boneRotations(), rig.positions());
+    const moved = near.map(({ mesh, i, rest }) => mesh.getVertexPosition(i, new Vector3()).applyMatrix4(mesh.matrixWorld).distanceTo(rest));
+    const mean = moved.reduce((a, b) => a + b, 0) / moved.length;
+    console.log(`palm drag 0.2 m: ${near.length} skinned vertices within 0.25 m moved ${mean.toFixed(3)} m on average`);
+    expect(mean).toBeGreaterThan(0.12);
+    expect(mean).toBeLessThan(0.3);
+    // Back to rest: the skin returns to where it was.
+    rig.resetPose();
+    poser.apply(rig.boneRotations(), rig.positions());
+    const back = near.map(({ mesh, i, rest }) => mesh.getVertexPosition(i, new Vector3()).applyMatrix4(mesh.matrixWorld).distanceTo(rest));
+    expect(Math.max(...back)).toBeLessThan(1e-4);
+    rig.dispose();
+  });
+});

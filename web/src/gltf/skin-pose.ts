@@ -1,0 +1,124 @@
+// Writes Skeg's solved pose into a glTF's joint nodes, so the file's skinned meshes follow it.
+//
+// Skeg gives each bone a rest-relative rotation R (model space: the bone [a, c] points along
+// R·(rest_c − rest_a)) and each joint a position. A glTF joint node has one rotation for all its
+// children, so each joint takes the rotation of one bone: its primary outgoing bone (towards the
+// child with the most joints below it, e.g. the spine for the hips), or for a leaf the bone that
+// arrives at it. A node's posed world transform is then
+//   rotation  R_J · W_rest(node),   position  p_J + R_J · (rest(node) − rest_J),
+// and its local transform is that, seen from its parent's posed world transform. Positions are
+// thus exact for every joint (the legs hang where Skeg put them even though the hips turn with
+// the spine); non-joint nodes between joints keep their local transforms. Nothing is allocated
+// per frame: module-scope scratch objects, as three.js addons do.
+
+import { Matrix4, Quaternion, Vector3, type Object3D } from 'three';
+import type { SkinRig } from './skin-rig.js';
+
+const _q = new Quaternion();
+const _qp = new Quaternion();
+const _v = new Vector3();
+const _p = new Vector3();
+const _s = new Vector3();
+const _m = new Matrix4();
+
+interface PosedNode {
+  node: Object3D;
+  /** The Skeg joint this node belongs to. */
+  joint: number;
+  /** World rotation at rest. */
+  restRotation: Quaternion;
+  /** World position at rest minus the joint's rest position. */
+  restOffset: Vector3;
+}
+
+/** Poses a glTF's joint nodes from a Skeg rig's bone rotations and joint positions. */
+export class SkinPoser {
+  /** Per joint: the bone whose rotation it takes (index into the skeleton's bones). */
+  readonly jointBone: Int32Array;
+  private readonly nodes: PosedNode[];
+  private readonly restLocal: { node: Object3D; position: Vector3; quaternion: Quaternion }[];
+  private readonly top: Object3D;
+
+  /**
+   * Records the rest pose of `rig`'s nodes: call it before anything moves them (GLTFLoader's
+   * result as loaded, or after `reset()`).
+   */
+  constructor(rig: SkinRig) {
+    const names = rig.skeleton.joints.map((j) => j.name);
+    const index = new Map(names.map((n, i) => [n, i]));
+    const bones = rig.skeleton.bones.map(([a, c]) => [index.get(a)!, index.get(c)!] as const);
+    const below = new Int32Array(names.length).fill(1);
+    for (let b = bones.length - 1; b >= 0; b--) below[bones[b]![0]] += below[bones[b]![1]]!;
+    this.jointBone = new Int32Array(names.length).fill(-1);
+    const best = new Int32Array(names.length).fill(0);
+    for (const [b, [a, c]] of bones.entries()) {
+      if (below[c]! > best[a]!) {
+        best[a] = below[c]!;
+        this.jointBone[a] = b;
+      }
+    }
+    for (const [b, [, c]] of bones.entries()) if (this.jointBone[c]! < 0) this.jointBone[c] = b;
+
+    const root = rig.joints[0]!.nodes[0]!;
+    let top: Object3D = root;
+    while (top.parent) top = top.parent;
+    this.top = top;
+    top.updateMatrixWorld(true);
+    this.nodes = [];
+    this.restLocal = [];
+    for (const [j, joint] of rig.joints.entries()) {
+      const rest = rig.skeleton.joints[j]!.position;
+      for (const node of joint.nodes) {
+        node.matrixWorld.decompose(_p, _q, _s);
+        this.nodes.push({ node, joint: j, restRotation: _q.clone(), restOffset: _p.clone().sub(_v.fromArray(rest)) });
+        this.restLocal.push({ node, position: node.position.clone(), quaternion: node.quaternion.clone() });
+      }
+    }
+    // Parents before children, so each node sees its parent's posed world matrix.
+    const depth = (o: Object3D) => { let d = 0; for (let p = o.parent; p; p = p.parent) d++; return d; };
+    this.nodes.sort((a, b) => depth(a.node) - depth(b.node));
+  }
+
+  /**
+   * Sets every joint node's local position and quaternion from the pose: `rotations` is
+   * `rig.boneRotations()` (x, y, z, w per bone), `positions` is `rig.positions()` (x, y, z per
+   * joint, model space = the glTF scene's world space). Updates the nodes' world matrices.
+   */
+  apply(rotations: ArrayLike<number>, positions: ArrayLike<number>): void {
+    for (const n of this.nodes) {
+      const b = this.jointBone[n.joint]!;
+      _q.set(rotations[4 * b]!, rotations[4 * b + 1]!, rotations[4 * b + 2]!, rotations[4 * b + 3]!);
+      // World position: p_J + R·(rest offset); world rotation: R·W_rest.
+      _p.copy(n.restOffset).applyQuaternion(_q);
+      _p.x += positions[3 * n.joint]!;
+      _p.y += positions[3 * n.joint + 1]!;
+      _p.z += positions[3 * n.joint + 2]!;
+      _q.multiply(n.restRotation);
+      const node = n.node;
+      const parent = node.parent;
+      if (parent) {
+        // Non-joint nodes between two joints are brought up to date on the way (their ancestors moved).
+        parent.updateWorldMatrix(true, false);
+        _p.applyMatrix4(_m.copy(parent.matrixWorld).invert());
+        parent.matrixWorld.decompose(_v, _qp, _s);
+        _q.premultiply(_qp.invert());
+      }
+      node.position.copy(_p);
+      node.quaternion.copy(_q);
+      node.updateMatrix();
+      if (parent) node.matrixWorld.multiplyMatrices(parent.matrixWorld, node.matrix);
+      else node.matrixWorld.copy(node.matrix);
+    }
+    // The meshes and non-joint nodes below: one pass from the top.
+    this.top.updateMatrixWorld(true);
+  }
+
+  /** Puts every joint node back at its rest local transform. */
+  reset(): void {
+    for (const r of this.restLocal) {
+      r.node.position.copy(r.position);
+      r.node.quaternion.copy(r.quaternion);
+    }
+    this.top.updateMatrixWorld(true);
+  }
+}

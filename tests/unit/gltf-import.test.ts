@@ -72,17 +72,23 @@ describe('rigged glTF files made by others', () => {
     expect(rig.skeleton.bones).toHaveLength(22);
     const root = rig.joints.find((j) => j.nodes.length > 1)!;
     expect(root.identities.map((i) => i.name)).toEqual(['_rootJoint', 'b_Root_00']);
-    expect(rig.notes.join(' ')).toContain("'b_Root_00' sits at its parent '_rootJoint'");
+    expect(rig.notes).toContain("nodes '_rootJoint', 'b_Root_00' are at one place and move as joint '_rootJoint'");
     expect(rig.skeleton.root).toBe('_rootJoint');
     expect(rig.skeleton.bones).toContainEqual(['b_LeftLeg02_016', 'b_LeftFoot01_017']);
     expect(gltf.animations.map((a) => a.name)).toEqual(['Survey', 'Walk', 'Run']);
   });
 
-  it('RobotExpressive.glb: two skins over 14 meshes give one rig of 43 joints in scene metres, file names kept', async () => {
+  it('RobotExpressive.glb: two skins over 14 meshes give one rig in scene metres, file names kept, chain ends and control bones joined', async () => {
     const { rig, gltf } = await load(bytes('RobotExpressive.glb'), 'RobotExpressive.glb');
     expect(rig.skins).toBe(2);
-    expect(rig.joints).toHaveLength(43);
-    expect(rig.skeleton.bones).toHaveLength(42);
+    // 43 skin joints, less 4 merged (three palms at one wrist on each side), plus 13 chain ends
+    // (…_end nodes) that become joints; the legs' two ends merge with the feet's IK control bones.
+    expect(rig.joints).toHaveLength(43 - 4 + 13);
+    expect(rig.skeleton.bones).toHaveLength(rig.joints.length - 1);
+    expect(rig.notes).toContain("nodes 'Foot.L', 'LowerLeg.L_end' are at one place and move as joint 'Foot.L'");
+    expect(rig.notes).toContain("nodes 'Palm2.L', 'Palm1.L', 'Palm3.L' are at one place and move as joint 'Palm2.L'");
+    // The leg is one chain down to the toe, so the foot can be walked.
+    for (const bone of [['Body', 'UpperLeg.L'], ['UpperLeg.L', 'LowerLeg.L'], ['LowerLeg.L', 'Foot.L'], ['Foot.L', 'Foot.L_end']]) expect(rig.skeleton.bones).toContainEqual(bone);
     const names = rig.skeleton.joints.map((j) => j.name);
     // three.js sanitises node names (Foot.L → FootL); the rig keeps the file's.
     expect(names).toEqual(expect.arrayContaining(['Hips', 'Foot.L', 'LowerArm.R', 'UpperLeg.L', 'Head']));

@@ -73,82 +73,143 @@ export function rigFromSkins(root: Object3D, identify: (o: Object3D) => NodeIden
   });
   if (jointSet.size === 0) throw new SkinRigError('it has no skinned mesh (no glTF skin): there is no skeleton to pose');
   if (jointSet.size < 2) throw new SkinRigError('its skin has a single joint: a skeleton needs at least two');
-
   root.updateMatrixWorld(true);
-  // Depth-first from the scene root: parents before children, siblings in file order.
-  const order: Object3D[] = [];
-  root.traverse((o) => {
-    if (jointSet.has(o)) order.push(o);
-  });
-  const parentJoint = new Map<Object3D, Object3D | null>();
-  for (const j of order) {
-    let p = j.parent;
-    while (p && !jointSet.has(p)) p = p.parent;
-    parentJoint.set(j, p);
-  }
-  const world = new Map<Object3D, [number, number, number]>();
-  for (const j of order) world.set(j, j.getWorldPosition(_a).toArray() as [number, number, number]);
-
-  const size = extent([...world.values()]);
+  const tree = nodeTree(root, jointSet);
+  const size = extent([...tree.world.values()]);
   if (!(size > 0)) throw new SkinRigError('all its joints are at one place: the skeleton has no size');
-  const mergeDistance = size * MERGE_FRACTION;
-  const notes: string[] = [];
+  // Coincident nodes across chains (an IK control bone at an ankle) merge too, unless that
+  // makes a cycle; then only zero-length bones and siblings at one place merge.
+  const groups = groupNodes(tree, size * MERGE_FRACTION, true) ?? groupNodes(tree, size * MERGE_FRACTION, false)!;
+  return assemble(tree, groups, skeletons.size, identify, size * MERGE_FRACTION);
+}
 
-  // Each joint node maps to the Skeg joint it belongs to (itself, or the parent it merged into).
-  const owner = new Map<Object3D, SkinJoint>();
-  const joints: SkinJoint[] = [];
-  const bones: [SkinJoint, SkinJoint][] = [];
-  const roots: SkinJoint[] = [];
-  const usedNames = new Set<string>();
-  for (const node of order) {
-    const parent = parentJoint.get(node) ?? null;
-    const parentOwner = parent ? owner.get(parent)! : null;
-    const id = identify(node);
-    if (parentOwner && distance(world.get(node)!, world.get(parentOwner.nodes[0]!)!) <= mergeDistance) {
-      parentOwner.nodes.push(node);
-      parentOwner.identities.push(id);
-      owner.set(node, parentOwner);
-      notes.push(`joint node '${label(id)}' sits at its parent '${parentOwner.name}' and was merged into it`);
-      continue;
+/** The joint nodes and the tips of their chains, parents first, with their world rest positions. */
+interface NodeTree {
+  /** Depth-first from the scene root: parents before children, siblings in file order. */
+  order: Object3D[];
+  /** Nodes that are no skin joint but the bare end of a chain (FBX2glTF's and Blender's `…_end`). */
+  tips: Set<Object3D>;
+  /** Nearest ancestor in `order`. */
+  parent: Map<Object3D, Object3D | null>;
+  depth: Map<Object3D, number>;
+  world: Map<Object3D, [number, number, number]>;
+}
+
+function nodeTree(root: Object3D, joints: Set<Object3D>): NodeTree {
+  const tips = new Set<Object3D>();
+  for (const j of joints) {
+    let leaf = true;
+    j.traverse((o) => { if (o !== j && joints.has(o)) leaf = false; });
+    if (!leaf) continue;
+    // A chain's end has no joint of its own: a bare child node (no mesh below it) marks its tip.
+    for (const c of j.children) {
+      let bare = true;
+      c.traverse((o) => { if ((o as { isMesh?: boolean }).isMesh) bare = false; });
+      if (bare && c.children.length === 0) tips.add(c);
     }
-    const joint: SkinJoint = { name: uniqueName(id, joints.length, usedNames), nodes: [node], identities: [id] };
-    joints.push(joint);
-    owner.set(node, joint);
-    if (parentOwner) bones.push([parentOwner, joint]);
-    else roots.push(joint);
   }
+  const order: Object3D[] = [];
+  root.traverse((o) => { if (joints.has(o) || tips.has(o)) order.push(o); });
+  const member = new Set(order);
+  const parent = new Map<Object3D, Object3D | null>();
+  const depth = new Map<Object3D, number>();
+  const world = new Map<Object3D, [number, number, number]>();
+  for (const n of order) {
+    let p = n.parent;
+    while (p && !member.has(p)) p = p.parent;
+    parent.set(n, p);
+    depth.set(n, p ? depth.get(p)! + 1 : 0);
+    world.set(n, n.getWorldPosition(_a).toArray() as [number, number, number]);
+  }
+  return { order, tips, parent, depth, world };
+}
 
+/** Nodes at one place grouped, and each group's parent group; null when a cycle would form. */
+function groupNodes(tree: NodeTree, mergeDistance: number, anyCoincident: boolean): { members: Object3D[]; parent: number }[] | null {
+  const groups: { members: Object3D[]; parent: number }[] = [];
+  const groupOf = new Map<Object3D, number>();
+  const cells = new Map<string, number[]>();
+  const cell = (p: readonly number[], d: readonly number[] = [0, 0, 0]) => p.map((v, k) => Math.floor(v / (2 * mergeDistance)) + d[k]!).join(',');
+  const near: number[][] = [];
+  for (let dx = -1; dx <= 1; dx++) for (let dy = -1; dy <= 1; dy++) for (let dz = -1; dz <= 1; dz++) near.push([dx, dy, dz]);
+  for (const n of tree.order) {
+    const p = tree.world.get(n)!;
+    const parent = tree.parent.get(n) ?? null;
+    let found = -1;
+    for (const d of near) {
+      for (const g of cells.get(cell(p, d)) ?? []) {
+        const first = groups[g]!.members[0]!;
+        if (found < 0 && distance(p, tree.world.get(first)!) <= mergeDistance
+          && (anyCoincident || groups[g]!.members.some((m) => m === parent || (tree.parent.get(m) ?? null) === parent))) found = g;
+      }
+    }
+    if (found < 0) {
+      found = groups.length;
+      groups.push({ members: [], parent: -1 });
+      const key = cell(p);
+      cells.set(key, [...(cells.get(key) ?? []), found]);
+    }
+    groups[found]!.members.push(n);
+    groupOf.set(n, found);
+  }
+  // A group hangs from the parent of its deepest member whose parent lies outside the group
+  // (the ankle's chain, not the control bone's root).
+  for (const [g, group] of groups.entries()) {
+    let best: Object3D | null = null;
+    for (const m of group.members) {
+      const p = tree.parent.get(m);
+      if (p && groupOf.get(p) !== g && (!best || tree.depth.get(m)! > tree.depth.get(best)!)) best = m;
+    }
+    group.parent = best ? groupOf.get(tree.parent.get(best)!)! : -1;
+  }
+  for (let g = 0; g < groups.length; g++) {
+    let at = g;
+    for (let steps = 0; at >= 0; steps++) {
+      if (steps > groups.length) return null;
+      at = groups[at]!.parent;
+    }
+  }
+  return groups;
+}
+
+/** The Skeg skeleton document and the per-joint node lists from the groups. */
+function assemble(tree: NodeTree, groups: { members: Object3D[]; parent: number }[], skins: number, identify: (o: Object3D) => NodeIdentity, mergeDistance: number): SkinRig {
+  const notes: string[] = [];
+  const usedNames = new Set<string>();
+  const joints: SkinJoint[] = groups.map((g, k) => {
+    // Named after its first skin joint (a tip only when it holds no joint).
+    const named = g.members.find((m) => !tree.tips.has(m)) ?? g.members[0]!;
+    const identities = g.members.map(identify);
+    const joint: SkinJoint = { name: uniqueName(identify(named), k, usedNames), nodes: g.members, identities };
+    if (g.members.length > 1) notes.push(`nodes ${identities.map((i) => `'${label(i)}'`).join(', ')} are at one place and move as joint '${joint.name}'`);
+    return joint;
+  });
+  const tips = groups.filter((g) => g.members.every((m) => tree.tips.has(m))).length;
+  if (tips > 0) notes.push(`${tips} chain ends without a joint of their own (such as '${joints[groups.findIndex((g) => g.members.every((m) => tree.tips.has(m)))]!.name}') became joints, so they can be dragged`);
+  const bones: [number, number][] = [];
+  for (const [g, group] of groups.entries()) if (group.parent >= 0) bones.push([group.parent, g]);
+  const roots = groups.flatMap((g, k) => (g.parent < 0 ? [k] : []));
   // Several trees (skins whose joints share no ancestor): hang the others on the largest one's root.
   let main = roots[0]!;
   if (roots.length > 1) {
-    const count = new Map<SkinJoint, number>(roots.map((r) => [r, 0]));
-    const rootOf = new Map<SkinJoint, SkinJoint>(roots.map((r) => [r, r]));
-    for (const [p, c] of bones) rootOf.set(c, rootOf.get(p)!);
-    for (const j of joints) count.set(rootOf.get(j)!, count.get(rootOf.get(j)!)! + 1);
+    const rootOf = (g: number): number => (groups[g]!.parent < 0 ? g : rootOf(groups[g]!.parent));
+    const count = new Map<number, number>();
+    for (let g = 0; g < groups.length; g++) count.set(rootOf(g), (count.get(rootOf(g)) ?? 0) + 1);
     main = roots.reduce((a, b) => (count.get(b)! > count.get(a)! ? b : a));
     for (const r of roots) {
       if (r === main) continue;
-      if (distance(world.get(r.nodes[0]!)!, world.get(main.nodes[0]!)!) <= mergeDistance) {
-        // Two roots at one place: one joint drives both trees.
-        main.nodes.push(...r.nodes);
-        main.identities.push(...r.identities);
-        for (const bone of bones) if (bone[0] === r) bone[0] = main;
-        joints.splice(joints.indexOf(r), 1);
-        notes.push(`the joint tree of '${r.name}' starts where '${main.name}' is and was merged into it`);
-      } else {
-        bones.push([main, r]);
-        notes.push(`the joint tree of '${r.name}' was joined to '${main.name}' by a bone`);
-      }
+      // Roots at one place were grouped already; another root is at least mergeDistance away.
+      bones.push([main, r]);
+      notes.push(`the joint tree of '${joints[r]!.name}' was joined to '${joints[main]!.name}' by a bone`);
     }
   }
-
-  const doc: JointDocument[] = joints.map((j) => ({ name: j.name, position: world.get(j.nodes[0]!)! }));
+  void mergeDistance;
   const skeleton: SkeletonDocument = {
-    joints: doc,
-    bones: bones.map(([p, c]) => [p.name, c.name] as const),
-    root: main.name,
+    joints: joints.map((j): JointDocument => ({ name: j.name, position: tree.world.get(j.nodes[0]!)! })),
+    bones: bones.map(([p, c]) => [joints[p]!.name, joints[c]!.name] as const),
+    root: joints[main]!.name,
   };
-  return { skeleton, joints, skins: skeletons.size, notes };
+  return { skeleton, joints, skins, notes };
 }
 
 /**

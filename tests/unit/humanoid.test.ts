@@ -1,0 +1,83 @@
+// Joint roles from names in the schemes rigging tools use, and an imported humanoid made by
+// others (RobotExpressive.glb) walking with Skeg's gait through the real WASM build.
+import { readFileSync } from 'node:fs';
+import { beforeAll, describe, expect, it, vi } from 'vitest';
+import { Character } from '../../web/src/character.js';
+import { humanoidGait, mapHumanoid, nameParts, roleOf } from '../../web/src/gltf/humanoid.js';
+import { loadRiggedGltf, type RiggedGltf } from '../../web/src/gltf/load.js';
+import { loadSkeg } from '../support/wasm-node.js';
+
+async function load(name: string): Promise<RiggedGltf> {
+  const b = readFileSync(new URL(`../../../shared/assets/${name}`, import.meta.url));
+  (globalThis as { self?: unknown }).self ??= globalThis;
+  const quiet = vi.spyOn(console, 'error').mockImplementation(() => {});
+  try {
+    return await loadRiggedGltf(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer, name);
+  } finally {
+    quiet.mockRestore();
+  }
+}
+
+beforeAll(loadSkeg);
+
+describe('names in every common scheme', () => {
+  it.each([
+    ['mixamorig:LeftFoot', 'left', 'foot', 'foot'],
+    ['mixamorig:RightLeg', 'right', 'leg', 'knee'],
+    ['mixamorig:LeftForeArm', 'left', 'forearm', 'elbow'],
+    ['mixamorig:Head', 'center', 'head', 'head'],
+    ['mixamorig:HeadTop_End', 'center', 'headtopend', null],
+    ['Foot.L', 'left', 'foot', 'foot'],
+    ['FootL', 'left', 'foot', 'foot'],
+    ['Foot.L_end', 'center', 'footlend', null],
+    ['DEF-shin.R', 'right', 'shin', 'knee'],
+    ['foot_l', 'left', 'foot', 'foot'],
+    ['calf_r', 'right', 'calf', 'knee'],
+    ['lowerarm_l', 'left', 'lowerarm', 'elbow'],
+    ['LeftFoot', 'left', 'foot', 'foot'],
+    ['leftLowerLeg', 'left', 'lowerleg', 'knee'],
+    ['rightToes', 'right', 'toes', 'toe'],
+    ['Hips', 'center', 'hips', 'hips'],
+    ['b_LeftFoot01_017', 'left', 'foot', 'foot'],
+    ['Ball', 'center', 'ball', 'toe'],
+    ['Spine1', 'center', 'spine', null],
+  ])('%s → %s %s (%s)', (name, side, base, role) => {
+    expect(nameParts(name)).toEqual({ side, base });
+    expect(roleOf(name)).toBe(role);
+  });
+
+  it('a skeleton without feet says what is missing and how feet are named', () => {
+    const map = mapHumanoid({ joints: [{ name: 'a', position: [0, 0, 0] }, { name: 'Head', position: [0, 1, 0] }], bones: [['a', 'Head']] });
+    expect(map.problem).toBe('it cannot walk: no joint is named like a left foot (Foot.L, LeftFoot, foot_l, mixamorig:LeftFoot, leftFoot), nor like a right foot (Foot.R, RightFoot, foot_r, mixamorig:RightFoot, rightFoot); it can still be posed');
+    expect(() => humanoidGait({ joints: [], bones: [] }, map)).toThrow(/no joint is named like a left foot/);
+  });
+});
+
+describe('RobotExpressive.glb, a humanoid made with FBX2glTF', () => {
+  it('maps its feet, head, hips, knees and elbows', async () => {
+    const { rig } = await load('RobotExpressive.glb');
+    const map = mapHumanoid(rig.skeleton);
+    expect(map).toMatchObject({ leftFoot: 'Foot.L', rightFoot: 'Foot.R', head: 'Head', hips: 'Hips', problem: null });
+    expect(map.hinges.map((h) => `${h.role} ${h.side} ${h.joint}`).sort()).toEqual(['elbow left LowerArm.L', 'elbow right LowerArm.R', 'knee left LowerLeg.L', 'knee right LowerLeg.R']);
+  });
+
+  it('walks 6 steps with Skeg\'s gait: the head advances half a stride per step, the feet stay on their rails, bones keep their lengths', async () => {
+    const { rig } = await load('RobotExpressive.glb');
+    const gait = humanoidGait(rig.skeleton, mapHumanoid(rig.skeleton));
+    expect(gait.stride).toBeGreaterThan(0.3);
+    const c = Character.fromJSON({ name: 'robot', skeleton: rig.skeleton, body: { sources: [] }, gait });
+    const lengths = () => { const p = c.rig.positions(); const b = c.rig.bones(); const out: number[] = []; for (let k = 0; k < b.length; k += 2) out.push(Math.hypot(p[3 * b[k]!]! - p[3 * b[k + 1]!]!, p[3 * b[k]! + 1]! - p[3 * b[k + 1]! + 1]!, p[3 * b[k]! + 2]! - p[3 * b[k + 1]! + 2]!)); return out; };
+    const rest = lengths();
+    const z0 = c.state()!.head[2];
+    for (let n = 1; n <= 6; n++) {
+      c.walk();
+      c.gait!.finish();
+      const s = c.state()!;
+      expect(s.steps).toBe(n);
+      expect(s.head[2] - z0).toBeCloseTo((n * gait.stride!) / 2, 3);
+      expect(s.maxRailError).toBeLessThan(1e-4);
+    }
+    lengths().forEach((l, i) => expect(Math.abs(l - rest[i]!)).toBeLessThan(1e-5 * Math.max(1, rest[i]!)));
+    c.dispose();
+  });
+});

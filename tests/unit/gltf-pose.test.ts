@@ -2,11 +2,12 @@
 // (RobotExpressive.glb, Fox.glb): the nodes land exactly on Skeg's joints, the rest pose
 // reproduces the file's own transforms, and the skinned meshes follow a dragged hand.
 import { readFileSync } from 'node:fs';
-import { Vector3, type SkinnedMesh } from 'three';
+import { AnimationMixer, Vector3, type Object3D, type SkinnedMesh } from 'three';
 import { beforeAll, describe, expect, it, vi } from 'vitest';
 import { Rig } from '../../web/src/rig.js';
 import { loadRiggedGltf, type RiggedGltf } from '../../web/src/gltf/load.js';
 import { SkinPoser } from '../../web/src/gltf/skin-pose.js';
+import { mapHumanoid, poseRoot } from '../../web/src/gltf/humanoid.js';
 import { loadSkeg } from '../support/wasm-node.js';
 
 async function load(name: string): Promise<RiggedGltf> {
@@ -97,6 +98,46 @@ describe('the skin follows', () => {
     poser.apply(rig.boneRotations(), rig.positions());
     const back = near.map(({ mesh, i, rest }) => mesh.getVertexPosition(i, new Vector3()).applyMatrix4(mesh.matrixWorld).distanceTo(rest));
     expect(Math.max(...back)).toBeLessThan(1e-4);
+    rig.dispose();
+  });
+});
+
+describe('the file\'s own clips, read back as Skeg poses', () => {
+  it.each([['RobotExpressive.glb', 'Walking'], ['RobotExpressive.glb', 'Dance'], ['Fox.glb', 'Run']])('%s %s: at every sampled time, Skeg\'s joints below the pose root land on the animated nodes', async (file, clipName) => {
+    const imported = await load(file);
+    const root = poseRoot(imported.rig.skeleton, mapHumanoid(imported.rig.skeleton));
+    expect(root).toBe(file === 'Fox.glb' ? 'b_Hip_01' : 'Hips');
+    const rig = Rig.fromJSON({ ...imported.rig.skeleton, root });
+    const poser = new SkinPoser(imported.rig);
+    const clip = imported.gltf.animations.find((a) => a.name === clipName)!;
+    const mixer = new AnimationMixer(imported.gltf.scene);
+    mixer.clipAction(clip).play();
+    const rotations = new Float32Array(4 * rig.boneCount);
+    const rootPosition = new Float32Array(3);
+    // Clips translate the pose root's parent (the robot's Body) or the pose root (the fox's hips):
+    // every node from that parent down is placed by rotations alone, which Skeg's pose reproduces.
+    const parentName = imported.rig.skeleton.bones.find(([, c]) => c === root)![0];
+    const top = imported.rig.joints.find((j) => j.name === parentName)!.nodes[0]!;
+    const below = (o: Object3D) => { for (let p: Object3D | null = o; p; p = p.parent) if (p === top) return true; return false; };
+    const size = Math.max(...imported.rig.skeleton.joints.map((j) => j.position[1]));
+    let worst = 0;
+    let checked = 0;
+    for (let k = 0; k < 10; k++) {
+      mixer.setTime((k / 10) * clip.duration);
+      poser.read(rotations, rig.jointIndex(root), rootPosition);
+      rig.setPose(rotations, [rootPosition[0]!, rootPosition[1]!, rootPosition[2]!]);
+      const p = rig.positions();
+      for (const [j, joint] of imported.rig.joints.entries()) {
+        const node = joint.nodes.find(below);
+        if (!node || (node === top && file === 'Fox.glb')) continue;
+        node.getWorldPosition(w);
+        worst = Math.max(worst, Math.hypot(w.x - p[3 * j]!, w.y - p[3 * j + 1]!, w.z - p[3 * j + 2]!));
+        checked++;
+      }
+    }
+    console.log(`${file} ${clipName}: ${checked / 10} of ${imported.rig.joints.length} joints from '${parentName}' down, largest distance to their animated nodes ${(worst / size).toExponential(2)} × height`);
+    expect(checked / 10).toBe(file === 'Fox.glb' ? 22 : 45);
+    expect(worst).toBeLessThan(1e-4 * size);
     rig.dispose();
   });
 });

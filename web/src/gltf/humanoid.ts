@@ -129,6 +129,21 @@ export function humanoidGait(skeleton: SkeletonDocument, map: HumanoidMap): Gait
   return { leftFoot: map.leftFoot, rightFoot: map.rightFoot, head: map.head, stride: round(0.4 * leg), lift: round(0.1 * leg), stepSeconds: 0.7 };
 }
 
+/**
+ * The joint to pose an imported skeleton from: the hips when mapped, else the first joint from
+ * the file's root where the skeleton branches (an armature's root node and an exporter's extra
+ * root above the hips are single links). Clips translate that joint, not those below it, so a
+ * clip read back from it is exact below it; and dragging a hand leaves it in place.
+ */
+export function poseRoot(skeleton: SkeletonDocument, map: HumanoidMap | null): string {
+  if (map?.hips) return map.hips;
+  const children = new Map<string, string[]>();
+  for (const [a, b] of skeleton.bones) children.set(a, [...(children.get(a) ?? []), b]);
+  let at = skeleton.root ?? skeleton.joints[0]!.name;
+  for (let guard = 0; guard <= skeleton.joints.length && (children.get(at)?.length ?? 0) === 1; guard++) at = children.get(at)![0]!;
+  return (children.get(at)?.length ?? 0) > 1 ? at : (skeleton.root ?? skeleton.joints[0]!.name);
+}
+
 function round(v: number): number {
   return Number(v.toPrecision(3));
 }

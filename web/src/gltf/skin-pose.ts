@@ -38,6 +38,10 @@ export class SkinPoser {
   private readonly nodes: PosedNode[];
   private readonly restLocal: { node: Object3D; position: Vector3; quaternion: Quaternion }[];
   private readonly top: Object3D;
+  /** Per bone: its pivot joint (the parent end). */
+  private readonly pivots: Int32Array;
+  /** Per joint: its first node's entry. */
+  private readonly firstNode: PosedNode[];
 
   /**
    * Records the rest pose of `rig`'s nodes: call it before anything moves them (GLTFLoader's
@@ -47,6 +51,7 @@ export class SkinPoser {
     const names = rig.skeleton.joints.map((j) => j.name);
     const index = new Map(names.map((n, i) => [n, i]));
     const bones = rig.skeleton.bones.map(([a, c]) => [index.get(a)!, index.get(c)!] as const);
+    this.pivots = Int32Array.from(bones, ([a]) => a);
     const below = new Int32Array(names.length).fill(1);
     for (let b = bones.length - 1; b >= 0; b--) below[bones[b]![0]] += below[bones[b]![1]]!;
     this.jointBone = new Int32Array(names.length).fill(-1);
@@ -74,6 +79,7 @@ export class SkinPoser {
         this.restLocal.push({ node, position: node.position.clone(), quaternion: node.quaternion.clone() });
       }
     }
+    this.firstNode = rig.joints.map((joint) => this.nodes.find((n) => n.node === joint.nodes[0])!);
     // Parents before children, so each node sees its parent's posed world matrix.
     const depth = (o: Object3D) => { let d = 0; for (let p = o.parent; p; p = p.parent) d++; return d; };
     this.nodes.sort((a, b) => depth(a.node) - depth(b.node));
@@ -111,6 +117,31 @@ export class SkinPoser {
     }
     // The meshes and non-joint nodes below: one pass from the top.
     this.top.updateMatrixWorld(true);
+  }
+
+  /**
+   * Reads the nodes' current pose (after an AnimationMixer update, say) as Skeg's: each bone's
+   * rest-relative rotation is its pivot node's world rotation relative to rest, written into
+   * `rotations` (x, y, z, w per bone, as `rig.setPose` takes); returns the root's position in
+   * `root` (x, y, z). Joints whose nodes only rotate in the clip land exactly on the nodes.
+   */
+  read(rotations: Float32Array, rootJoint: number, root: Float32Array): void {
+    this.top.updateMatrixWorld(true);
+    for (let b = 0; b < this.pivots.length; b++) {
+      const n = this.firstNode[this.pivots[b]!]!;
+      n.node.matrixWorld.decompose(_p, _q, _s);
+      _q.multiply(_qp.copy(n.restRotation).invert()).normalize();
+      rotations[4 * b] = _q.x;
+      rotations[4 * b + 1] = _q.y;
+      rotations[4 * b + 2] = _q.z;
+      rotations[4 * b + 3] = _q.w;
+    }
+    const r = this.firstNode[rootJoint]!;
+    r.node.matrixWorld.decompose(_p, _q, _s);
+    _p.sub(_v.copy(r.restOffset).applyQuaternion(_q.multiply(_qp.copy(r.restRotation).invert())));
+    root[0] = _p.x;
+    root[1] = _p.y;
+    root[2] = _p.z;
   }
 
   /** Puts every joint node back at its rest local transform. */

@@ -1,0 +1,262 @@
+// A Skeg character as a rigged, skinned, animated glTF 2.0 that other tools play (three.js,
+// Blender, model-viewer, game engines), written with glTF-Transform (the same code in the
+// browser and in Node, so the app, the element and the command line write identical files).
+//
+// Skeg turns each bone on its own; a glTF node turns all its children at once. So every joint
+// is a node at the joint, named after it, turning with its primary bone (the one towards the
+// child with the most joints below it; a leaf turns with the bone arriving at it), and each
+// other bone leaving a joint gets a branch node `joint>child` at that joint, which turns by the
+// difference. Every joint is then exactly where Skeg put it, with rotation tracks only and one
+// translation track on the root. Rest rotations are the identity, so a node's rest translation
+// is its joint's offset from its parent's, and the inverse bind matrices are translations.
+
+import { Document, WebIO, type Node } from '@gltf-transform/core';
+
+/** A skeleton as Skeg's rig reports it (document order, model space, metres). */
+export interface ExportSkeleton {
+  /** Joint names, document order. */
+  joints: readonly string[];
+  /** Rest positions, x, y, z per joint. */
+  rest: ArrayLike<number>;
+  /** Bones as joint index pairs, document order (`rig.bones()`). */
+  bones: ArrayLike<number>;
+  /** The joint the node hierarchy starts from (it carries the translation track). */
+  root: number;
+}
+
+/** The body at rest, skinned to the bones. */
+export interface ExportMesh {
+  positions: Float32Array;
+  normals?: Float32Array;
+  /** Linear RGB, 3 per vertex. */
+  colors?: Float32Array;
+  indices: Uint32Array;
+  /** Four bone indices per vertex (document bone order). */
+  joints: Uint16Array;
+  /** Four weights per vertex, summing to 1. */
+  weights: Float32Array;
+}
+
+/** A clip sampled at `fps`: per frame, every bone's rest-relative rotation and the root's position. */
+export interface ExportClip {
+  name: string;
+  fps: number;
+  /** frames × bones × (x, y, z, w), as `rig.boneRotations()` gives them. */
+  rotations: Float32Array;
+  /** frames × (x, y, z): the root joint's position. */
+  roots: Float32Array;
+}
+
+/** What to write. */
+export interface SkinnedExport {
+  name: string;
+  skeleton: ExportSkeleton;
+  mesh?: ExportMesh;
+  clips: readonly ExportClip[];
+  /** Written into asset.generator. */
+  generator?: string;
+}
+
+/** How the skeleton became nodes: for tests and other writers (BVH). */
+export interface NodePlan {
+  /** Nodes in parent-first order. */
+  nodes: PlannedNode[];
+  /** Per document bone: the index in `nodes` of the node that turns with it. */
+  boneNode: Int32Array;
+}
+
+/** One node of the plan. */
+export interface PlannedNode {
+  name: string;
+  /** Index in `nodes` of the parent, -1 for the root. */
+  parent: number;
+  /** The joint it stands at. */
+  joint: number;
+  /** The document bone whose rotation it takes in the world. */
+  bone: number;
+  /** The document bone its parent turns with (-1: none, the root). */
+  parentBone: number;
+}
+
+/**
+ * Plans the node hierarchy of `skeleton` from its root (see the module comment).
+ *
+ * # Errors
+ * Throws when the bones do not form one tree over the joints (a Skeg rig's always do).
+ */
+export function planNodes(skeleton: ExportSkeleton): NodePlan {
+  const n = skeleton.joints.length;
+  const adjacent: { bone: number; other: number }[][] = Array.from({ length: n }, () => []);
+  for (let b = 0; 2 * b < skeleton.bones.length; b++) {
+    const [u, v] = [skeleton.bones[2 * b]!, skeleton.bones[2 * b + 1]!];
+    adjacent[u]!.push({ bone: b, other: v });
+    adjacent[v]!.push({ bone: b, other: u });
+  }
+  // Tree from the root: arriving bone and children of each joint, parents first.
+  const arrive = new Int32Array(n).fill(-2);
+  const order: number[] = [skeleton.root];
+  arrive[skeleton.root] = -1;
+  const children: { bone: number; joint: number }[][] = Array.from({ length: n }, () => []);
+  for (let k = 0; k < order.length; k++) {
+    const u = order[k]!;
+    for (const { bone, other } of adjacent[u]!) {
+      if (arrive[other] !== -2) continue;
+      arrive[other] = bone;
+      children[u]!.push({ bone, joint: other });
+      order.push(other);
+    }
+  }
+  if (order.length !== n) throw new Error(`the bones do not reach every joint from '${skeleton.joints[skeleton.root]}'`);
+  const below = new Int32Array(n).fill(1);
+  for (let k = n - 1; k > 0; k--) {
+    const v = order[k]!;
+    const b = arrive[v]!;
+    below[skeleton.bones[2 * b]! === v ? skeleton.bones[2 * b + 1]! : skeleton.bones[2 * b]!] += below[v]!;
+  }
+  const primary = new Int32Array(n).fill(-1);
+  for (let u = 0; u < n; u++) {
+    let best = -1;
+    for (const c of children[u]!) if (best < 0 || below[c.joint]! > below[children[u]![best]!.joint]!) best = children[u]!.indexOf(c);
+    primary[u] = best < 0 ? arrive[u]! : children[u]![best]!.bone;
+  }
+  const nodes: PlannedNode[] = [];
+  const boneNode = new Int32Array(skeleton.bones.length / 2).fill(-1);
+  const jointNode = new Int32Array(n).fill(-1);
+  for (const u of order) {
+    const b = arrive[u]!;
+    let parent = -1;
+    let parentBone = -1;
+    if (b >= 0) {
+      parent = boneNode[b]!;
+      parentBone = b;
+    }
+    jointNode[u] = nodes.length;
+    nodes.push({ name: skeleton.joints[u]!, parent, joint: u, bone: primary[u]!, parentBone });
+    for (const c of children[u]!) {
+      if (c.bone === primary[u]) {
+        boneNode[c.bone] = jointNode[u]!;
+      } else {
+        boneNode[c.bone] = nodes.length;
+        nodes.push({ name: `${skeleton.joints[u]}>${skeleton.joints[c.joint]}`, parent: jointNode[u]!, joint: u, bone: c.bone, parentBone: primary[u]! });
+      }
+    }
+  }
+  return { nodes, boneNode };
+}
+
+/** The glTF document of `input` (see the module comment). */
+export function skinnedDocument(input: SkinnedExport): Document {
+  const { skeleton } = input;
+  const plan = planNodes(skeleton);
+  const doc = new Document();
+  doc.getRoot().getAsset().generator = input.generator ?? 'Skeg';
+  const buffer = doc.createBuffer();
+  const scene = doc.createScene(input.name);
+  doc.getRoot().setDefaultScene(scene);
+  const rest = (j: number) => [skeleton.rest[3 * j]!, skeleton.rest[3 * j + 1]!, skeleton.rest[3 * j + 2]!] as const;
+
+  const nodes: Node[] = plan.nodes.map((p) => {
+    const at = rest(p.joint);
+    const from = p.parent >= 0 ? rest(plan.nodes[p.parent]!.joint) : [0, 0, 0];
+    return doc.createNode(p.name).setTranslation([at[0] - from[0]!, at[1] - from[1]!, at[2] - from[2]!]);
+  });
+  plan.nodes.forEach((p, k) => (p.parent >= 0 ? nodes[p.parent]!.addChild(nodes[k]!) : scene.addChild(nodes[k]!)));
+
+  if (input.mesh) {
+    const m = input.mesh;
+    const f32 = (type: 'VEC3' | 'VEC4' | 'MAT4', array: Float32Array) => doc.createAccessor().setType(type).setArray(array).setBuffer(buffer);
+    const prim = doc.createPrimitive()
+      .setAttribute('POSITION', f32('VEC3', m.positions))
+      .setIndices(doc.createAccessor().setType('SCALAR').setArray(m.indices).setBuffer(buffer))
+      .setAttribute('JOINTS_0', doc.createAccessor().setType('VEC4').setArray(remapJoints(m.joints, m.weights, plan.boneNode)).setBuffer(buffer))
+      .setAttribute('WEIGHTS_0', f32('VEC4', normalisedWeights(m.weights)));
+    if (m.normals) prim.setAttribute('NORMAL', f32('VEC3', m.normals));
+    if (m.colors) prim.setAttribute('COLOR_0', f32('VEC3', m.colors));
+    prim.setMaterial(doc.createMaterial(`${input.name} body`).setBaseColorFactor([1, 1, 1, 1]).setRoughnessFactor(0.6).setMetallicFactor(0));
+    const ibm = new Float32Array(16 * nodes.length);
+    plan.nodes.forEach((p, k) => {
+      const [x, y, z] = rest(p.joint);
+      ibm.set([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -x, -y, -z, 1], 16 * k);
+    });
+    const skin = doc.createSkin(`${input.name} skin`).setSkeleton(nodes[0]!).setInverseBindMatrices(f32('MAT4', ibm));
+    for (const node of nodes) skin.addJoint(node);
+    // The skinned mesh's node at the scene root, untransformed (glTF-Validator warns otherwise).
+    scene.addChild(doc.createNode(`${input.name} body`).setMesh(doc.createMesh(`${input.name} body`).addPrimitive(prim)).setSkin(skin));
+  }
+
+  for (const clip of input.clips) addClip(doc, buffer, clip, plan, nodes, skeleton);
+  return doc;
+}
+
+/** `skinnedDocument` as .glb bytes. */
+export async function skinnedGlb(input: SkinnedExport): Promise<Uint8Array> {
+  return new WebIO().writeBinary(skinnedDocument(input));
+}
+
+const _local = new Float32Array(4);
+
+function addClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, clip: ExportClip, plan: NodePlan, nodes: Node[], skeleton: ExportSkeleton): void {
+  const bones = skeleton.bones.length / 2;
+  const frames = clip.roots.length / 3;
+  if (frames < 1 || clip.rotations.length !== frames * bones * 4) throw new Error(`clip '${clip.name}': ${clip.rotations.length / 4} rotations for ${frames} frames of ${bones} bones`);
+  if (!(clip.fps > 0)) throw new Error(`clip '${clip.name}': fps must be positive, got ${clip.fps}`);
+  const times = Float32Array.from({ length: frames }, (_, k) => k / clip.fps);
+  const input = doc.createAccessor().setType('SCALAR').setArray(times).setBuffer(buffer);
+  const animation = doc.createAnimation(clip.name);
+  plan.nodes.forEach((p, k) => {
+    const out = new Float32Array(4 * frames);
+    for (let f = 0; f < frames; f++) {
+      const base = f * bones * 4;
+      // local = (parent's world rotation)⁻¹ · (this node's world rotation)
+      relative(clip.rotations, p.parentBone < 0 ? -1 : base + 4 * p.parentBone, base + 4 * p.bone, _local);
+      // Same hemisphere as the previous key, so interpolation takes the short way.
+      if (f > 0 && out[4 * f - 4]! * _local[0]! + out[4 * f - 3]! * _local[1]! + out[4 * f - 2]! * _local[2]! + out[4 * f - 1]! * _local[3]! < 0) {
+        for (let c = 0; c < 4; c++) _local[c] = -_local[c]!;
+      }
+      out.set(_local, 4 * f);
+    }
+    const sampler = doc.createAnimationSampler().setInput(input).setOutput(doc.createAccessor().setType('VEC4').setArray(out).setBuffer(buffer)).setInterpolation('LINEAR');
+    animation.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(nodes[k]!).setTargetPath('rotation').setSampler(sampler));
+  });
+  const translation = doc.createAnimationSampler().setInput(input).setOutput(doc.createAccessor().setType('VEC3').setArray(Float32Array.from(clip.roots)).setBuffer(buffer)).setInterpolation('LINEAR');
+  animation.addSampler(translation).addChannel(doc.createAnimationChannel().setTargetNode(nodes[0]!).setTargetPath('translation').setSampler(translation));
+}
+
+/** q = a⁻¹ · b for unit quaternions at offsets `a` (-1: identity) and `b` of `q4`, into `out`. */
+function relative(q4: ArrayLike<number>, a: number, b: number, out: Float32Array): void {
+  const [bx, by, bz, bw] = [q4[b]!, q4[b + 1]!, q4[b + 2]!, q4[b + 3]!];
+  if (a < 0) {
+    out.set([bx, by, bz, bw]);
+  } else {
+    const [ax, ay, az, aw] = [-q4[a]!, -q4[a + 1]!, -q4[a + 2]!, q4[a + 3]!];
+    out[0] = aw * bx + ax * bw + ay * bz - az * by;
+    out[1] = aw * by - ax * bz + ay * bw + az * bx;
+    out[2] = aw * bz + ax * by - ay * bx + az * bw;
+    out[3] = aw * bw - ax * bx - ay * by - az * bz;
+  }
+  const len = Math.hypot(out[0]!, out[1]!, out[2]!, out[3]!);
+  for (let c = 0; c < 4; c++) out[c] = out[c]! / len;
+}
+
+/** Bone indices → skin joint indices (the nodes turning with those bones); unused slots → 0. */
+function remapJoints(joints: Uint16Array, weights: Float32Array, boneNode: Int32Array): Uint16Array {
+  const out = new Uint16Array(joints.length);
+  for (let i = 0; i < joints.length; i++) out[i] = weights[i]! > 0 ? boneNode[joints[i]!]! : 0;
+  return out;
+}
+
+/** Weights summing to 1 in float32 (the largest takes the rounding), as glTF-Validator checks. */
+function normalisedWeights(weights: Float32Array): Float32Array {
+  const out = new Float32Array(weights.length);
+  for (let v = 0; v < weights.length; v += 4) {
+    const sum = weights[v]! + weights[v + 1]! + weights[v + 2]! + weights[v + 3]!;
+    let big = v;
+    for (let c = 0; c < 4; c++) {
+      out[v + c] = sum > 0 ? weights[v + c]! / sum : c === 0 ? 1 : 0;
+      if (out[v + c]! > out[big]!) big = v + c;
+    }
+    out[big] = 0;
+    out[big] = Math.fround(1 - (out[v]! + out[v + 1]! + out[v + 2]! + out[v + 3]!));
+  }
+  return out;
+}

@@ -6,36 +6,13 @@ import { AnimationMixer, LoopOnce, Vector3 } from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Character } from '../../web/src/character.js';
-import { planNodes, skinnedGlb, type ExportClip, type ExportMesh, type ExportSkeleton } from '../../web/src/gltf/write-skinned.js';
+import { skinnedGlb, type ExportMesh } from '../../web/src/io/skinned-gltf.js';
+import { planNodes } from '../../web/src/io/node-plan.js';
 import { loadSkeg } from '../support/wasm-node.js';
 import { validateGltf } from '../support/gltf-check.js';
+import { FPS, record, skeletonOf, type Recording } from '../support/recording.js';
 
-const FPS = 30;
 const read = (name: string) => readFileSync(new URL(`../../public/characters/${name}.json`, import.meta.url), 'utf8');
-
-function skeletonOf(c: Character): ExportSkeleton {
-  const rootName = c.document.skeleton.root ?? c.rig.jointNames[0]!;
-  return { joints: c.rig.jointNames, rest: c.rig.restPositions(), bones: Uint32Array.from(c.rig.bones()), root: c.rig.jointIndex(rootName) };
-}
-
-interface Recording { clip: ExportClip; positions: Float32Array[] }
-
-/** Samples `frames` frames of the character at FPS, calling `each` before every frame. */
-function record(c: Character, name: string, frames: number, each: (f: number) => void): Recording {
-  const sk = skeletonOf(c);
-  const bones = c.rig.boneCount;
-  const rotations = new Float32Array(frames * bones * 4);
-  const roots = new Float32Array(frames * 3);
-  const positions: Float32Array[] = [];
-  for (let f = 0; f < frames; f++) {
-    each(f);
-    rotations.set(c.rig.boneRotations(), f * bones * 4);
-    const p = c.rig.positions();
-    roots.set(p.subarray(3 * sk.root, 3 * sk.root + 3), 3 * f);
-    positions.push(Float32Array.from(p));
-  }
-  return { clip: { name, fps: FPS, rotations, roots }, positions };
-}
 
 /** Largest distance over frames and joints between three.js' animated nodes and Skeg's joints. */
 async function playbackError(glb: Uint8Array, rec: Recording, joints: readonly string[]): Promise<number> {

@@ -11,18 +11,7 @@
 // is its joint's offset from its parent's, and the inverse bind matrices are translations.
 
 import { Document, WebIO, type Node } from '@gltf-transform/core';
-
-/** A skeleton as Skeg's rig reports it (document order, model space, metres). */
-export interface ExportSkeleton {
-  /** Joint names, document order. */
-  joints: readonly string[];
-  /** Rest positions, x, y, z per joint. */
-  rest: ArrayLike<number>;
-  /** Bones as joint index pairs, document order (`rig.bones()`). */
-  bones: ArrayLike<number>;
-  /** The joint the node hierarchy starts from (it carries the translation track). */
-  root: number;
-}
+import { localRotation, planNodes, type ExportClip, type ExportSkeleton, type NodePlan } from './node-plan.js';
 
 /** The body at rest, skinned to the bones. */
 export interface ExportMesh {
@@ -37,16 +26,6 @@ export interface ExportMesh {
   weights: Float32Array;
 }
 
-/** A clip sampled at `fps`: per frame, every bone's rest-relative rotation and the root's position. */
-export interface ExportClip {
-  name: string;
-  fps: number;
-  /** frames × bones × (x, y, z, w), as `rig.boneRotations()` gives them. */
-  rotations: Float32Array;
-  /** frames × (x, y, z): the root joint's position. */
-  roots: Float32Array;
-}
-
 /** What to write. */
 export interface SkinnedExport {
   name: string;
@@ -55,93 +34,6 @@ export interface SkinnedExport {
   clips: readonly ExportClip[];
   /** Written into asset.generator. */
   generator?: string;
-}
-
-/** How the skeleton became nodes: for tests and other writers (BVH). */
-export interface NodePlan {
-  /** Nodes in parent-first order. */
-  nodes: PlannedNode[];
-  /** Per document bone: the index in `nodes` of the node that turns with it. */
-  boneNode: Int32Array;
-}
-
-/** One node of the plan. */
-export interface PlannedNode {
-  name: string;
-  /** Index in `nodes` of the parent, -1 for the root. */
-  parent: number;
-  /** The joint it stands at. */
-  joint: number;
-  /** The document bone whose rotation it takes in the world. */
-  bone: number;
-  /** The document bone its parent turns with (-1: none, the root). */
-  parentBone: number;
-}
-
-/**
- * Plans the node hierarchy of `skeleton` from its root (see the module comment).
- *
- * # Errors
- * Throws when the bones do not form one tree over the joints (a Skeg rig's always do).
- */
-export function planNodes(skeleton: ExportSkeleton): NodePlan {
-  const n = skeleton.joints.length;
-  const adjacent: { bone: number; other: number }[][] = Array.from({ length: n }, () => []);
-  for (let b = 0; 2 * b < skeleton.bones.length; b++) {
-    const [u, v] = [skeleton.bones[2 * b]!, skeleton.bones[2 * b + 1]!];
-    adjacent[u]!.push({ bone: b, other: v });
-    adjacent[v]!.push({ bone: b, other: u });
-  }
-  // Tree from the root: arriving bone and children of each joint, parents first.
-  const arrive = new Int32Array(n).fill(-2);
-  const order: number[] = [skeleton.root];
-  arrive[skeleton.root] = -1;
-  const children: { bone: number; joint: number }[][] = Array.from({ length: n }, () => []);
-  for (let k = 0; k < order.length; k++) {
-    const u = order[k]!;
-    for (const { bone, other } of adjacent[u]!) {
-      if (arrive[other] !== -2) continue;
-      arrive[other] = bone;
-      children[u]!.push({ bone, joint: other });
-      order.push(other);
-    }
-  }
-  if (order.length !== n) throw new Error(`the bones do not reach every joint from '${skeleton.joints[skeleton.root]}'`);
-  const below = new Int32Array(n).fill(1);
-  for (let k = n - 1; k > 0; k--) {
-    const v = order[k]!;
-    const b = arrive[v]!;
-    below[skeleton.bones[2 * b]! === v ? skeleton.bones[2 * b + 1]! : skeleton.bones[2 * b]!] += below[v]!;
-  }
-  const primary = new Int32Array(n).fill(-1);
-  for (let u = 0; u < n; u++) {
-    let best = -1;
-    for (const c of children[u]!) if (best < 0 || below[c.joint]! > below[children[u]![best]!.joint]!) best = children[u]!.indexOf(c);
-    primary[u] = best < 0 ? arrive[u]! : children[u]![best]!.bone;
-  }
-  const nodes: PlannedNode[] = [];
-  const boneNode = new Int32Array(skeleton.bones.length / 2).fill(-1);
-  const jointNode = new Int32Array(n).fill(-1);
-  for (const u of order) {
-    const b = arrive[u]!;
-    let parent = -1;
-    let parentBone = -1;
-    if (b >= 0) {
-      parent = boneNode[b]!;
-      parentBone = b;
-    }
-    jointNode[u] = nodes.length;
-    nodes.push({ name: skeleton.joints[u]!, parent, joint: u, bone: primary[u]!, parentBone });
-    for (const c of children[u]!) {
-      if (c.bone === primary[u]) {
-        boneNode[c.bone] = jointNode[u]!;
-      } else {
-        boneNode[c.bone] = nodes.length;
-        nodes.push({ name: `${skeleton.joints[u]}>${skeleton.joints[c.joint]}`, parent: jointNode[u]!, joint: u, bone: c.bone, parentBone: primary[u]! });
-      }
-    }
-  }
-  return { nodes, boneNode };
 }
 
 /** The glTF document of `input` (see the module comment). */
@@ -207,8 +99,7 @@ function addClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, cl
     const out = new Float32Array(4 * frames);
     for (let f = 0; f < frames; f++) {
       const base = f * bones * 4;
-      // local = (parent's world rotation)⁻¹ · (this node's world rotation)
-      relative(clip.rotations, p.parentBone < 0 ? -1 : base + 4 * p.parentBone, base + 4 * p.bone, _local);
+      localRotation(p, clip.rotations, base, _local);
       // Same hemisphere as the previous key, so interpolation takes the short way.
       if (f > 0 && out[4 * f - 4]! * _local[0]! + out[4 * f - 3]! * _local[1]! + out[4 * f - 2]! * _local[2]! + out[4 * f - 1]! * _local[3]! < 0) {
         for (let c = 0; c < 4; c++) _local[c] = -_local[c]!;
@@ -220,22 +111,6 @@ function addClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, cl
   });
   const translation = doc.createAnimationSampler().setInput(input).setOutput(doc.createAccessor().setType('VEC3').setArray(Float32Array.from(clip.roots)).setBuffer(buffer)).setInterpolation('LINEAR');
   animation.addSampler(translation).addChannel(doc.createAnimationChannel().setTargetNode(nodes[0]!).setTargetPath('translation').setSampler(translation));
-}
-
-/** q = a⁻¹ · b for unit quaternions at offsets `a` (-1: identity) and `b` of `q4`, into `out`. */
-function relative(q4: ArrayLike<number>, a: number, b: number, out: Float32Array): void {
-  const [bx, by, bz, bw] = [q4[b]!, q4[b + 1]!, q4[b + 2]!, q4[b + 3]!];
-  if (a < 0) {
-    out.set([bx, by, bz, bw]);
-  } else {
-    const [ax, ay, az, aw] = [-q4[a]!, -q4[a + 1]!, -q4[a + 2]!, q4[a + 3]!];
-    out[0] = aw * bx + ax * bw + ay * bz - az * by;
-    out[1] = aw * by - ax * bz + ay * bw + az * bx;
-    out[2] = aw * bz + ax * by - ay * bx + az * bw;
-    out[3] = aw * bw - ax * bx - ay * by - az * bz;
-  }
-  const len = Math.hypot(out[0]!, out[1]!, out[2]!, out[3]!);
-  for (let c = 0; c < 4; c++) out[c] = out[c]! / len;
 }
 
 /** Bone indices → skin joint indices (the nodes turning with those bones); unused slots → 0. */

@@ -42,6 +42,8 @@ export class SkinPoser {
   private readonly pivots: Int32Array;
   /** Per joint: its first node's entry. */
   private readonly firstNode: PosedNode[];
+  /** The joint nodes with a known index in the file. */
+  private readonly captured: { node: Object3D; index: number }[];
 
   /**
    * Records the rest pose of `rig`'s nodes: call it before anything moves them (GLTFLoader's
@@ -80,6 +82,7 @@ export class SkinPoser {
       }
     }
     this.firstNode = rig.joints.map((joint) => this.nodes.find((n) => n.node === joint.nodes[0])!);
+    this.captured = rig.joints.flatMap((joint) => joint.nodes.flatMap((node, k) => (joint.identities[k]!.index >= 0 ? [{ node, index: joint.identities[k]!.index }] : [])));
     // Parents before children, so each node sees its parent's posed world matrix.
     const depth = (o: Object3D) => { let d = 0; for (let p = o.parent; p; p = p.parent) d++; return d; };
     this.nodes.sort((a, b) => depth(a.node) - depth(b.node));
@@ -142,6 +145,24 @@ export class SkinPoser {
     root[0] = _p.x;
     root[1] = _p.y;
     root[2] = _p.z;
+  }
+
+  /** Indices in the file's `nodes` of the joint nodes `capture` records (nodes GLTFLoader made, in `rig` order). */
+  get fileNodes(): number[] {
+    return this.captured.map((c) => c.index);
+  }
+
+  /**
+   * Copies the joint nodes' local transforms (as `apply` set them) into frame `frame` of a
+   * clip laid out as `NodeClip` (translations frames × nodes × 3, rotations × 4), nodes in
+   * `fileNodes` order.
+   */
+  capture(translations: Float32Array, rotations: Float32Array, frame: number): void {
+    const n = this.captured.length;
+    for (const [k, { node }] of this.captured.entries()) {
+      node.position.toArray(translations, 3 * (frame * n + k));
+      node.quaternion.toArray(rotations, 4 * (frame * n + k));
+    }
   }
 
   /** Puts every joint node back at its rest local transform. */

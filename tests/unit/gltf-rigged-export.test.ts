@@ -1,0 +1,97 @@
+// Imported files made by others, posed in Skeg and written back with the pose as a clip: the
+// result passes glTF-Validator with nothing to report (RobotExpressive.glb's own faults fixed),
+// keeps the file's clips, and three.js plays the new clip with every joint where Skeg put it.
+import { readFileSync } from 'node:fs';
+import { AnimationMixer, LoopOnce, Vector3, type Object3D, type SkinnedMesh } from 'three';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { beforeAll, describe, expect, it, vi } from 'vitest';
+import { Rig } from '../../web/src/rig.js';
+import { loadRiggedGltf } from '../../web/src/gltf/load.js';
+import { SkinPoser } from '../../web/src/gltf/skin-pose.js';
+import { mapHumanoid, poseRoot } from '../../web/src/gltf/humanoid.js';
+import { riggedGlb, type RiggedExportReport } from '../../web/src/io/rigged-gltf.js';
+import { validateGltf } from '../support/gltf-check.js';
+import { loadSkeg } from '../support/wasm-node.js';
+
+const FPS = 30;
+const FRAMES = 12;
+
+function quietly<T>(f: () => Promise<T>): Promise<T> {
+  (globalThis as { self?: unknown }).self ??= globalThis;
+  const quiet = vi.spyOn(console, 'error').mockImplementation(() => {});
+  return f().finally(() => quiet.mockRestore());
+}
+
+function skinnedWorld(root: Object3D): Vector3[] {
+  const out: Vector3[] = [];
+  root.updateMatrixWorld(true);
+  root.traverse((o) => {
+    const mesh = o as SkinnedMesh;
+    if (!mesh.isSkinnedMesh) return;
+    const count = mesh.geometry.getAttribute('position').count;
+    for (let i = 0; i < count; i += 7) out.push(mesh.getVertexPosition(i, new Vector3()).applyMatrix4(mesh.matrixWorld));
+  });
+  return out;
+}
+
+beforeAll(loadSkeg);
+
+describe.each([['Fox.glb', 'b_LeftHand_011'], ['RobotExpressive.glb', 'Palm2.L']])('%s posed and written back', (file, dragged) => {
+  it('validates with 0 errors and 0 warnings, keeps its clips, and three.js plays the pose clip on Skeg\'s joints', async () => {
+    const bytes = new Uint8Array(readFileSync(new URL(`../../../shared/assets/${file}`, import.meta.url)));
+    const imported = await quietly(() => loadRiggedGltf(bytes.slice().buffer, file));
+    const root = poseRoot(imported.rig.skeleton, mapHumanoid(imported.rig.skeleton));
+    const rig = Rig.fromJSON({ ...imported.rig.skeleton, root });
+    const poser = new SkinPoser(imported.rig);
+    const size = Math.max(...imported.rig.skeleton.joints.map((j) => j.position[1]));
+    const nodes = poser.fileNodes;
+    const translations = new Float32Array(FRAMES * nodes.length * 3);
+    const rotations = new Float32Array(FRAMES * nodes.length * 4);
+    const joints: Float32Array[] = [];
+    const start = rig.jointPosition(dragged);
+    let firstSkin: Vector3[] = [];
+    for (let f = 0; f < FRAMES; f++) {
+      rig.setGoal(dragged, [start[0], start[1] + (0.15 * size * f) / FRAMES, start[2] + (0.05 * size * f) / FRAMES]);
+      rig.solve({ maxSteps: 20, tolerance: 1e-4 * size });
+      poser.apply(rig.boneRotations(), rig.positions());
+      poser.capture(translations, rotations, f);
+      joints.push(Float32Array.from(rig.positions()));
+      if (f === FRAMES - 1) firstSkin = skinnedWorld(imported.gltf.scene);
+    }
+    const report: RiggedExportReport = { rootedMeshes: 0, normalisedVertices: 0 };
+    const glb = await riggedGlb(bytes, [{ name: 'Skeg pose', fps: FPS, nodes, translations, rotations }], report);
+    const check = await validateGltf(glb);
+    expect(check.messages).toEqual([]);
+    expect(check.errors + check.warnings).toBe(0);
+    if (file === 'RobotExpressive.glb') expect(report.rootedMeshes).toBe(2);
+    if (file === 'RobotExpressive.glb') expect(report.normalisedVertices).toBeGreaterThan(100);
+    if (file === 'Fox.glb') expect(report).toEqual({ rootedMeshes: 0, normalisedVertices: 0 });
+
+    const out = await quietly(() => new GLTFLoader().parseAsync(glb.slice().buffer, ''));
+    expect(out.animations.map((a) => a.name)).toEqual([...imported.gltf.animations.map((a) => a.name), 'Skeg pose']);
+    const byIndex = new Map<number, Object3D>();
+    out.scene.traverse((o) => { const i = out.parser.associations.get(o)?.nodes; if (i !== undefined && !byIndex.has(i)) byIndex.set(i, o); });
+    const mixer = new AnimationMixer(out.scene);
+    mixer.clipAction(out.animations.at(-1)!).setLoop(LoopOnce, 1).play().clampWhenFinished = true;
+    const w = new Vector3();
+    let worst = 0;
+    for (let f = 0; f < FRAMES; f++) {
+      mixer.setTime(f / FPS);
+      out.scene.updateMatrixWorld(true);
+      for (const [j, joint] of imported.rig.joints.entries()) {
+        const index = joint.identities[0]!.index;
+        byIndex.get(index)!.getWorldPosition(w);
+        const p = joints[f]!;
+        worst = Math.max(worst, Math.hypot(w.x - p[3 * j]!, w.y - p[3 * j + 1]!, w.z - p[3 * j + 2]!));
+      }
+    }
+    // The skin at the last frame, in the written file, where it was in the imported one.
+    const skin = skinnedWorld(out.scene);
+    expect(skin.length).toBe(firstSkin.length);
+    const skinError = Math.max(...skin.map((v, i) => v.distanceTo(firstSkin[i]!)));
+    console.log(`${file}: ${glb.byteLength} bytes (source ${bytes.byteLength}), ${nodes.length} nodes animated, joints within ${(worst / size).toExponential(1)} × height, skin within ${(skinError / size).toExponential(1)} × height; ${JSON.stringify(report)}`);
+    expect(worst).toBeLessThan(1e-5 * size);
+    expect(skinError).toBeLessThan(1e-5 * size);
+    rig.dispose();
+  });
+});

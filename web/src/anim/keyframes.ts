@@ -69,9 +69,19 @@ export class PoseTimeline {
    * @throws Error when the rig's joints differ from those of the keyframes already saved
    */
   save(rig: TimelineRig): number {
-    if (this.names && !sameNames(this.names, rig.jointNames)) throw new Error('this skeleton differs from the one the keyframes were saved on: clear them first');
-    this.names = rig.jointNames;
-    this.frames.push(rig.positions().slice());
+    return this.add(rig.positions(), rig.jointNames);
+  }
+
+  /**
+   * Adds a keyframe from joint positions (x, y, z per joint, metres) of a skeleton whose joints
+   * are `jointNames`; returns the keyframe count.
+   * @throws Error when the sizes disagree, or the joints differ from those of the keyframes already saved
+   */
+  add(positions: ArrayLike<number>, jointNames: readonly string[]): number {
+    if (positions.length !== 3 * jointNames.length) throw new Error(`a keyframe needs 3 coordinates per joint: ${positions.length} for ${jointNames.length} joints`);
+    if (this.names && !sameNames(this.names, jointNames)) throw new Error('this skeleton differs from the one the keyframes were saved on: clear them first');
+    this.names = jointNames;
+    this.frames.push(Float32Array.from(positions));
     return this.frames.length;
   }
 

@@ -26,7 +26,8 @@ export const HELP = `skeg export <character.json> [options]
 
 Motion (one of):
   --walk N            N walk steps one after the other (default: --walk 2)
-    --turn DEG        turn before each step after the first, degrees (+ to the character's left)
+    --turn DEG        turn before each step after the first, degrees, -30 to 30: + to the
+                      character's left, --turn=-15 to its right
     --in-place        walk on the spot: the clip loops (its last frame meets its first)
   --keyframes FILE    keyframes played back by IK: {"keyframes": [{"joint": [x, y, z], …}, …],
                       "secondsPerKeyframe": 1}

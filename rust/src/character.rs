@@ -2,13 +2,13 @@
 //! body + gait, README "Character file format"). `tick(dt)` advances the walk and solves the
 //! IK; `place_body()` moves the metaball sources with the bones; the mesh module polygonises.
 
-use crate::field::{BodyDoc, Binding, Field};
+use crate::field::{BodyDoc, BodyError, Binding, Field};
 use crate::gait::{Gait, GaitDoc, GaitError};
 use crate::ik::Rig;
+use crate::json::JsonError;
 use crate::mesh::{MeshBuffers, MeshSettings, MeshStats, Mesher, Resolution};
-use crate::skeleton::{Skeleton, SkeletonDoc};
+use crate::skeleton::{Skeleton, SkeletonDoc, SkeletonError};
 use serde::Deserialize;
-use std::fmt;
 
 /// A character file as parsed from JSON.
 #[derive(Debug, Clone, Deserialize)]
@@ -26,17 +26,35 @@ pub struct CharacterDoc {
     pub gait: Option<GaitDoc>,
 }
 
-/// Why a character file was refused; the message names the part at fault.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CharacterError(pub String);
+/// A lower module's error held without naming its type (the mesher's errors).
+type Boxed = Box<dyn std::error::Error + Send + Sync>;
 
-impl fmt::Display for CharacterError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
+/// Why a character file was refused, or a frame failed; the message starts with the part at
+/// fault ("skeleton: ", "body: ", "gait: ").
+#[derive(Debug, thiserror::Error)]
+pub enum CharacterError {
+    /// The text is larger than [`Character::MAX_FILE_BYTES`].
+    #[error("character file is {bytes} bytes; the limit is {max}")]
+    TooLarge { bytes: usize, max: usize },
+    /// Not valid JSON, or not a character file (missing or unknown fields).
+    #[error("character file: {0}")]
+    Json(JsonError),
+    /// The skeleton is invalid.
+    #[error("skeleton: {0}")]
+    Skeleton(#[from] SkeletonError),
+    /// The body does not fit the skeleton or has bad numbers.
+    #[error("body: {0}")]
+    Body(#[from] BodyError),
+    /// The gait is invalid (its message starts with "gait: ").
+    #[error(transparent)]
+    Gait(#[from] GaitError),
+    /// The body's mesh settings (iso value, resolution) are invalid, or polygonising failed.
+    #[error("body: {0}")]
+    Mesh(#[source] Boxed),
+    /// The mesh buffers could not be allocated.
+    #[error("mesh buffers: {0}")]
+    Buffers(#[source] Boxed),
 }
-
-impl std::error::Error for CharacterError {}
 
 /// A skeleton rig, its metaball body and (optionally) its walk.
 pub struct Character {
@@ -65,16 +83,16 @@ impl Character {
     /// Triangle capacity of the body mesh (12 bytes each).
     pub const MAX_TRIANGLES: usize = 1 << 18;
 
-    /// Parses and validates a character file.
+    /// Parses and validates a character file (a leading byte-order mark is ignored).
     ///
     /// # Errors
     /// [`CharacterError`] with a message such as `"skeleton: bone 'neck'–'head' has zero
     /// length"` or `"body: source 3: ..."`; nothing is built on error.
     pub fn from_json(json: &str) -> Result<Character, CharacterError> {
         if json.len() > Self::MAX_FILE_BYTES {
-            return Err(CharacterError(format!("character file is {} bytes; the limit is {}", json.len(), Self::MAX_FILE_BYTES)));
+            return Err(CharacterError::TooLarge { bytes: json.len(), max: Self::MAX_FILE_BYTES });
         }
-        let doc: CharacterDoc = serde_json::from_str(json).map_err(|e| CharacterError(format!("character file: {e}")))?;
+        let doc: CharacterDoc = crate::json::parse(json).map_err(|e| CharacterError::Json(e.into()))?;
         Self::from_document(doc)
     }
 
@@ -83,22 +101,18 @@ impl Character {
     /// # Errors
     /// As [`Character::from_json`].
     pub fn from_document(doc: CharacterDoc) -> Result<Character, CharacterError> {
-        let skeleton = Skeleton::from_document(doc.skeleton).map_err(|e| CharacterError(format!("skeleton: {e}")))?;
-        let mut rig = Rig::new(skeleton);
+        let mut rig = Rig::new(Skeleton::from_document(doc.skeleton)?);
         let rest: Vec<f32> = rig.positions().to_vec();
-        let (field, binding) = doc
-            .body
-            .bind(rig.skeleton().joint_names(), rig.bones(), &rest)
-            .map_err(|e| CharacterError(format!("body: {e}")))?;
-        let gait = doc.gait.as_ref().map(|g| Gait::new(&mut rig, g)).transpose().map_err(|e: GaitError| CharacterError(e.to_string()))?;
+        let (field, binding) = doc.body.bind(rig.skeleton().joint_names(), rig.bones(), &rest)?;
+        let gait = doc.gait.as_ref().map(|g| Gait::new(&mut rig, g)).transpose()?;
         let resolution = match (doc.body.cell_size, doc.body.resolution) {
             (Some(h), _) => Resolution::CellSize(h),
             (None, Some(n)) => Resolution::Cells(n),
             (None, None) => Resolution::Cells(64),
         };
         let mesh_settings = MeshSettings::new(doc.body.iso, resolution);
-        mesh_settings.validate().map_err(|e| CharacterError(format!("body: {e}")))?;
-        let mesh = MeshBuffers::new(Self::MAX_VERTICES, Self::MAX_TRIANGLES).map_err(CharacterError)?;
+        mesh_settings.validate().map_err(|e| CharacterError::Mesh(e.into()))?;
+        let mesh = MeshBuffers::new(Self::MAX_VERTICES, Self::MAX_TRIANGLES).map_err(|e| CharacterError::Buffers(e.into()))?;
         let mut character = Character { name: doc.name, rig, field, binding, gait, mesh_settings, mesher: Mesher::new(), mesh };
         character.place_body();
         Ok(character)
@@ -118,10 +132,11 @@ impl Character {
     /// Places the body on the current pose and polygonises it into [`Character::mesh`].
     ///
     /// # Errors
-    /// The mesher's message for invalid settings (they are validated when set).
-    pub fn polygonize(&mut self) -> Result<MeshStats, String> {
+    /// [`CharacterError::Mesh`] with the mesher's message for invalid settings (they are
+    /// validated when set).
+    pub fn polygonize(&mut self) -> Result<MeshStats, CharacterError> {
         self.place_body();
-        self.mesher.polygonize(&self.field, &self.mesh_settings, &mut self.mesh)
+        self.mesher.polygonize(&self.field, &self.mesh_settings, &mut self.mesh).map_err(|e| CharacterError::Mesh(e.into()))
     }
 
     /// Moves every metaball source with its bone, from the rig's current pose.

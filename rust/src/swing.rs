@@ -16,30 +16,15 @@ pub struct Swing {
 }
 
 /// Why a [`Swing`] could not be built.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SwingError {
     /// Fewer than 2 or more than [`Swing::MAX_JOINTS`] joints.
+    #[error("a swing needs between 2 and {max} joints, got {0}", max = Swing::MAX_JOINTS)]
     JointCount(usize),
     /// The bone length is not a positive finite number.
+    #[error("bone length must be a positive finite number of metres, got {0}")]
     BoneLength(f32),
 }
-
-impl std::fmt::Display for SwingError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SwingError::JointCount(n) => write!(
-                f,
-                "a swing needs between 2 and {} joints, got {n}",
-                Swing::MAX_JOINTS
-            ),
-            SwingError::BoneLength(l) => {
-                write!(f, "bone length must be a positive finite number of metres, got {l}")
-            }
-        }
-    }
-}
-
-impl std::error::Error for SwingError {}
 
 impl Swing {
     /// The largest chain accepted (keeps the buffer small and the demo sane).

@@ -133,12 +133,12 @@ fn srgb_to_linear(c: f32) -> f32 {
 }
 
 impl BodyDoc {
-    /// Parses a body document from JSON.
+    /// Parses a body document from JSON (a leading byte-order mark is ignored).
     ///
     /// # Errors
     /// The JSON parser's message (with line and column) for malformed or unknown fields.
     pub fn from_json(text: &str) -> Result<BodyDoc, BodyError> {
-        serde_json::from_str(text).map_err(|e| BodyError(format!("body document: {e}")))
+        crate::json::parse(text).map_err(|e| BodyError(format!("body document: {e}")))
     }
 
     /// Builds the field and the binding for a rig.

@@ -1,7 +1,6 @@
-//! The solver's knobs and what a step or a solve reports back.
+//! The solver's knobs (validated) and what a step or a solve reports back.
 
-use crate::skeleton::SkeletonError;
-use std::fmt;
+use super::error::IkError;
 
 /// Settings of a rig's solver, validated by [`Rig::set_settings`](super::Rig::set_settings).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,13 +31,6 @@ impl SolverSettings {
     /// # Errors
     /// [`IkError::Setting`] naming the field.
     pub fn validate(&self) -> Result<(), IkError> {
-        let check = |name: &'static str, v: f64, lo: f64, hi: f64| {
-            if v.is_finite() && v >= lo && v <= hi {
-                Ok(())
-            } else {
-                Err(IkError::Setting { name, value: v, range: (lo, hi) })
-            }
-        };
         check("step_angle", self.step_angle, 1e-6, 1.0)?;
         check("target_step", self.target_step, 1e-6, 1e6)?;
         check("damping_gain", self.damping_gain, 0.0, 1e3)?;
@@ -53,8 +45,9 @@ pub struct SolveOptions {
     /// At most this many iterations; `None` = until within `tolerance` or no more progress
     /// (capped at [`SolveOptions::UNLIMITED_CAP`]). Default `Some(10)`.
     pub max_steps: Option<u32>,
-    /// Converged when every goal's error is at most this, metres (1e-3). Inequalities must
-    /// also be within [`SolveOptions::INEQUALITY_TOLERANCE`].
+    /// Converged when every goal's error is at most this, metres (1e-3), in
+    /// [[`SolveOptions::MIN_TOLERANCE`], 1e6]. Inequalities must also be within
+    /// [`SolveOptions::INEQUALITY_TOLERANCE`].
     pub tolerance: f64,
     /// Largest rotation of any joint per iteration, radians (0.5: a cold solve may take larger
     /// steps than [`Rig::step`](super::Rig::step); pass 0.1 for smooth interactive motion).
@@ -66,6 +59,9 @@ impl SolveOptions {
     pub const UNLIMITED_CAP: u32 = 100_000;
     /// Inequalities count as satisfied when violated by at most this, metres.
     pub const INEQUALITY_TOLERANCE: f64 = 1e-4;
+    /// The smallest tolerance accepted, metres: below the resolution of f64 positions at
+    /// the skeleton's scale, a solve could only run to its cap.
+    pub const MIN_TOLERANCE: f64 = 1e-12;
 
     /// Until within `tolerance`, with no step cap.
     pub fn until(tolerance: f64) -> Self {
@@ -77,13 +73,8 @@ impl SolveOptions {
     /// # Errors
     /// [`IkError::Setting`] naming the field.
     pub fn validate(&self) -> Result<(), IkError> {
-        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance <= 1e6) {
-            return Err(IkError::Setting { name: "tolerance", value: self.tolerance, range: (f64::MIN_POSITIVE, 1e6) });
-        }
-        if !(self.step_angle.is_finite() && self.step_angle >= 1e-6 && self.step_angle <= 1.0) {
-            return Err(IkError::Setting { name: "step_angle", value: self.step_angle, range: (1e-6, 1.0) });
-        }
-        Ok(())
+        check("tolerance", self.tolerance, Self::MIN_TOLERANCE, 1e6)?;
+        check("step_angle", self.step_angle, 1e-6, 1.0)
     }
 }
 
@@ -140,61 +131,11 @@ pub struct SolveReport {
     pub error: f64,
 }
 
-/// Why a rig operation was refused (nothing changed).
-#[derive(Debug, Clone, PartialEq)]
-pub enum IkError {
-    /// From building or re-rooting the skeleton.
-    Skeleton(SkeletonError),
-    /// A joint name that is not in the skeleton.
-    UnknownJoint(String),
-    /// A joint index out of range.
-    JointIndex { index: usize, count: usize },
-    /// A goal target or a translation with NaN, infinite or absurd coordinates.
-    BadTarget,
-    /// A weight that is not a finite number in (0, [`Goal::MAX_WEIGHT`](super::Goal::MAX_WEIGHT)].
-    BadWeight(f64),
-    /// A goal handle that does not (or no longer) exist.
-    UnknownGoal(u32),
-    /// More goals than [`Rig::MAX_GOALS`](super::Rig::MAX_GOALS).
-    TooManyGoals,
-    /// A setting or option out of range.
-    Setting { name: &'static str, value: f64, range: (f64, f64) },
-    /// A pose buffer of the wrong length or with unusable numbers.
-    BadPose(String),
-}
-
-impl fmt::Display for IkError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            IkError::Skeleton(e) => e.fmt(f),
-            IkError::UnknownJoint(n) => write!(f, "there is no joint named '{n}'"),
-            IkError::JointIndex { index, count } => {
-                write!(f, "joint index {index} is out of range (the skeleton has {count} joints)")
-            }
-            IkError::BadTarget => write!(
-                f,
-                "target coordinates must be finite numbers within {:.0e} m of the origin",
-                crate::skeleton::Skeleton::MAX_COORDINATE
-            ),
-            IkError::BadWeight(w) => write!(
-                f,
-                "goal weight must be a finite number in (0, {:.0e}], got {w}",
-                super::Goal::MAX_WEIGHT
-            ),
-            IkError::UnknownGoal(id) => write!(f, "there is no goal with id {id}"),
-            IkError::TooManyGoals => write!(f, "a rig may have at most {} goals", super::Rig::MAX_GOALS),
-            IkError::Setting { name, value, range } => {
-                write!(f, "{name} must be a finite number in [{}, {}], got {value}", range.0, range.1)
-            }
-            IkError::BadPose(m) => write!(f, "invalid pose: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for IkError {}
-
-impl From<SkeletonError> for IkError {
-    fn from(e: SkeletonError) -> Self {
-        IkError::Skeleton(e)
+/// `value` if it is a finite number in [lo, hi], else [`IkError::Setting`] naming it.
+fn check(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<(), IkError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(IkError::Setting { name, value, range: (lo, hi) })
     }
 }

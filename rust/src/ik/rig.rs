@@ -2,7 +2,8 @@
 //! the application drives (`set_goal`, then `step` per frame or `solve` for a whole move).
 
 use super::goal::{Goal, GoalId, GoalKind};
-use super::options::{IkError, SolveOptions, SolveReport, SolveStatus, SolverSettings, StepReport};
+use super::error::IkError;
+use super::options::{SolveOptions, SolveReport, SolveStatus, SolverSettings, StepReport};
 use super::pose;
 use super::solver::Workspace;
 use crate::skeleton::{Skeleton, SkeletonError};
@@ -132,7 +133,7 @@ impl Rig {
             return Ok(self.goal_ids[i]);
         }
         if self.goals.len() >= Self::MAX_GOALS {
-            return Err(IkError::TooManyGoals);
+            return Err(IkError::TooManyGoals { max: Self::MAX_GOALS });
         }
         let id = GoalId(self.next_id);
         self.next_id = self.next_id.wrapping_add(1).max(1);

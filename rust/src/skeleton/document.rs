@@ -1,8 +1,16 @@
 //! The JSON skeleton document (README "Skeleton file format"): named joints with rest
 //! positions (model space, metres, y up), bones as pairs of names, an optional root and
-//! optional per-joint limits (radians).
+//! optional per-joint limits (radians); and its checks up to joint indices (names, bone
+//! pairs, limits), before the skeleton's geometry and tree are validated.
 
+use super::error::SkeletonError;
+use super::limit::JointLimit;
+use glam::DVec3;
 use serde::Deserialize;
+use std::collections::HashMap;
+
+/// The longest joint name accepted, in characters.
+pub const MAX_NAME_CHARS: usize = 256;
 
 /// A skeleton file as parsed from JSON, before validation.
 ///
@@ -15,8 +23,9 @@ pub struct SkeletonDoc {
     pub name: String,
     /// The joints, in the order that defines their indices.
     pub joints: Vec<JointDoc>,
-    /// Bones as `[a, b]` pairs of joint names; their order defines bone indices.
-    pub bones: Vec<[String; 2]>,
+    /// Bones as `[a, b]` pairs of joint names; their order defines bone indices. Read as
+    /// lists so that a bone of one or three names is reported as such.
+    pub bones: Vec<Vec<String>>,
     /// The initial root joint (default: the first joint).
     #[serde(default)]
     pub root: Option<String>,
@@ -26,7 +35,7 @@ pub struct SkeletonDoc {
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct JointDoc {
-    /// Unique, non-empty name.
+    /// Unique, non-empty, printable name of at most [`MAX_NAME_CHARS`] characters.
     pub name: String,
     /// Rest position `[x, y, z]`, metres, model space.
     pub position: [f64; 3],
@@ -39,10 +48,87 @@ pub struct JointDoc {
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct LimitDoc {
-    /// Swing: cone half-angle in radians, in (0, π]: see [`JointLimit`](super::JointLimit).
+    /// Swing: cone half-angle in radians, in (0, π]: see [`JointLimit`].
     #[serde(default)]
     pub cone: Option<f64>,
     /// Twist about the bone, ± radians, in [0, π].
     #[serde(default)]
     pub twist: Option<f64>,
+}
+
+/// A document resolved to joint indices: what the skeleton is built from.
+pub struct Resolved {
+    pub name: String,
+    pub names: Vec<String>,
+    pub index: HashMap<String, u32>,
+    pub rest: Vec<DVec3>,
+    pub bones: Vec<[u32; 2]>,
+    pub limits: Vec<Option<JointLimit>>,
+    pub root: u32,
+}
+
+/// Checks names, limits and bone pairs and turns names into indices.
+///
+/// # Errors
+/// The first bad name (empty, too long, with a control character, repeated), limit, bone
+/// that is not a pair, or name of a joint that does not exist.
+pub fn resolve(doc: SkeletonDoc) -> Result<Resolved, SkeletonError> {
+    let n = doc.joints.len();
+    let mut index = HashMap::with_capacity(n);
+    for (i, j) in doc.joints.iter().enumerate() {
+        check_name(i, &j.name)?;
+        if index.insert(j.name.clone(), i as u32).is_some() {
+            return Err(SkeletonError::DuplicateName(j.name.clone()));
+        }
+    }
+    let mut limits = Vec::with_capacity(n);
+    for j in &doc.joints {
+        limits.push(match j.limit {
+            None => None,
+            Some(l) => Some(
+                JointLimit::new(l.cone, l.twist).map_err(|reason| SkeletonError::InvalidLimit { joint: j.name.clone(), reason })?,
+            ),
+        });
+    }
+    let lookup = |name: &str, context: &dyn Fn() -> String| {
+        index.get(name).copied().ok_or_else(|| SkeletonError::UnknownJoint { name: name.to_string(), context: context() })
+    };
+    let mut bones = Vec::with_capacity(doc.bones.len());
+    for (b, pair) in doc.bones.iter().enumerate() {
+        let [a, c] = pair.as_slice() else {
+            return Err(SkeletonError::BoneArity { bone: b, count: pair.len() });
+        };
+        let ctx = || format!("bone {b} ['{a}', '{c}']");
+        bones.push([lookup(a, &ctx)?, lookup(c, &ctx)?]);
+    }
+    let root = match &doc.root {
+        None => 0,
+        Some(r) => lookup(r, &|| "the root".to_string())?,
+    };
+    Ok(Resolved {
+        name: doc.name,
+        names: doc.joints.iter().map(|j| j.name.clone()).collect(),
+        index,
+        rest: doc.joints.iter().map(|j| DVec3::from_array(j.position)).collect(),
+        bones,
+        limits,
+        root,
+    })
+}
+
+/// A joint name must be non-empty, printable and at most [`MAX_NAME_CHARS`] long: names
+/// reach labels, messages and exported files.
+fn check_name(index: usize, name: &str) -> Result<(), SkeletonError> {
+    if name.is_empty() {
+        return Err(SkeletonError::EmptyName { index });
+    }
+    let chars = name.chars().count();
+    if chars > MAX_NAME_CHARS {
+        let start = name.chars().take(16).collect();
+        return Err(SkeletonError::NameTooLong { index, start, chars, max: MAX_NAME_CHARS });
+    }
+    if let Some(c) = name.chars().find(|c| c.is_control()) {
+        return Err(SkeletonError::ControlInName { index, name: name.to_string(), code: c as u32 });
+    }
+    Ok(())
 }

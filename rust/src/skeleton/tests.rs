@@ -118,7 +118,7 @@ fn rejects_disconnected_parts() {
 #[test]
 fn rejects_zero_length_and_nan_bones() {
     let e = err(&doc(r#"{"name":"a","position":[0,0,0]},{"name":"b","position":[0,0,0]}"#, r#"["a","b"]"#));
-    assert!(matches!(e, SkeletonError::ZeroLengthBone { ref a, ref b, length } if a == "a" && b == "b" && length == 0.0));
+    assert!(matches!(e, SkeletonError::ZeroLengthBone { ref a, ref b, length, min } if a == "a" && b == "b" && length == 0.0 && min == Skeleton::MIN_BONE_LENGTH));
     assert!(e.to_string().contains("bone 'a'–'b' has zero length"));
     let nan = Skeleton::from_adjacency(&[0, 1, 0, 0], &[0.0, 0.0, 0.0, f32::NAN, 1.0, 0.0]).unwrap_err();
     assert_eq!(nan, SkeletonError::NonFinitePosition { joint: "j1".into() });
@@ -166,7 +166,7 @@ fn rejects_bad_limits_and_bad_json() {
     assert_eq!(s.limit(0).unwrap().twist_angle(), Some(0.5));
     assert_eq!(s.limit(0).unwrap().cone_angle(), std::f64::consts::PI);
     let e = err(r#"{"joints":[{"name":"a","positon":[0,0,0]}],"bones":[]}"#);
-    assert!(matches!(e, SkeletonError::Json(ref m) if m.contains("unknown field `positon`")), "{e}");
+    assert!(matches!(e, SkeletonError::Json(ref m) if m.message.contains("unknown field `positon`") && m.line == 1), "{e}");
     let e = err("{\"joints\": [");
     assert!(e.to_string().starts_with("invalid skeleton document: EOF"), "{e}");
 }

@@ -62,7 +62,7 @@ impl RawGait {
     /// A message for bad JSON, unknown joints or numbers out of range.
     #[wasm_bindgen(constructor)]
     pub fn new(rig: &mut RawRig, doc_json: &str) -> Result<RawGait, JsError> {
-        let doc: GaitDoc = serde_json::from_str(doc_json).map_err(|e| js(format!("gait: {e}")))?;
+        let doc = GaitDoc::from_json(doc_json).map_err(js)?;
         let inner = Gait::new(&mut rig.inner, &doc).map_err(js)?;
         let mut gait = RawGait { inner, joint_count: rig.inner.skeleton().joint_count(), state: vec![0.0; STATE_LEN] };
         gait.publish(rig);

@@ -16,118 +16,26 @@
 //!
 //! Heading θ (radians) is measured from +z towards +x: direction d = (sin θ, 0, cos θ),
 //! lateral l = (cos θ, 0, −sin θ). Units: metres, seconds.
+//!
+//! This file is the state machine; its parts: `document` ([`GaitDoc`]), `error`
+//! ([`GaitError`]), `state` ([`Phase`], [`GaitState`]), `heading` (directions, easing) and
+//! `plan` (one step's targets and the goals that lead to them).
 
-use crate::ik::{Axes, Goal, GoalKind, IkError, Rig, SolveOptions, SolveStatus};
+mod document;
+mod error;
+mod heading;
+mod plan;
+mod state;
+
+pub use document::GaitDoc;
+pub use error::GaitError;
+pub use state::{GaitState, Phase};
+
+use crate::ik::{GoalKind, Rig, SolveOptions, SolveStatus};
 use glam::DVec3;
-use serde::Deserialize;
+use heading::{direction, lateral, smoothstep, wrap_angle};
+use plan::{Movers, StepPlan};
 use std::f64::consts::PI;
-use std::fmt;
-
-/// The `gait` part of a character file (README, "Character file format").
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(rename_all = "camelCase", deny_unknown_fields)]
-pub struct GaitDoc {
-    /// Name of the left foot joint.
-    pub left_foot: String,
-    /// Name of the right foot joint.
-    pub right_foot: String,
-    /// Name of the head joint (it advances, and must not dip).
-    pub head: String,
-    /// A joint ahead of the head (beak, nose) that turns the body towards the heading.
-    #[serde(default)]
-    pub front: Option<String>,
-    /// Stride in metres: how far a moving foot goes per step (default 0.2).
-    #[serde(default)]
-    pub stride: Option<f64>,
-    /// Height of the foot's arc in metres (default 0.05).
-    #[serde(default)]
-    pub lift: Option<f64>,
-    /// Duration of one step in seconds (default 0.7).
-    #[serde(default)]
-    pub step_seconds: Option<f64>,
-}
-
-/// Why a gait could not be built or configured (nothing changed).
-#[derive(Debug, Clone, PartialEq)]
-pub enum GaitError {
-    /// A joint name of the gait is not in the skeleton.
-    UnknownJoint { role: &'static str, name: String },
-    /// Two roles name the same joint.
-    SameJoint(String),
-    /// A number out of its range.
-    Setting { name: &'static str, value: f64, range: (f64, f64) },
-    /// The rig refused an operation.
-    Ik(IkError),
-}
-
-impl fmt::Display for GaitError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            GaitError::UnknownJoint { role, name } => write!(f, "gait: the {role} joint '{name}' is not in the skeleton"),
-            GaitError::SameJoint(name) => write!(f, "gait: joint '{name}' is named for two roles (feet, head and front must differ)"),
-            GaitError::Setting { name, value, range } => {
-                write!(f, "gait: {name} must be a finite number in [{}, {}], got {value}", range.0, range.1)
-            }
-            GaitError::Ik(e) => write!(f, "gait: {e}"),
-        }
-    }
-}
-
-impl std::error::Error for GaitError {}
-
-impl From<IkError> for GaitError {
-    fn from(e: IkError) -> Self {
-        GaitError::Ik(e)
-    }
-}
-
-/// What the walker is doing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Phase {
-    /// Both feet down, no step under way.
-    Standing,
-    /// The moving foot travels to its landing point.
-    Swing,
-    /// The head moves forward over the feet.
-    Shift,
-}
-
-impl Phase {
-    /// Lower-case name, as used in TypeScript (`"standing"`, `"swing"`, `"shift"`).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Phase::Standing => "standing",
-            Phase::Swing => "swing",
-            Phase::Shift => "shift",
-        }
-    }
-}
-
-/// A snapshot of the walk, for the UI and tests.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GaitState {
-    pub phase: Phase,
-    /// Progress through the phase, 0 to 1.
-    pub phase_progress: f64,
-    /// Heading, radians from +z towards +x.
-    pub heading: f64,
-    /// Steps completed.
-    pub steps: u64,
-    /// Steps queued behind the current one (0 or 1).
-    pub pending: u32,
-    /// Presses dropped because one step was already queued.
-    pub dropped: u64,
-    /// True while continuous walking is on.
-    pub walking: bool,
-    /// 0 when the left foot supports, 1 when the right foot does.
-    pub support: u32,
-    /// The head's position (model space, metres).
-    pub head: DVec3,
-    /// Largest dip of the head below its height at the start of a step, over all steps (m).
-    pub max_dip: f64,
-    /// Largest distance of a foot from its rail at a step boundary, over all steps (m).
-    pub max_rail_error: f64,
-}
 
 const LEFT: usize = 0;
 const RIGHT: usize = 1;
@@ -142,10 +50,6 @@ const SUB_TICK: f64 = 1.0 / 60.0;
 const TICK_STEPS: u32 = 6;
 /// Largest joint rotation per iteration during the walk (smooth motion).
 const TICK_STEP_ANGLE: f64 = 0.1;
-/// Weight of the soft goal that turns the body towards the heading.
-const FRONT_WEIGHT: f64 = 0.15;
-/// Weight of the head's no-dip inequality (it must hold at every frame, not only at the end).
-const DIP_WEIGHT: f64 = 4.0;
 
 /// The walk of a biped character over a rig. See the module documentation.
 #[derive(Debug, Clone)]
@@ -183,35 +87,8 @@ pub struct Gait {
     /// built from these, not from the solved positions, so solver tolerance never accumulates.
     planted: [DVec3; 2],
 
-    // The plan of the current step.
-    foot_start: DVec3,
-    foot_end: DVec3,
-    head_start: DVec3,
-    head_end: DVec3,
-    head_floor: f64,
-    front_start: DVec3,
-    front_end: DVec3,
-}
-
-fn direction(heading: f64) -> DVec3 {
-    DVec3::new(heading.sin(), 0.0, heading.cos())
-}
-
-fn lateral(heading: f64) -> DVec3 {
-    DVec3::new(heading.cos(), 0.0, -heading.sin())
-}
-
-fn smoothstep(t: f64) -> f64 {
-    let t = t.clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
-}
-
-fn check(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<f64, GaitError> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(value)
-    } else {
-        Err(GaitError::Setting { name, value, range: (lo, hi) })
-    }
+    /// The plan of the current step.
+    plan: StepPlan,
 }
 
 impl Gait {
@@ -277,13 +154,7 @@ impl Gait {
             max_dip: 0.0,
             max_rail_error: 0.0,
             planted: [pl, pr],
-            foot_start: pl,
-            foot_end: pl,
-            head_start: ph,
-            head_end: ph,
-            head_floor: ph.y,
-            front_start: ph,
-            front_end: ph,
+            plan: StepPlan::still(pl, ph),
         };
         rig.set_root(gait.feet[gait.support])?;
         // Foot rail offsets are measured along the feet's lateral axis; they must differ or
@@ -469,7 +340,7 @@ impl Gait {
 
     fn record_dip(&mut self, rig: &Rig) {
         let y = rig.joint_positions()[self.head].y;
-        self.max_dip = self.max_dip.max(self.head_floor - y);
+        self.max_dip = self.max_dip.max(self.plan.head_floor - y);
     }
 
     /// Plans a step: frame, landing point, head and front targets; installs the goals.
@@ -506,48 +377,17 @@ impl Gait {
         self.pending_turn -= turn;
         self.heading = wrap_angle(heading);
         self.origin = origin;
-        self.foot_start = moving_pos;
-        self.foot_end = foot_end;
-        self.head_start = head_pos;
-        self.head_end = head_end;
-        self.head_floor = head_pos.y;
-        self.front_start = front_start;
-        self.front_end = front_end;
+        self.plan = StepPlan { foot_start: moving_pos, foot_end, head_start: head_pos, head_end, head_floor: head_pos.y, front_start, front_end };
         self.phase = Phase::Swing;
         self.elapsed = 0.0;
         rig.clear_goals();
         self.aim(rig, 0.0)
     }
 
-    /// Sets the goals for progress `s` (0 to 1, eased) through the current phase. In the
-    /// swing only the foot and the no-dip inequality hold (the body follows freely, as in the
-    /// seed); in the shift the head's horizontal position and the front are driven too.
+    /// Sets the goals of the current phase for progress `s` (0 to 1, eased).
     fn aim(&mut self, rig: &mut Rig, s: f64) -> Result<(), GaitError> {
-        let moving = self.feet[1 - self.support];
-        let horizontal = Axes::X.union(Axes::Z);
-        match self.phase {
-            Phase::Swing => {
-                let arc = self.foot_start.lerp(self.foot_end, s) + DVec3::Y * (self.lift * (PI * s).sin());
-                rig.set_goal(Goal::reach(moving, arc))?;
-            }
-            Phase::Shift => {
-                if s == 0.0 {
-                    // The body moved during the swing: the shift starts from where it is.
-                    let p = rig.joint_positions();
-                    self.head_start = p[self.head];
-                    self.front_start = self.front.map_or(self.head_start, |f| p[f]);
-                }
-                rig.set_goal(Goal::reach(moving, self.foot_end))?;
-                rig.set_goal(Goal::reach(self.head, self.head_start.lerp(self.head_end, s)).with_axes(horizontal))?;
-                if let Some(f) = self.front {
-                    let front = self.front_start.lerp(self.front_end, s);
-                    rig.set_goal(Goal::reach(f, front).with_axes(horizontal).with_weight(FRONT_WEIGHT))?;
-                }
-            }
-            Phase::Standing => return Ok(()),
-        }
-        rig.set_goal(Goal::at_least(self.head, 1, self.head_floor).with_weight(DIP_WEIGHT))?;
-        Ok(())
+        let movers = Movers { foot: self.feet[1 - self.support], head: self.head, front: self.front };
+        Ok(self.plan.aim(rig, self.phase, s, movers, self.lift)?)
     }
 
     fn finish_step(&mut self, rig: &mut Rig) -> Result<(), GaitError> {
@@ -560,7 +400,7 @@ impl Gait {
         // position the rig does not have.
         let moving = 1 - self.support;
         let actual = rig.joint_positions()[self.feet[moving]];
-        self.planted[moving] = if actual.distance(self.foot_end) <= 10.0 * PHASE_TOLERANCE { self.foot_end } else { actual };
+        self.planted[moving] = if actual.distance(self.plan.foot_end) <= 10.0 * PHASE_TOLERANCE { self.plan.foot_end } else { actual };
         self.support = 1 - self.support;
         rig.clear_goals();
         rig.set_root(self.feet[self.support])?;
@@ -578,12 +418,11 @@ impl Gait {
     }
 }
 
-/// Wraps an angle to (−π, π].
-fn wrap_angle(a: f64) -> f64 {
-    let w = a.rem_euclid(2.0 * PI);
-    if w > PI {
-        w - 2.0 * PI
+/// `value` if it is a finite number in [lo, hi], else [`GaitError::Setting`] naming it.
+fn check(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<f64, GaitError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
     } else {
-        w
+        Err(GaitError::Setting { name, value, range: (lo, hi) })
     }
 }

@@ -145,3 +145,35 @@ impl Character {
         let _ = self.binding.place(&mut self.field, self.rig.positions(), self.rig.bone_rotations());
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::error::Error;
+
+    const PENGUIN: &str = include_str!("../../public/characters/penguin.json");
+
+    #[test]
+    fn a_character_file_with_a_leading_byte_order_mark_is_read() {
+        let c = Character::from_json(&format!("\u{feff}{PENGUIN}")).unwrap();
+        assert_eq!((c.name.as_str(), c.rig.skeleton().joint_count()), ("penguin", 14));
+        assert!(c.gait.is_some());
+    }
+
+    #[test]
+    fn errors_name_the_part_at_fault_and_keep_their_cause() {
+        let e = Character::from_json(&" ".repeat(Character::MAX_FILE_BYTES + 1)).unwrap_err();
+        assert_eq!(e.to_string(), format!("character file is {} bytes; the limit is {}", Character::MAX_FILE_BYTES + 1, Character::MAX_FILE_BYTES));
+        let e = Character::from_json("{\"name\": \"x\",\n  \"skeleton\": 1").unwrap_err();
+        assert!(matches!(e, CharacterError::Json(ref j) if j.line == 2), "{e:?}");
+        assert!(e.to_string().starts_with("character file: invalid type: integer `1`"), "{e}");
+        let e = Character::from_json(&PENGUIN.replace(r#"["head", "beak"]"#, r#"["head", "head"]"#)).unwrap_err();
+        assert!(matches!(e, CharacterError::Skeleton(_)), "{e:?}");
+        assert!(e.to_string().starts_with("skeleton: "), "{e}");
+        assert!(e.source().is_some());
+        let e = Character::from_json(&PENGUIN.replace("\"head\": \"head\"", "\"head\": \"noggin\"")).unwrap_err();
+        assert_eq!(e.to_string(), "gait: the head joint 'noggin' is not in the skeleton");
+        let e = Character::from_json(&PENGUIN.replace("\"iso\": ", "\"iso\": -")).unwrap_err();
+        assert!(matches!(e, CharacterError::Mesh(_)) && e.to_string().starts_with("body: "), "{e:?}");
+    }
+}

@@ -426,3 +426,6 @@ fn check(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<f64, GaitEr
         Err(GaitError::Setting { name, value, range: (lo, hi) })
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -211,3 +211,44 @@ fn adjacency_orientations_are_right_in_all_eight_octants() {
         assert_eq!(sph.theta > std::f64::consts::FRAC_PI_2, v.y < 0.0, "octant {b}");
     }
 }
+
+#[test]
+fn a_leading_byte_order_mark_is_ignored() {
+    let s = Skeleton::from_json(&format!("\u{feff}{PENGUIN}")).unwrap();
+    assert_eq!((s.joint_count(), s.bone_count(), s.name()), (5, 4, "mini"));
+}
+
+#[test]
+fn a_bone_of_other_than_two_names_is_reported_as_such() {
+    let j = r#"{"name":"a","position":[0,0,0]},{"name":"b","position":[0,1,0]},{"name":"c","position":[0,2,0]}"#;
+    let e = err(&doc(j, r#"["a","b"],["b","c"],["a"],["a","b","c"]"#));
+    assert_eq!(e, SkeletonError::BoneArity { bone: 2, count: 1 });
+    assert_eq!(e.to_string(), "bone 2 lists 1 joint; a bone is a pair [parent, child]");
+    let e = err(&doc(j, r#"["a","b"],["b","c"],["a","b","c"]"#));
+    assert_eq!(e.to_string(), "bone 2 lists 3 joints; a bone is a pair [parent, child]");
+    assert_eq!(err(&doc(j, r#"[]"#)).to_string(), "bone 0 lists no joints; a bone is a pair [parent, child]");
+}
+
+#[test]
+fn joint_names_must_be_short_and_printable() {
+    let named = |name: &str| doc(&format!(r#"{{"name":"a","position":[0,0,0]}},{{"name":{},"position":[0,1,0]}}"#, serde_json::json!(name)), r#"["a","a"]"#);
+    let longest = "é".repeat(Skeleton::MAX_NAME_CHARS);
+    // Counted in characters, not bytes: 256 two-byte letters are allowed (the bone fails next).
+    assert_eq!(err(&named(&longest)), SkeletonError::SelfBone { joint: "a".into() });
+    let e = err(&named(&format!("{longest}x")));
+    assert_eq!(e.to_string(), "joint 1's name ('éééééééééééééééé…') has 257 characters; a joint name may have at most 256");
+    let e = err(&named("left\nfoot"));
+    assert_eq!(e, SkeletonError::ControlInName { index: 1, name: "left\nfoot".into(), code: 10 });
+    assert_eq!(e.to_string(), "joint 1's name 'left\\nfoot' holds a control character (U+000A); names must be printable");
+    assert!(err(&named("nul\u{0}")).to_string().contains("(U+0000)"));
+    assert_eq!(err(&named("")), SkeletonError::EmptyName { index: 1 });
+    // Spaces and letters of any script stay allowed.
+    assert_eq!(err(&named("pied gauche ü")), SkeletonError::SelfBone { joint: "a".into() });
+}
+
+#[test]
+fn limit_values_print_readably() {
+    let e = err(&doc(r#"{"name":"a","position":[0,0,0],"limit":{"cone":1e300}},{"name":"b","position":[0,1,0]}"#, r#"["a","b"]"#));
+    assert_eq!(e.to_string(), "joint 'a' has an invalid limit: cone must be an angle in (0, π] radians, got 1e300");
+    assert_eq!(std::error::Error::source(&e).map(|s| s.to_string()), Some("cone must be an angle in (0, π] radians, got 1e300".into()));
+}

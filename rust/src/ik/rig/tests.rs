@@ -392,3 +392,18 @@ fn pose_round_trips_through_set_pose_and_translate() {
     other.reset_pose();
     assert!((other.positions()[3 * 2 + 1] - 1.7).abs() < 1e-6 && (other.positions()[3 * 2 + 2] - 2.0).abs() < 1e-6);
 }
+
+#[test]
+fn out_of_range_numbers_are_named_with_a_readable_range() {
+    let mut rig = chain(3);
+    let solve = |rig: &mut Rig, tolerance: f64, step_angle: f64| rig.solve(SolveOptions { tolerance, step_angle, ..SolveOptions::default() }).unwrap_err().to_string();
+    assert_eq!(solve(&mut rig, f64::NAN, 0.5), "tolerance must be a finite number in [1e-12, 1e6], got NaN");
+    assert_eq!(solve(&mut rig, 0.0, 0.5), "tolerance must be a finite number in [1e-12, 1e6], got 0");
+    assert_eq!(solve(&mut rig, 1e300, 0.5), "tolerance must be a finite number in [1e-12, 1e6], got 1e300");
+    assert_eq!(solve(&mut rig, 1e-3, 2.0), "step_angle must be a finite number in [1e-6, 1], got 2");
+    assert!(rig.solve(SolveOptions { tolerance: SolveOptions::MIN_TOLERANCE, max_steps: Some(1), ..SolveOptions::default() }).is_ok());
+    let e = rig.set_settings(SolverSettings { damping_min: 0.0, ..rig.settings() }).unwrap_err();
+    assert_eq!(e.to_string(), "damping_min must be a finite number in [1e-9, 1000], got 0");
+    let e = rig.set_goal(Goal::reach(3, DVec3::ZERO).with_weight(-1e200)).unwrap_err();
+    assert_eq!(e.to_string(), "goal weight must be a finite number in (0, 1e6], got -1e200");
+}

@@ -6,8 +6,13 @@
 //!
 //! Every parser must return `Ok` or an `Err` with a non-empty message, never panic; every
 //! `Ok` must be sane: finite positions, a solve that keeps bones rigid, a walk and a mesh
-//! without NaN. `cargo test` runs a short budget (`CASES` per property); scripts/fuzz-long.sh
-//! runs more with `PROPTEST_CASES`. Failing cases are kept in fuzz_parsers.proptest-regressions.
+//! without NaN. So that both sides are exercised, each property draws mostly valid documents
+//! (the real files or structured ones, with edits that keep them valid: a BOM, renamed or
+//! jittered joints, another root, added leaves, numbers within range), which must be
+//! accepted, and otherwise hostile ones; each run must accept at least [`MIN_ACCEPTED`] and
+//! refuse at least [`MIN_REFUSED`] of its documents. `cargo test` runs a short budget per
+//! property; scripts/fuzz-long.sh runs more with `PROPTEST_CASES`. Failing cases are kept in
+//! fuzz_parsers.proptest-regressions (beside this file) and replayed first.
 
 use glam::DVec3;
 use proptest::prelude::*;
@@ -20,6 +25,11 @@ use skeg::skeleton::Skeleton;
 use skeg::mesh::{MeshBuffers, MeshSettings, Mesher, Resolution};
 use proptest::test_runner::{FileFailurePersistence, TestRunner};
 use std::cell::RefCell;
+
+/// The least share of a run's documents that each parser must accept.
+const MIN_ACCEPTED: f64 = 0.4;
+/// The least share of a run's documents that each parser must refuse.
+const MIN_REFUSED: f64 = 0.2;
 
 const FILES: [&str; 3] = [
     include_str!("../../public/characters/penguin.json"),
@@ -51,15 +61,20 @@ fn tally(parser: usize, accepted: bool) {
 }
 
 /// Runs one property like `proptest!` does (failures shrunk, saved to the regressions file
-/// and replayed first), then prints how many inputs each parser accepted and refused.
+/// beside this source file and replayed first), prints how many inputs each parser accepted
+/// and refused, and checks both shares.
 fn fuzz<S: Strategy>(name: &str, default_cases: u32, strategy: S, test: impl Fn(S::Value) -> Result<(), TestCaseError>)
 where
     S::Value: std::fmt::Debug,
 {
     let mut cfg = config(default_cases);
-    cfg.failure_persistence = Some(Box::new(FileFailurePersistence::Direct(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fuzz_parsers.proptest-regressions"))));
+    // Integration tests have no lib.rs above them, so proptest's default (a parallel
+    // proptest-regressions/ tree) cannot place the file: keep it beside this one.
+    cfg.failure_persistence = Some(Box::new(FileFailurePersistence::WithSource("proptest-regressions")));
+    cfg.source_file = Some(file!());
     cfg.test_name = Some(Box::leak(name.to_string().into_boxed_str()));
     let cases = cfg.cases;
+    TALLY.with(|t| *t.borrow_mut() = [[0; 2]; 4]);
     let mut runner = TestRunner::new(cfg);
     if let Err(e) = runner.run(&strategy, test) {
         panic!("{name}: {e}");
@@ -67,6 +82,17 @@ where
     let counts = TALLY.with(|t| *t.borrow());
     let parts: Vec<String> = (0..4).filter(|&p| counts[p] != [0, 0]).map(|p| format!("{} {} accepted / {} refused", PARSERS[p], counts[p][0], counts[p][1])).collect();
     println!("fuzz {name}: {cases} cases, {}", parts.join(", "));
+    for (p, &[accepted, refused]) in counts.iter().enumerate().filter(|(_, c)| **c != [0, 0]) {
+        let total = (accepted + refused) as f64;
+        assert!(accepted as f64 >= MIN_ACCEPTED * total, "{name}: {} accepted only {accepted} of {total} documents", PARSERS[p]);
+        assert!(refused as f64 >= MIN_REFUSED * total, "{name}: {} refused only {refused} of {total} documents", PARSERS[p]);
+    }
+}
+
+/// A document drawn valid must be accepted: the message of its refusal fails the case.
+fn refused(what: &str, valid: bool, message: String) -> Result<(), TestCaseError> {
+    prop_assert!(!valid, "{what} refused a valid document: {message}");
+    message_ok(what, message)
 }
 
 fn message_ok(what: &str, message: String) -> Result<(), TestCaseError> {
@@ -153,31 +179,32 @@ fn check_mesh(mesh: &MeshBuffers) -> Result<(), TestCaseError> {
 
 // ---------------------------------------------------------------- the parsers under test
 
-fn fuzz_skeleton(text: &str) -> Result<(), TestCaseError> {
+/// `valid`: the document was drawn valid, so it must be accepted.
+fn fuzz_skeleton(text: &str, valid: bool) -> Result<(), TestCaseError> {
     let r = Rig::from_json(text);
     tally(SKELETON, r.is_ok());
     match r {
         Ok(mut rig) => check_rig(&mut rig),
-        Err(e) => message_ok("Skeleton::from_json", e.to_string()),
+        Err(e) => refused("Skeleton::from_json", valid, e.to_string()),
     }
 }
 
-fn fuzz_character(text: &str) -> Result<(), TestCaseError> {
+fn fuzz_character(text: &str, valid: bool) -> Result<(), TestCaseError> {
     let r = Character::from_json(text);
     tally(CHARACTER, r.is_ok());
     match r {
         Ok(mut c) => check_character(&mut c),
-        Err(e) => message_ok("Character::from_json", e.to_string()),
+        Err(e) => refused("Character::from_json", valid, e.to_string()),
     }
 }
 
 /// The body document bound to the penguin's rig, as RawBody::fromDoc does.
-fn fuzz_body(text: &str, rig: &Rig) -> Result<(), TestCaseError> {
+fn fuzz_body(text: &str, rig: &Rig, valid: bool) -> Result<(), TestCaseError> {
     let doc = match BodyDoc::from_json(text) {
         Ok(d) => d,
         Err(e) => {
             tally(BODY, false);
-            return message_ok("BodyDoc::from_json", e.to_string());
+            return refused("BodyDoc::from_json", valid, e.to_string());
         }
     };
     let rest: Vec<f32> = rig.skeleton().rest_positions().iter().flat_map(|p| p.to_array()).collect();
@@ -185,7 +212,7 @@ fn fuzz_body(text: &str, rig: &Rig) -> Result<(), TestCaseError> {
         Ok(b) => b,
         Err(e) => {
             tally(BODY, false);
-            return message_ok("BodyDoc::bind", e.to_string());
+            return refused("BodyDoc::bind", valid, e.to_string());
         }
     };
     if let Err(e) = binding.place(&mut field, rig.positions(), rig.bone_rotations()) {
@@ -199,7 +226,7 @@ fn fuzz_body(text: &str, rig: &Rig) -> Result<(), TestCaseError> {
     let settings = MeshSettings::new(doc.iso, resolution);
     tally(BODY, settings.validate().is_ok());
     if let Err(e) = settings.validate() {
-        return message_ok("MeshSettings::validate", e.to_string());
+        return refused("MeshSettings::validate", valid, e.to_string());
     }
     let mut out = MeshBuffers::new(1 << 15, 1 << 16).unwrap();
     match Mesher::new().polygonize(&field, &settings, &mut out) {
@@ -209,12 +236,12 @@ fn fuzz_body(text: &str, rig: &Rig) -> Result<(), TestCaseError> {
 }
 
 /// The gait document on the penguin's rig, as RawGait's constructor does.
-fn fuzz_gait(text: &str) -> Result<(), TestCaseError> {
-    let doc: GaitDoc = match serde_json::from_str(text) {
+fn fuzz_gait(text: &str, valid: bool) -> Result<(), TestCaseError> {
+    let doc = match GaitDoc::from_json(text) {
         Ok(d) => d,
         Err(e) => {
             tally(GAIT, false);
-            return message_ok("GaitDoc", e.to_string());
+            return refused("GaitDoc::from_json", valid, e.to_string());
         }
     };
     let mut rig = Rig::from_json(&serde_json::to_string(&part(0, "skeleton")).unwrap()).unwrap();
@@ -236,7 +263,7 @@ fn fuzz_gait(text: &str) -> Result<(), TestCaseError> {
             }
             Ok(())
         }
-        Err(e) => message_ok("Gait::new", e.to_string()),
+        Err(e) => refused("Gait::new", valid, e.to_string()),
     }
 }
 
@@ -378,11 +405,14 @@ fn extreme_f64() -> impl Strategy<Value = f64> {
 
 /// Joint names of the real files, and others.
 fn name() -> impl Strategy<Value = String> {
-    prop::sample::select(vec![
-        "footL", "footR", "kneeL", "kneeR", "hip", "tail", "belly", "neck", "head", "beak", "shoulderL", "flipperL",
-        "shoulderR", "flipperR", "nose", "top", "base", "", " ", "hip ", "Hip", "toe", "ünïcødé", "a\"b",
-    ])
-    .prop_map(String::from)
+    prop_oneof![
+        12 => prop::sample::select(vec![
+            "footL", "footR", "kneeL", "kneeR", "hip", "tail", "belly", "neck", "head", "beak", "shoulderL", "flipperL",
+            "shoulderR", "flipperR", "nose", "top", "base", "", " ", "hip ", "Hip", "toe", "ünïcødé", "a\"b", "tab\there", "nul\u{0}",
+        ])
+        .prop_map(String::from),
+        1 => (250usize..300).prop_map(|n| "n".repeat(n)),
+    ]
 }
 
 #[derive(Debug, Clone)]
@@ -401,6 +431,8 @@ enum TreeOp {
     Bone(u32, u32),
     /// Adds a joint at a position.
     Joint(String, [f64; 3]),
+    /// Adds a joint's name to a bone (three names).
+    Triple(u32, u32),
 }
 
 fn tree_op() -> impl Strategy<Value = TreeOp> {
@@ -412,6 +444,7 @@ fn tree_op() -> impl Strategy<Value = TreeOp> {
         2 => (any::<u32>(), name()).prop_map(|(k, s)| TreeOp::Rename(k, s)),
         2 => (any::<u32>(), any::<u32>()).prop_map(|(a, b)| TreeOp::Bone(a, b)),
         1 => (name(), prop::array::uniform3(extreme_f64())).prop_map(|(n, p)| TreeOp::Joint(n, p)),
+        1 => (any::<u32>(), any::<u32>()).prop_map(|(b, j)| TreeOp::Triple(b, j)),
     ]
 }
 
@@ -494,6 +527,15 @@ fn apply_tree(doc: &mut Value, op: &TreeOp) {
         TreeOp::Joint(n, p) => {
             if let Some(joints) = skeleton_of(doc).and_then(|s| s.get_mut("joints")).and_then(Value::as_array_mut) {
                 joints.push(json!({"name": n, "position": p}));
+            }
+        }
+        TreeOp::Triple(b, j) => {
+            let Some(sk) = skeleton_of(doc) else { return };
+            let names: Vec<Value> = sk["joints"].as_array().map(|j| j.iter().map(|j| j["name"].clone()).collect()).unwrap_or_default();
+            if let (false, Some(bones)) = (names.is_empty(), sk.get_mut("bones").and_then(Value::as_array_mut)) {
+                if let Some(Value::Array(bone)) = (!bones.is_empty()).then(|| *b as usize % bones.len()).map(|k| &mut bones[k]) {
+                    bone.push(names[*j as usize % names.len()].clone());
+                }
             }
         }
     }
@@ -626,89 +668,435 @@ fn random_gait() -> impl Strategy<Value = Value> {
     )
 }
 
+// ---------------------------------------------------------------- valid documents, and edits that keep them valid
+
+/// An edit after which a valid skeleton (alone or in a character) stays valid.
+#[derive(Debug, Clone)]
+enum Edit {
+    /// Scales every joint position (bones stay far longer than the shortest allowed).
+    Scale(f64),
+    /// Moves the k-th joint by at most 2 mm.
+    Jitter(u32, [f64; 3]),
+    /// Renames the k-th joint everywhere its name appears (bones, root, body, gait).
+    Rename(u32, u8),
+    /// Makes the k-th joint the root.
+    Root(u32),
+    /// Rotates the list of joints: indices change, names and positions do not.
+    Rotate(u32),
+    /// Swaps the two names of the k-th bone.
+    Flip(u32),
+    /// Gives the k-th joint a limit within range (cone, and maybe twist).
+    Limit(u32, f64, Option<f64>),
+    /// Adds a leaf joint hanging from the k-th joint, `r` metres away in direction (θ, φ).
+    Leaf(u32, f64, f64, f64),
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        (0.5f64..2.0).prop_map(Edit::Scale),
+        (any::<u32>(), prop::array::uniform3(-1e-3f64..1e-3)).prop_map(|(k, d)| Edit::Jitter(k, d)),
+        (any::<u32>(), any::<u8>()).prop_map(|(k, x)| Edit::Rename(k, x)),
+        any::<u32>().prop_map(Edit::Root),
+        any::<u32>().prop_map(Edit::Rotate),
+        any::<u32>().prop_map(Edit::Flip),
+        (any::<u32>(), 0.3f64..=std::f64::consts::PI, prop::option::of(0.0f64..=std::f64::consts::PI)).prop_map(|(k, c, t)| Edit::Limit(k, c, t)),
+        (any::<u32>(), 0.05f64..0.3, 0.0f64..3.14, 0.0f64..6.28).prop_map(|(k, r, t, f)| Edit::Leaf(k, r, t, f)),
+    ]
+}
+
+/// Replaces every string equal to `from` by `to`, anywhere in the tree.
+fn rename_all(v: &mut Value, from: &str, to: &str) {
+    match v {
+        Value::String(s) if s == from => *s = to.to_string(),
+        Value::Array(a) => a.iter_mut().for_each(|x| rename_all(x, from, to)),
+        Value::Object(o) => o.values_mut().for_each(|x| rename_all(x, from, to)),
+        _ => {}
+    }
+}
+
+fn apply_edit(doc: &mut Value, e: &Edit) {
+    if let Edit::Rename(k, x) = e {
+        let Some(old) = skeleton_of(doc).and_then(|sk| sk["joints"].as_array()?.iter().nth(*k as usize % sk["joints"].as_array()?.len().max(1))?["name"].as_str().map(String::from)) else { return };
+        return rename_all(doc, &old, &format!("{old}_{x}"));
+    }
+    let Some(sk) = skeleton_of(doc) else { return };
+    let n = sk["joints"].as_array().map_or(0, Vec::len);
+    let nb = sk["bones"].as_array().map_or(0, Vec::len);
+    if n == 0 || nb == 0 {
+        return;
+    }
+    let pick = |k: u32| k as usize % n;
+    let name = |sk: &Value, k: u32| sk["joints"][pick(k)]["name"].as_str().unwrap().to_string();
+    match e {
+        Edit::Scale(f) => {
+            for j in sk["joints"].as_array_mut().unwrap() {
+                let p: Vec<f64> = j["position"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap() * f).collect();
+                j["position"] = json!(p);
+            }
+        }
+        Edit::Jitter(k, d) => {
+            let j = &mut sk["joints"][pick(*k)];
+            let p: Vec<f64> = j["position"].as_array().unwrap().iter().zip(d).map(|(x, d)| x.as_f64().unwrap() + d).collect();
+            j["position"] = json!(p);
+        }
+        Edit::Rename(..) => {}
+        Edit::Root(k) => sk["root"] = json!(name(sk, *k)),
+        Edit::Rotate(k) => sk["joints"].as_array_mut().unwrap().rotate_left(pick(*k)),
+        Edit::Flip(b) => sk["bones"][*b as usize % nb].as_array_mut().unwrap().reverse(),
+        Edit::Limit(k, cone, twist) => {
+            let limit = match twist {
+                Some(t) => json!({"cone": cone, "twist": t}),
+                None => json!({"cone": cone}),
+            };
+            sk["joints"][pick(*k)]["limit"] = limit;
+        }
+        Edit::Leaf(k, r, theta, phi) => {
+            let parent = name(sk, *k);
+            let at: Vec<f64> = sk["joints"][pick(*k)]["position"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            let d = [theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin()];
+            let leaf = format!("leaf{n}");
+            sk["joints"].as_array_mut().unwrap().push(json!({"name": leaf, "position": [at[0] + r * d[0], at[1] + r * d[1], at[2] + r * d[2]]}));
+            sk["bones"].as_array_mut().unwrap().push(json!([parent, leaf]));
+        }
+    }
+}
+
+/// How a valid document is written: a byte-order mark or not, pretty or compact.
+fn text_of(doc: &Value, bom: bool, pretty: bool) -> String {
+    let text = if pretty { serde_json::to_string_pretty(doc).unwrap() } else { serde_json::to_string(doc).unwrap() };
+    if bom {
+        format!("\u{feff}{text}")
+    } else {
+        text
+    }
+}
+
+/// An edit after which the penguin's body (bound to the penguin) stays valid.
+#[derive(Debug, Clone)]
+enum BodyEdit {
+    Radius(u32, f64),
+    Strength(u32, f64),
+    Drop(u32),
+    Duplicate(u32),
+    Iso(f64),
+    Resolution(u32),
+}
+
+fn body_edit() -> impl Strategy<Value = BodyEdit> {
+    prop_oneof![
+        (any::<u32>(), 0.7f64..1.3).prop_map(|(k, f)| BodyEdit::Radius(k, f)),
+        (any::<u32>(), 0.5f64..1.5).prop_map(|(k, f)| BodyEdit::Strength(k, f)),
+        any::<u32>().prop_map(BodyEdit::Drop),
+        any::<u32>().prop_map(BodyEdit::Duplicate),
+        (0.3f64..0.7).prop_map(BodyEdit::Iso),
+        (8u32..40).prop_map(BodyEdit::Resolution),
+    ]
+}
+
+fn apply_body_edit(body: &mut Value, e: &BodyEdit) {
+    if let BodyEdit::Iso(x) = e {
+        body["iso"] = json!(x);
+        return;
+    }
+    if let BodyEdit::Resolution(r) = e {
+        body["resolution"] = json!(r);
+        body.as_object_mut().unwrap().remove("cellSize");
+        return;
+    }
+    let sources = body["sources"].as_array_mut().unwrap();
+    if sources.is_empty() {
+        return;
+    }
+    let n = sources.len();
+    match *e {
+        BodyEdit::Radius(k, f) => {
+            if let Some(r) = sources[k as usize % n]["radius"].as_f64() {
+                sources[k as usize % n]["radius"] = json!(r * f);
+            }
+        }
+        BodyEdit::Strength(k, f) => {
+            let s = sources[k as usize % n]["strength"].as_f64().unwrap_or(1.0);
+            sources[k as usize % n]["strength"] = json!(s * f);
+        }
+        BodyEdit::Drop(k) => {
+            sources.remove(k as usize % n);
+        }
+        BodyEdit::Duplicate(k) => {
+            let s = sources[k as usize % n].clone();
+            sources.push(s);
+        }
+        BodyEdit::Iso(_) | BodyEdit::Resolution(_) => {}
+    }
+}
+
+/// Numbers of a gait within their ranges, and maybe no front joint.
+fn gait_edit(gait: &mut Value, numbers: &[Option<f64>; 3], drop_front: bool) {
+    for (key, v) in ["stride", "lift", "stepSeconds"].iter().zip(numbers) {
+        if let Some(v) = v {
+            gait[*key] = json!(v);
+        }
+    }
+    if drop_front {
+        gait.as_object_mut().unwrap().remove("front");
+    }
+}
+
+fn gait_numbers() -> impl Strategy<Value = [Option<f64>; 3]> {
+    (prop::option::of(0.0f64..0.3), prop::option::of(0.0f64..0.1), prop::option::of(0.2f64..1.5)).prop_map(|(a, b, c)| [a, b, c])
+}
+
+/// A valid skeleton: a tree of 2 to 13 uniquely named joints, bones of 5 to 50 cm, limits
+/// within range, any root.
+fn valid_skeleton() -> impl Strategy<Value = Value> {
+    let joint = (any::<u16>(), 0.05f64..0.5, 0.0f64..3.14, 0.0f64..6.28, prop::option::weighted(0.3, (0.2f64..3.1, prop::option::of(0.0f64..3.1))));
+    (prop::sample::select(vec!["j", "bone ", "ünï", "Hip-"]), prop::array::uniform3(-1.0f64..1.0), prop::collection::vec(joint, 1..13), any::<u16>(), any::<bool>()).prop_map(
+        |(prefix, start, joints, root, with_root)| {
+            let mut names = vec![format!("{prefix}0")];
+            let mut positions = vec![start];
+            let mut out = vec![json!({"name": names[0], "position": start})];
+            let mut bones = Vec::new();
+            for (i, (parent, r, theta, phi, limit)) in joints.iter().enumerate() {
+                let parent = *parent as usize % positions.len();
+                let p = positions[parent];
+                let d = [theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin()];
+                let at = [p[0] + r * d[0], p[1] + r * d[1], p[2] + r * d[2]];
+                let name = format!("{prefix}{}", i + 1);
+                let mut j = json!({"name": name, "position": at});
+                if let Some((cone, twist)) = limit {
+                    j["limit"] = match twist {
+                        Some(t) => json!({"cone": cone, "twist": t}),
+                        None => json!({"cone": cone}),
+                    };
+                }
+                bones.push(json!([names[parent], name]));
+                out.push(j);
+                names.push(name);
+                positions.push(at);
+            }
+            let mut doc = json!({"name": "valid", "joints": out, "bones": bones});
+            if with_root {
+                doc["root"] = json!(names[root as usize % names.len()]);
+            }
+            doc
+        },
+    )
+}
+
+/// A valid body for `skeleton`: balls and capsules along its bones, numbers within range.
+fn valid_body_for(skeleton: &Value, picks: &[(u16, bool, f64, f64)], iso: Option<f64>, resolution: u32) -> Value {
+    let bones = skeleton["bones"].as_array().unwrap();
+    let position = |name: &Value| skeleton["joints"].as_array().unwrap().iter().find(|j| &j["name"] == name).unwrap()["position"].clone();
+    let sources: Vec<Value> = picks
+        .iter()
+        .map(|&(b, capsule, radius, strength)| {
+            let bone = &bones[b as usize % bones.len()];
+            if capsule {
+                json!({"kind": "capsule", "bone": bone, "from": position(&bone[0]), "to": position(&bone[1]), "radius": radius, "strength": strength})
+            } else {
+                json!({"kind": "ball", "bone": bone, "center": position(&bone[1]), "radius": radius, "strength": strength})
+            }
+        })
+        .collect();
+    let mut body = json!({"sources": sources, "resolution": resolution});
+    if let Some(iso) = iso {
+        body["iso"] = json!(iso);
+    }
+    body
+}
+
+fn body_picks() -> impl Strategy<Value = Vec<(u16, bool, f64, f64)>> {
+    prop::collection::vec((any::<u16>(), any::<bool>(), 0.03f64..0.3, 0.5f64..2.0), 0..6)
+}
+
+/// A valid gait for `skeleton` when it has 3 joints or more: distinct joints for the roles.
+fn valid_gait_for(skeleton: &Value, pick: u16, front: bool, numbers: &[Option<f64>; 3]) -> Option<Value> {
+    let names: Vec<&Value> = skeleton["joints"].as_array().unwrap().iter().map(|j| &j["name"]).collect();
+    let n = names.len();
+    if n < 3 {
+        return None;
+    }
+    let at = |k: usize| names[(pick as usize + k) % n].clone();
+    let mut gait = json!({"leftFoot": at(0), "rightFoot": at(1), "head": at(2)});
+    if front && n > 3 {
+        gait["front"] = at(3);
+    }
+    gait_edit(&mut gait, numbers, false);
+    Some(gait)
+}
+
 // ---------------------------------------------------------------- properties
 
 fn penguin_rig() -> Rig {
     Rig::from_json(&serde_json::to_string(&part(0, "skeleton")).unwrap()).unwrap()
 }
 
+/// A case: a valid document (edited so that it stays valid), or a hostile one.
+#[derive(Debug, Clone)]
+enum Case<V, W> {
+    Valid(V),
+    Hostile(W),
+}
+
+/// 55 % valid, 45 % hostile. Valid documents must be accepted and hostile ones are mostly
+/// refused (80–99 %), so over 200 cases or more both shares lie over 4 standard deviations
+/// above [`MIN_ACCEPTED`] and [`MIN_REFUSED`]: a run falls below only if a parser changed.
+fn case<V: Strategy, W: Strategy>(valid: V, hostile: W) -> impl Strategy<Value = Case<V::Value, W::Value>>
+where
+    V::Value: Clone + std::fmt::Debug,
+    W::Value: Clone + std::fmt::Debug,
+{
+    prop_oneof![11 => valid.prop_map(Case::Valid), 9 => hostile.prop_map(Case::Hostile)]
+}
+
+/// Valid edits of a skeleton or character file, and how the result is written.
+fn edits() -> impl Strategy<Value = (Vec<Edit>, bool, bool)> {
+    (prop::collection::vec(edit(), 0..5), prop::bool::weighted(0.3), any::<bool>())
+}
+
+/// The skeleton or character file `file` (its `key` part, or all of it), edited validly.
+fn edited(file: usize, key: Option<&str>, edits: &[Edit]) -> Value {
+    let mut doc = match key {
+        Some(k) => part(file, k),
+        None => serde_json::from_str(FILES[file]).unwrap(),
+    };
+    edits.iter().for_each(|e| apply_edit(&mut doc, e));
+    doc
+}
+
 #[test]
 fn mutated_skeleton_bytes_never_panic() {
-    fuzz("mutated_skeleton_bytes", 300, (0usize..3, prop::collection::vec(byte_op(), 1..6)), |(file, ops)| {
-        fuzz_skeleton(&apply_bytes(&serde_json::to_string_pretty(&part(file, "skeleton")).unwrap(), &ops))
+    fuzz("mutated_skeleton_bytes", 300, (0usize..3, case(edits(), prop::collection::vec(byte_op(), 1..6))), |(file, c)| match c {
+        Case::Valid((edits, bom, pretty)) => fuzz_skeleton(&text_of(&edited(file, Some("skeleton"), &edits), bom, pretty), true),
+        Case::Hostile(ops) => fuzz_skeleton(&apply_bytes(&serde_json::to_string_pretty(&part(file, "skeleton")).unwrap(), &ops), false),
     });
 }
 
 #[test]
 fn mutated_skeleton_trees_are_refused_or_sane() {
-    fuzz("mutated_skeleton_trees", 300, (0usize..3, prop::collection::vec(tree_op(), 1..5)), |(file, ops)| {
-        let mut doc = part(file, "skeleton");
-        ops.iter().for_each(|op| apply_tree(&mut doc, op));
-        fuzz_skeleton(&serde_json::to_string(&doc).unwrap())
+    fuzz("mutated_skeleton_trees", 300, (0usize..3, case(edits(), prop::collection::vec(tree_op(), 1..5))), |(file, c)| match c {
+        Case::Valid((edits, bom, pretty)) => fuzz_skeleton(&text_of(&edited(file, Some("skeleton"), &edits), bom, pretty), true),
+        Case::Hostile(ops) => {
+            let mut doc = part(file, "skeleton");
+            ops.iter().for_each(|op| apply_tree(&mut doc, op));
+            fuzz_skeleton(&serde_json::to_string(&doc).unwrap(), false)
+        }
     });
 }
 
 #[test]
 fn random_skeletons_are_refused_or_sane() {
-    fuzz("random_skeletons", 300, random_skeleton(), |doc| fuzz_skeleton(&serde_json::to_string(&doc).unwrap()));
+    fuzz("random_skeletons", 300, case((valid_skeleton(), edits()), random_skeleton()), |c| match c {
+        Case::Valid((mut doc, (edits, bom, pretty))) => {
+            edits.iter().for_each(|e| apply_edit(&mut doc, e));
+            fuzz_skeleton(&text_of(&doc, bom, pretty), true)
+        }
+        Case::Hostile(doc) => fuzz_skeleton(&serde_json::to_string(&doc).unwrap(), false),
+    });
 }
 
 #[test]
 fn mutated_gait_documents_are_refused_or_walk() {
-    fuzz("mutated_gait", 300, (prop::collection::vec(tree_op(), 0..4), prop::collection::vec(byte_op(), 0..3)), |(ops, bytes)| {
-        let mut doc = part(0, "gait");
-        ops.iter().for_each(|op| apply_tree(&mut doc, op));
-        fuzz_gait(&apply_bytes(&serde_json::to_string(&doc).unwrap(), &bytes))
+    let valid = (gait_numbers(), any::<bool>(), prop::bool::weighted(0.3));
+    let hostile = (prop::collection::vec(tree_op(), 0..4), prop::collection::vec(byte_op(), 0..3));
+    fuzz("mutated_gait", 300, case(valid, hostile), |c| match c {
+        Case::Valid((numbers, drop_front, bom)) => {
+            let mut doc = part(0, "gait");
+            gait_edit(&mut doc, &numbers, drop_front);
+            fuzz_gait(&text_of(&doc, bom, false), true)
+        }
+        Case::Hostile((ops, bytes)) => {
+            let mut doc = part(0, "gait");
+            ops.iter().for_each(|op| apply_tree(&mut doc, op));
+            // With no edit at all, the real gait: accepted, so not counted as hostile.
+            let valid = ops.is_empty() && bytes.is_empty();
+            fuzz_gait(&apply_bytes(&serde_json::to_string(&doc).unwrap(), &bytes), valid)
+        }
     });
 }
 
 #[test]
 fn random_gait_documents_are_refused_or_walk() {
-    fuzz("random_gait", 300, random_gait(), |doc| fuzz_gait(&serde_json::to_string(&doc).unwrap()));
+    fuzz("random_gait", 300, case((any::<u16>(), any::<bool>(), gait_numbers()), random_gait()), |c| match c {
+        Case::Valid((pick, front, numbers)) => {
+            let gait = valid_gait_for(&part(0, "skeleton"), pick, front, &numbers).unwrap();
+            fuzz_gait(&serde_json::to_string(&gait).unwrap(), true)
+        }
+        Case::Hostile(doc) => fuzz_gait(&serde_json::to_string(&doc).unwrap(), false),
+    });
 }
 
 #[test]
 fn mutated_body_documents_are_refused_or_mesh() {
     // Bodies of the other files bind to the penguin only by chance: mostly "bone … does not exist".
-    let strategy = (0usize..3, prop::collection::vec(tree_op(), 1..5), prop::collection::vec(byte_op(), 0..3));
-    fuzz("mutated_body", 150, strategy, |(file, ops, bytes)| {
-        let mut doc = part(file, "body");
-        ops.iter().for_each(|op| apply_tree(&mut doc, op));
-        fuzz_body(&apply_bytes(&serde_json::to_string(&doc).unwrap(), &bytes), &penguin_rig())
+    let valid = (prop::collection::vec(body_edit(), 0..5), prop::bool::weighted(0.3));
+    let hostile = (0usize..3, prop::collection::vec(tree_op(), 1..5), prop::collection::vec(byte_op(), 0..3));
+    fuzz("mutated_body", 200, case(valid, hostile), |c| match c {
+        Case::Valid((edits, bom)) => {
+            let mut doc = part(0, "body");
+            edits.iter().for_each(|e| apply_body_edit(&mut doc, e));
+            fuzz_body(&text_of(&doc, bom, false), &penguin_rig(), true)
+        }
+        Case::Hostile((file, ops, bytes)) => {
+            let mut doc = part(file, "body");
+            ops.iter().for_each(|op| apply_tree(&mut doc, op));
+            fuzz_body(&apply_bytes(&serde_json::to_string(&doc).unwrap(), &bytes), &penguin_rig(), false)
+        }
     });
 }
 
 #[test]
 fn random_body_documents_are_refused_or_mesh() {
-    fuzz("random_body", 150, random_body(), |doc| fuzz_body(&serde_json::to_string(&doc).unwrap(), &penguin_rig()));
+    let valid = (body_picks(), prop::option::of(0.3f64..0.7), 8u32..32);
+    fuzz("random_body", 200, case(valid, random_body()), |c| match c {
+        Case::Valid((picks, iso, resolution)) => {
+            let body = valid_body_for(&part(0, "skeleton"), &picks, iso, resolution);
+            fuzz_body(&serde_json::to_string(&body).unwrap(), &penguin_rig(), true)
+        }
+        Case::Hostile(doc) => fuzz_body(&serde_json::to_string(&doc).unwrap(), &penguin_rig(), false),
+    });
 }
 
 #[test]
 fn mutated_character_bytes_never_panic() {
-    fuzz("mutated_character_bytes", 100, (0usize..3, prop::collection::vec(byte_op(), 1..6)), |(file, ops)| {
-        fuzz_character(&apply_bytes(FILES[file], &ops))
+    fuzz("mutated_character_bytes", 200, (0usize..3, case(edits(), prop::collection::vec(byte_op(), 1..6))), |(file, c)| match c {
+        Case::Valid((edits, bom, pretty)) => fuzz_character(&text_of(&edited(file, None, &edits), bom, pretty), true),
+        Case::Hostile(ops) => fuzz_character(&apply_bytes(FILES[file], &ops), false),
     });
 }
 
 #[test]
 fn mutated_character_trees_are_refused_or_sane() {
-    fuzz("mutated_character_trees", 100, (0usize..3, prop::collection::vec(tree_op(), 1..5)), |(file, ops)| {
-        let mut doc: Value = serde_json::from_str(FILES[file]).unwrap();
-        ops.iter().for_each(|op| apply_tree(&mut doc, op));
-        fuzz_character(&serde_json::to_string(&doc).unwrap())
+    fuzz("mutated_character_trees", 200, (0usize..3, case(edits(), prop::collection::vec(tree_op(), 1..5))), |(file, c)| match c {
+        Case::Valid((edits, bom, pretty)) => fuzz_character(&text_of(&edited(file, None, &edits), bom, pretty), true),
+        Case::Hostile(ops) => {
+            let mut doc: Value = serde_json::from_str(FILES[file]).unwrap();
+            ops.iter().for_each(|op| apply_tree(&mut doc, op));
+            fuzz_character(&serde_json::to_string(&doc).unwrap(), false)
+        }
     });
 }
 
 #[test]
 fn random_characters_are_refused_or_sane() {
-    let strategy = (random_skeleton(), random_body(), prop::collection::vec(any::<u16>(), 8), prop::option::of(random_gait()));
-    fuzz("random_characters", 100, strategy, |(skeleton, mut body, picks, gait)| {
-        bind_to(&mut body, &skeleton, &picks);
-        let mut doc = json!({"name": "fuzz", "skeleton": skeleton, "body": body});
-        if let Some(g) = gait {
-            doc["gait"] = g;
+    let valid = (valid_skeleton(), body_picks(), 8u32..24, prop::option::of((any::<u16>(), any::<bool>(), gait_numbers())));
+    let hostile = (random_skeleton(), random_body(), prop::collection::vec(any::<u16>(), 8), prop::option::of(random_gait()));
+    fuzz("random_characters", 200, case(valid, hostile), |c| match c {
+        Case::Valid((skeleton, picks, resolution, gait)) => {
+            let body = valid_body_for(&skeleton, &picks, None, resolution);
+            let mut doc = json!({"name": "valid", "skeleton": skeleton, "body": body});
+            if let Some(g) = gait.and_then(|(pick, front, numbers)| valid_gait_for(&doc["skeleton"], pick, front, &numbers)) {
+                doc["gait"] = g;
+            }
+            fuzz_character(&serde_json::to_string(&doc).unwrap(), true)
         }
-        fuzz_character(&serde_json::to_string(&doc).unwrap())
+        Case::Hostile((skeleton, mut body, picks, gait)) => {
+            bind_to(&mut body, &skeleton, &picks);
+            let mut doc = json!({"name": "fuzz", "skeleton": skeleton, "body": body});
+            if let Some(g) = gait {
+                doc["gait"] = g;
+            }
+            fuzz_character(&serde_json::to_string(&doc).unwrap(), false)
+        }
     });
 }
 
@@ -717,8 +1105,8 @@ fn the_real_files_parse_and_are_sane() {
     for (i, f) in FILES.iter().enumerate() {
         let mut c = Character::from_json(f).unwrap_or_else(|e| panic!("file {i}: {e}"));
         check_character(&mut c).unwrap();
-        fuzz_skeleton(&serde_json::to_string(&part(i, "skeleton")).unwrap()).unwrap();
+        fuzz_skeleton(&serde_json::to_string(&part(i, "skeleton")).unwrap(), true).unwrap();
     }
-    fuzz_gait(&serde_json::to_string(&part(0, "gait")).unwrap()).unwrap();
-    fuzz_body(&serde_json::to_string(&part(0, "body")).unwrap(), &penguin_rig()).unwrap();
+    fuzz_gait(&serde_json::to_string(&part(0, "gait")).unwrap(), true).unwrap();
+    fuzz_body(&serde_json::to_string(&part(0, "body")).unwrap(), &penguin_rig(), true).unwrap();
 }

@@ -112,8 +112,53 @@ fn bone_lengths(rig: &Rig) -> Vec<f64> {
     rig.bones().chunks(2).map(|b| p[b[0] as usize].distance(p[b[1] as usize])).collect()
 }
 
-/// A parsed skeleton must pose and solve: positions stay finite and bones rigid.
+/// The invariants every accepted skeleton holds, and a round trip: the skeleton written back
+/// as a document (names, rest positions, bones, limits, root) parses to the same skeleton.
+fn check_skeleton(s: &Skeleton) -> Result<(), TestCaseError> {
+    let n = s.joint_count();
+    prop_assert!((2..=Skeleton::MAX_JOINTS).contains(&n) && s.bone_count() == n - 1, "{n} joints, {} bones", s.bone_count());
+    let names: std::collections::HashSet<&String> = s.joint_names().iter().collect();
+    prop_assert_eq!(names.len(), n, "joint names repeat");
+    for name in s.joint_names() {
+        let chars = name.chars().count();
+        prop_assert!(chars > 0 && chars <= Skeleton::MAX_NAME_CHARS && !name.chars().any(char::is_control), "name {name:?} accepted");
+    }
+    for (j, p) in s.rest_positions_f64().iter().enumerate() {
+        prop_assert!(p.is_finite() && p.length() <= Skeleton::MAX_COORDINATE, "joint {j} at {p}");
+    }
+    for b in 0..s.bone_count() {
+        prop_assert!(s.bone_length(b) >= Skeleton::MIN_BONE_LENGTH, "bone {b} of length {}", s.bone_length(b));
+    }
+    let mut seen = vec![false; n];
+    for &j in s.order() {
+        let parent = s.parent(j as usize);
+        prop_assert!(parent.is_none_or(|p| seen[p]), "joint {j} comes before its parent");
+        seen[j as usize] = true;
+    }
+    prop_assert!(seen.iter().all(|&x| x), "the order misses joints");
+    let limit = |j: usize| s.limit(j).map(|l| json!({"cone": l.cone_angle(), "twist": l.twist_angle()}));
+    let joints: Vec<Value> = (0..n).map(|j| {
+        let mut doc = json!({"name": s.joint_name(j), "position": s.rest_positions_f64()[j].to_array()});
+        if let Some(l) = limit(j) {
+            doc["limit"] = l;
+        }
+        doc
+    }).collect();
+    let bones: Vec<Value> = (0..s.bone_count()).map(|b| json!([s.joint_name(s.bone(b)[0]), s.joint_name(s.bone(b)[1])])).collect();
+    let doc = json!({"name": s.name(), "joints": joints, "bones": bones, "root": s.joint_name(s.root())});
+    let again = Skeleton::from_json(&doc.to_string()).map_err(|e| TestCaseError::fail(format!("written back, the skeleton is refused: {e}")))?;
+    prop_assert_eq!(again.joint_names(), s.joint_names());
+    prop_assert_eq!(again.rest_positions_f64(), s.rest_positions_f64());
+    prop_assert_eq!(again.bones(), s.bones());
+    prop_assert_eq!(again.order(), s.order());
+    prop_assert!((0..n).all(|j| again.limit(j) == s.limit(j)), "limits changed in the round trip");
+    Ok(())
+}
+
+/// A parsed skeleton must hold its invariants, pose and solve: positions stay finite and
+/// bones rigid.
 fn check_rig(rig: &mut Rig) -> Result<(), TestCaseError> {
+    check_skeleton(rig.skeleton())?;
     finite("rest positions", rig.positions())?;
     let rest = bone_lengths(rig);
     let scale = rig.joint_positions().iter().fold(1.0f64, |m, p| m.max(p.abs().max_element()));
@@ -138,6 +183,7 @@ fn check_rig(rig: &mut Rig) -> Result<(), TestCaseError> {
 
 /// A parsed character must walk, solve and polygonise without NaN.
 fn check_character(c: &mut Character) -> Result<(), TestCaseError> {
+    check_skeleton(c.rig.skeleton())?;
     finite("rest positions", c.rig.positions())?;
     let rest = bone_lengths(&c.rig);
     let scale = c.rig.joint_positions().iter().fold(1.0f64, |m, p| m.max(p.abs().max_element()));

@@ -25,6 +25,7 @@ use skeg::skeleton::Skeleton;
 use skeg::mesh::{MeshBuffers, MeshSettings, Mesher, Resolution};
 use proptest::test_runner::{FileFailurePersistence, TestRunner};
 use std::cell::RefCell;
+use std::f64::consts::{PI, TAU};
 
 /// The least share of a run's documents that each parser must accept.
 const MIN_ACCEPTED: f64 = 0.4;
@@ -745,9 +746,14 @@ fn edit() -> impl Strategy<Value = Edit> {
         any::<u32>().prop_map(Edit::Root),
         any::<u32>().prop_map(Edit::Rotate),
         any::<u32>().prop_map(Edit::Flip),
-        (any::<u32>(), 0.3f64..=std::f64::consts::PI, prop::option::of(0.0f64..=std::f64::consts::PI)).prop_map(|(k, c, t)| Edit::Limit(k, c, t)),
-        (any::<u32>(), 0.05f64..0.3, 0.0f64..3.14, 0.0f64..6.28).prop_map(|(k, r, t, f)| Edit::Leaf(k, r, t, f)),
+        (any::<u32>(), 0.3f64..=PI, prop::option::of(0.0f64..=PI)).prop_map(|(k, c, t)| Edit::Limit(k, c, t)),
+        (any::<u32>(), 0.05f64..0.3, 0.0f64..PI, 0.0f64..TAU).prop_map(|(k, r, t, f)| Edit::Leaf(k, r, t, f)),
     ]
+}
+
+/// The unit vector at polar angle `theta` from +y and azimuth `phi`.
+fn unit(theta: f64, phi: f64) -> [f64; 3] {
+    [theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin()]
 }
 
 /// Replaces every string equal to `from` by `to`, anywhere in the tree.
@@ -762,7 +768,7 @@ fn rename_all(v: &mut Value, from: &str, to: &str) {
 
 fn apply_edit(doc: &mut Value, e: &Edit) {
     if let Edit::Rename(k, x) = e {
-        let Some(old) = skeleton_of(doc).and_then(|sk| sk["joints"].as_array()?.iter().nth(*k as usize % sk["joints"].as_array()?.len().max(1))?["name"].as_str().map(String::from)) else { return };
+        let Some(old) = skeleton_of(doc).and_then(|sk| sk["joints"].as_array()?.get(*k as usize % sk["joints"].as_array()?.len().max(1))?["name"].as_str().map(String::from)) else { return };
         return rename_all(doc, &old, &format!("{old}_{x}"));
     }
     let Some(sk) = skeleton_of(doc) else { return };
@@ -799,7 +805,7 @@ fn apply_edit(doc: &mut Value, e: &Edit) {
         Edit::Leaf(k, r, theta, phi) => {
             let parent = name(sk, *k);
             let at: Vec<f64> = sk["joints"][pick(*k)]["position"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
-            let d = [theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin()];
+            let d = unit(*theta, *phi);
             let leaf = format!("leaf{n}");
             sk["joints"].as_array_mut().unwrap().push(json!({"name": leaf, "position": [at[0] + r * d[0], at[1] + r * d[1], at[2] + r * d[2]]}));
             sk["bones"].as_array_mut().unwrap().push(json!([parent, leaf]));
@@ -894,7 +900,7 @@ fn gait_numbers() -> impl Strategy<Value = [Option<f64>; 3]> {
 /// A valid skeleton: a tree of 2 to 13 uniquely named joints, bones of 5 to 50 cm, limits
 /// within range, any root.
 fn valid_skeleton() -> impl Strategy<Value = Value> {
-    let joint = (any::<u16>(), 0.05f64..0.5, 0.0f64..3.14, 0.0f64..6.28, prop::option::weighted(0.3, (0.2f64..3.1, prop::option::of(0.0f64..3.1))));
+    let joint = (any::<u16>(), 0.05f64..0.5, 0.0f64..PI, 0.0f64..TAU, prop::option::weighted(0.3, (0.2f64..3.1, prop::option::of(0.0f64..3.1))));
     (prop::sample::select(vec!["j", "bone ", "ünï", "Hip-"]), prop::array::uniform3(-1.0f64..1.0), prop::collection::vec(joint, 1..13), any::<u16>(), any::<bool>()).prop_map(
         |(prefix, start, joints, root, with_root)| {
             let mut names = vec![format!("{prefix}0")];
@@ -904,7 +910,7 @@ fn valid_skeleton() -> impl Strategy<Value = Value> {
             for (i, (parent, r, theta, phi, limit)) in joints.iter().enumerate() {
                 let parent = *parent as usize % positions.len();
                 let p = positions[parent];
-                let d = [theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin()];
+                let d = unit(*theta, *phi);
                 let at = [p[0] + r * d[0], p[1] + r * d[1], p[2] + r * d[2]];
                 let name = format!("{prefix}{}", i + 1);
                 let mut j = json!({"name": name, "position": at});

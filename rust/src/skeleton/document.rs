@@ -35,7 +35,8 @@ pub struct SkeletonDoc {
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct JointDoc {
-    /// Unique, non-empty, printable name of at most [`MAX_NAME_CHARS`] characters.
+    /// Unique, non-empty, printable name of at most
+    /// [`Skeleton::MAX_NAME_CHARS`](super::Skeleton::MAX_NAME_CHARS) characters.
     pub name: String,
     /// Rest position `[x, y, z]`, metres, model space.
     pub position: [f64; 3],

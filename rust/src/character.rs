@@ -59,11 +59,11 @@ impl std::fmt::Debug for Character {
 
 impl Character {
     /// The largest character file accepted, in bytes.
-    pub const MAX_FILE_BYTES: usize = 8 << 20;
+    pub const MAX_FILE_BYTES: usize = crate::limits::MAX_CHARACTER_BYTES;
     /// Vertex capacity of the body mesh (36 bytes each).
-    pub const MAX_VERTICES: usize = 1 << 17;
+    pub const MAX_VERTICES: usize = crate::limits::DEFAULT_MAX_VERTICES;
     /// Triangle capacity of the body mesh (12 bytes each).
-    pub const MAX_TRIANGLES: usize = 1 << 18;
+    pub const MAX_TRIANGLES: usize = crate::limits::DEFAULT_MAX_TRIANGLES;
 
     /// Parses and validates a character file.
     ///

@@ -7,7 +7,8 @@
 //! - [`mesh`]: sparse marching cubes into reusable buffers;
 //! - [`gait`]: the walk, a state machine of IK moves advanced by `tick(dt)`;
 //! - [`character`]: a character file (skeleton + body + gait) as one per-frame unit;
-//! - [`swing`]: a small procedural chain used by the foundation demo and boundary tests.
+//! - [`swing`]: a small procedural chain used by the foundation demo and boundary tests;
+//! - [`limits`]: limits shared with the TypeScript library (file size, mesh capacity).
 //!
 //! [`wasm`] is the only module that touches wasm-bindgen: it wraps the core types for
 //! JavaScript (types prefixed `Raw`), exposing pointer + length of reused buffers.
@@ -18,6 +19,7 @@ pub mod character;
 pub mod field;
 pub mod gait;
 pub mod ik;
+pub mod limits;
 pub mod mesh;
 pub mod skeleton;
 pub mod swing;

@@ -1,21 +1,25 @@
-// Bad input at the WASM boundary, through the real release build: every exported method of
-// RawRig / RawBody / RawGait, called through the TS wrappers (Rig, Body, Gait, Character) and
+// Bad input at the WASM boundary, through the test build (rust/pkg-test from `npm run
+// build:wasm:test`: the release build plus the `test-hooks` feature, so bad input and traps take
+// the shipped paths; build-flavour.test.ts checks that the release module has no hook): every
+// exported method of RawRig / RawBody / RawGait, called through the TS wrappers (Rig, Body, Gait, Character) and
 // directly on the raw classes, with NaN, ±Infinity, negative / fractional / huge indices and
 // wrong lengths. Each call must throw an Error (never a trap) with a message that names the
 // problem, and leave the object as it was (positions bit-identical before and after).
-// Then the trap path: a deliberate Rust panic (debugPanic) surfaces as a clear Error, and what
-// stays usable afterwards is measured.
+// Then the trap path: a deliberate Rust panic (the test hook debugPanic) surfaces as a clear
+// Error, and what stays usable afterwards is measured.
 import { readFileSync } from 'node:fs';
-import { beforeAll, describe, expect, it } from 'vitest';
-import { debugPanic, RawBody, RawGait, RawRig } from '../../rust/pkg/skeg.js';
+import { beforeAll, describe, expect, it, vi } from 'vitest';
+import { debugPanic, type RawRig as HookedRawRig } from '../../rust/pkg-test/skeg.js';
+import { RawBody, RawGait, RawRig } from '../../rust/pkg/skeg.js';
 import { Body } from '../../web/src/body.js';
 import { Character } from '../../web/src/character.js';
 import { Gait } from '../../web/src/gait.js';
 import { Rig, rawRigOf } from '../../web/src/rig.js';
-import { wasmMemory } from '../../web/src/wasm.js';
-import { loadSkeg } from '../support/wasm-node.js';
+import { initFromBytes, wasmMemory } from '../../web/src/wasm.js';
 
-beforeAll(loadSkeg);
+// The release glue (imported by the library's wrappers and above) is the test build's here.
+vi.mock('../../rust/pkg/skeg.js', () => import('../../rust/pkg-test/skeg.js'));
+beforeAll(() => initFromBytes(readFileSync(new URL('../../rust/pkg-test/skeg_bg.wasm', import.meta.url))));
 
 const read = (name: string) => readFileSync(new URL(`../../public/characters/${name}.json`, import.meta.url), 'utf8');
 const PENGUIN = JSON.parse(read('penguin'));
@@ -216,7 +220,7 @@ describe('Gait, RawGait and Character reject bad input, and change nothing', () 
     c.tick(0.2);
     const gait = c.gait!;
     const raw = (gait as unknown as { raw: RawGait }).raw;
-    const state = () => ({ rig: rigState(c.rig), gait: Array.from(gait.stateBuffer()), stride: gait.stride });
+    const state = () => ({ rig: rigState(c.rig), gait: gait.state(), stride: gait.stride });
     const before = state();
     const no = (f: () => unknown, pattern: RegExp, what: string) => {
       rejects(f, pattern, what);
@@ -258,7 +262,7 @@ describe('a Rust panic (trap) inside WASM', () => {
     const bytes = wasmMemory().buffer.byteLength;
 
     // Through a guarded method: the trap becomes an Error with a clear message.
-    const message = rejects(() => rawRigOf(victim).debugPanic(), /^internal error in the Skeg WASM module \(RuntimeError: unreachable\) during RawRig\.debugPanic$/, 'trap in a method');
+    const message = rejects(() => (rawRigOf(victim) as unknown as HookedRawRig).debugPanic(), /^internal error in the Skeg WASM module \(RuntimeError: unreachable\) during RawRig\.debugPanic$/, 'trap in a method');
     expect(message).not.toContain('wasm-function');
     // The object whose method trapped stays borrowed by wasm-bindgen: every later call on it
     // is refused with an Error (never a second trap); it cannot even be freed.

@@ -3,6 +3,7 @@
 // read as views over WASM memory (no copy).
 
 import { RawBody } from '../../rust/pkg/skeg.js';
+import { GRID_STATS, LIMITS } from './generated/layout.js';
 import { f32View, u32View, wasmExports, type WasmView } from './wasm.js';
 
 /** Fall-off laws: (1 − r²/R²)³ (default), the seed's 1/r² with cut-off, three.js MarchingCubes' field. */
@@ -14,9 +15,9 @@ const KERNEL_CODES: Record<KernelName, number> = { polynomial: 0, inverseSquare:
 export type ColorLike = string | readonly [number, number, number];
 
 export interface BodyOptions {
-  /** Vertex capacity (default 131 072; 36 bytes each). */
+  /** Vertex capacity (default `LIMITS.DEFAULT_MAX_VERTICES`, 131 072; 36 bytes each). */
   maxVertices?: number;
-  /** Triangle capacity (default 262 144; 12 bytes each). */
+  /** Triangle capacity (default `LIMITS.DEFAULT_MAX_TRIANGLES`, 262 144; 12 bytes each). */
   maxTriangles?: number;
 }
 
@@ -124,7 +125,7 @@ export class Body {
    */
   constructor(options: BodyOptions = {}, raw?: RawBody) {
     wasmExports();
-    this.raw = raw ?? new RawBody(options.maxVertices ?? 0, options.maxTriangles ?? 0);
+    this.raw = raw ?? new RawBody(options.maxVertices ?? LIMITS.DEFAULT_MAX_VERTICES, options.maxTriangles ?? LIMITS.DEFAULT_MAX_TRIANGLES);
     const r = () => this.live();
     this.positionsView = f32View(() => r().positionsPtr(), () => r().positionsLen());
     this.normalsView = f32View(() => r().normalsPtr(), () => r().normalsLen());
@@ -148,8 +149,8 @@ export class Body {
       names,
       flatBones(rig.bones()),
       Float32Array.from(rest),
-      options.maxVertices ?? 0,
-      options.maxTriangles ?? 0,
+      options.maxVertices ?? LIMITS.DEFAULT_MAX_VERTICES,
+      options.maxTriangles ?? LIMITS.DEFAULT_MAX_TRIANGLES,
     );
     const body = new Body(options, raw);
     body.rig = rig;
@@ -282,7 +283,8 @@ export class Body {
   /** Last grid: cells [x, y, z], cell size (m), bricks in the box, touched by a source, evaluated. */
   gridStats(): { cells: [number, number, number]; cellSize: number; bricks: number; touched: number; evaluated: number } {
     const s = this.live().gridStats();
-    return { cells: [s[0]!, s[1]!, s[2]!], cellSize: s[3]!, bricks: s[4]!, touched: s[5]!, evaluated: s[6]! };
+    const G = GRID_STATS;
+    return { cells: [s[G.CELLS]!, s[G.CELLS + 1]!, s[G.CELLS + 2]!], cellSize: s[G.CELL_SIZE]!, bricks: s[G.BRICKS]!, touched: s[G.TOUCHED]!, evaluated: s[G.EVALUATED]! };
   }
 
   /** Vertex positions (x, y, z, metres): a full-capacity view; the first `vertexCount` are valid. */

@@ -1,6 +1,7 @@
 // A character: the per-frame unit of the app, from one character file (skeleton + body +
 // gait). `tick(dt)` walks and solves; `polygonize()` re-meshes the metaball body.
 
+import { LIMITS } from './generated/layout.js';
 import { Body, type BodyDocument, type PolygonizeOptions, type PolygonizeResult } from './body.js';
 import { Gait, type GaitDocument } from './gait.js';
 import { Rig, type SkeletonDocument } from './rig.js';
@@ -14,8 +15,8 @@ export interface CharacterDocument {
   gait?: GaitDocument;
 }
 
-/** The largest character file accepted (bytes of JSON text). */
-export const MAX_CHARACTER_BYTES = 8 << 20;
+/** The largest character file accepted (bytes of JSON text; rust/src/limits.rs). */
+export const MAX_CHARACTER_BYTES: number = LIMITS.MAX_CHARACTER_BYTES;
 
 function fail(part: string, e: unknown): never {
   throw new Error(`${part}: ${e instanceof Error ? e.message : String(e)}`);

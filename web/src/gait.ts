@@ -1,7 +1,9 @@
 // The walk: a TS wrapper over RawGait, driving the Rig it was built for. Its state is read
-// through a view over a WASM-owned f64 buffer (no allocation per frame).
+// through a view over a WASM-owned f64 buffer, by the names of its layout (GAIT_STATE,
+// generated from the Rust definition); `readState` fills a caller's object (no allocation).
 
 import { RawGait } from '../../rust/pkg/skeg.js';
+import { GAIT_JOINTS, GAIT_PHASE, GAIT_STATE, GAIT_SUPPORT } from './generated/layout.js';
 import { rawRigOf, type Rig } from './rig.js';
 import { f64View, wasmExports, type WasmView } from './wasm.js';
 
@@ -45,7 +47,14 @@ export interface GaitState {
   rails: { left: [number, number, number]; right: [number, number, number]; direction: [number, number, number] };
 }
 
-const PHASES: GaitPhase[] = ['standing', 'swing', 'shift'];
+const PHASES: Record<number, GaitPhase> = { [GAIT_PHASE.STANDING]: 'standing', [GAIT_PHASE.SWING]: 'swing', [GAIT_PHASE.SHIFT]: 'shift' };
+
+/** Copies the 3 numbers of `s` from `offset` into `out` (mutated, not replaced). */
+function read3(s: Float64Array, offset: number, out: [number, number, number]): void {
+  out[0] = s[offset]!;
+  out[1] = s[offset + 1]!;
+  out[2] = s[offset + 2]!;
+}
 
 /** The walk of a biped over a `Rig`. */
 export class Gait {
@@ -113,31 +122,47 @@ export class Gait {
   /** Indices of the left foot, right foot and head. */
   joints(): [number, number, number] {
     const j = this.live().joints();
-    return [j[0]!, j[1]!, j[2]!];
+    return [j[GAIT_JOINTS.LEFT_FOOT]!, j[GAIT_JOINTS.RIGHT_FOOT]!, j[GAIT_JOINTS.HEAD]!];
   }
 
-  /** The raw state buffer (see {@link GaitState} for the decoded form): no allocation. */
+  /**
+   * The raw state buffer, laid out as `GAIT_STATE` (web/src/generated/layout.ts): a view, no
+   * allocation.
+   * @deprecated read the walk with {@link Gait.readState} (names, no allocation) instead
+   */
   stateBuffer(): Float64Array {
     return this.stateView.get();
   }
 
-  /** A decoded snapshot of the walk (allocates a small object: not for every frame). */
+  /** A decoded snapshot of the walk (a new object: in a frame loop, use {@link Gait.readState}). */
   state(): GaitState {
+    const zero = (): [number, number, number] => [0, 0, 0];
+    const out: GaitState = { phase: 'standing', progress: 0, heading: 0, steps: 0, pending: 0, dropped: 0, walking: false, support: 'left', head: zero(), maxDip: 0, maxRailError: 0, rails: { left: zero(), right: zero(), direction: zero() } };
+    return this.readState(out);
+  }
+
+  /**
+   * Fills `out` with the walk's state and returns it, allocating nothing: the fields are
+   * assigned and the arrays `head`, `rails.left`, `rails.right`, `rails.direction` are written
+   * in place (make `out` once, e.g. with {@link Gait.state}, and pass it every frame).
+   */
+  readState(out: GaitState): GaitState {
     const s = this.stateView.get();
-    return {
-      phase: PHASES[s[0]!] ?? 'standing',
-      progress: s[1]!,
-      heading: s[2]!,
-      steps: s[3]!,
-      pending: s[4]!,
-      dropped: s[5]!,
-      walking: s[6] === 1,
-      support: s[7] === 0 ? 'left' : 'right',
-      head: [s[8]!, s[9]!, s[10]!],
-      maxDip: s[11]!,
-      maxRailError: s[12]!,
-      rails: { left: [s[13]!, s[14]!, s[15]!], right: [s[16]!, s[17]!, s[18]!], direction: [s[19]!, s[20]!, s[21]!] },
-    };
+    out.phase = PHASES[s[GAIT_STATE.PHASE]!] ?? 'standing';
+    out.progress = s[GAIT_STATE.PROGRESS]!;
+    out.heading = s[GAIT_STATE.HEADING]!;
+    out.steps = s[GAIT_STATE.STEPS]!;
+    out.pending = s[GAIT_STATE.PENDING]!;
+    out.dropped = s[GAIT_STATE.DROPPED]!;
+    out.walking = s[GAIT_STATE.WALKING] === 1;
+    out.support = s[GAIT_STATE.SUPPORT] === GAIT_SUPPORT.LEFT ? 'left' : 'right';
+    read3(s, GAIT_STATE.HEAD, out.head);
+    out.maxDip = s[GAIT_STATE.MAX_DIP]!;
+    out.maxRailError = s[GAIT_STATE.MAX_RAIL_ERROR]!;
+    read3(s, GAIT_STATE.RAIL_LEFT, out.rails.left);
+    read3(s, GAIT_STATE.RAIL_RIGHT, out.rails.right);
+    read3(s, GAIT_STATE.RAIL_DIRECTION, out.rails.direction);
+    return out;
   }
 
   dispose(): void {

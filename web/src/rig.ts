@@ -2,6 +2,7 @@
 // Positions, bone rotations and bones are views over WASM memory, never copies.
 
 import { RawRig } from '../../rust/pkg/skeg.js';
+import { GOAL_KIND, SOLVE_STATUS, SOLVER_SETTINGS } from './generated/layout.js';
 import { f32View, u32View, wasmExports, type WasmView } from './wasm.js';
 
 /** A point in model space (metres): `[x, y, z]` or anything with `x`, `y`, `z` (a three.js Vector3). */
@@ -82,8 +83,13 @@ export interface SolverSettings {
   restGain: number;
 }
 
-const STATUS: readonly SolveStatus[] = ['converged', 'stalled', 'unreachable', 'maxSteps'];
-const KIND: Record<GoalKind, number> = { equality: 0, atLeast: 1, atMost: 2 };
+const STATUS: Record<number, SolveStatus> = {
+  [SOLVE_STATUS.CONVERGED]: 'converged',
+  [SOLVE_STATUS.STALLED]: 'stalled',
+  [SOLVE_STATUS.UNREACHABLE]: 'unreachable',
+  [SOLVE_STATUS.MAX_STEPS]: 'maxSteps',
+};
+const KIND: Record<GoalKind, number> = { equality: GOAL_KIND.EQUALITY, atLeast: GOAL_KIND.AT_LEAST, atMost: GOAL_KIND.AT_MOST };
 
 function xyz(v: Vec3Like, what: string): [number, number, number] {
   if (Array.isArray(v) && v.length === 3) return [v[0], v[1], v[2]];
@@ -249,7 +255,7 @@ export class Rig {
   solve(options: SolveOptions = {}): SolveResult {
     const raw = this.live();
     const status = raw.solve(options.maxSteps ?? 10, options.tolerance ?? 1e-3, options.stepAngle ?? 0.5);
-    return { status: STATUS[status], steps: raw.lastSteps, error: raw.lastError };
+    return { status: STATUS[status]!, steps: raw.lastSteps, error: raw.lastError };
   }
 
   /** The largest goal error now, metres. */
@@ -258,8 +264,9 @@ export class Rig {
   }
 
   get settings(): SolverSettings {
-    const [stepAngle, targetStep, dampingGain, dampingMin, restGain] = this.live().settings();
-    return { stepAngle, targetStep, dampingGain, dampingMin, restGain };
+    const s = this.live().settings();
+    const S = SOLVER_SETTINGS;
+    return { stepAngle: s[S.STEP_ANGLE]!, targetStep: s[S.TARGET_STEP]!, dampingGain: s[S.DAMPING_GAIN]!, dampingMin: s[S.DAMPING_MIN]!, restGain: s[S.REST_GAIN]! };
   }
 
   /** Changes some solver settings. @throws Error for a value out of range (nothing changes) */

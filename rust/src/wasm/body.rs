@@ -5,74 +5,47 @@
 //! Per frame: write the pose into the pose buffers (or call `place` with arrays), then
 //! `polygonize`; both allocate nothing once warm.
 
+use super::error::{to_js, whole, InputError};
+use super::layout::grid_stats;
 use crate::field::{BodyDoc, Binding, Field, Kernel, Shape, Source};
+use crate::limits::{DEFAULT_MAX_TRIANGLES, DEFAULT_MAX_VERTICES};
 use crate::mesh::lanes::F4;
 use crate::mesh::{Job, MeshBuffers, MeshSettings, MeshStats, Mesher, Resolution, MAX_PARTS};
 use glam::Vec3;
 use wasm_bindgen::prelude::*;
 
-/// Default capacity: 131 072 vertices (4.5 MiB) and 262 144 triangles (3 MiB).
-pub const DEFAULT_MAX_VERTICES: u32 = 1 << 17;
-/// See [`DEFAULT_MAX_VERTICES`].
-pub const DEFAULT_MAX_TRIANGLES: u32 = 1 << 18;
-
-fn js(msg: impl AsRef<str>) -> JsError {
-    JsError::new(msg.as_ref())
-}
-
 /// A metaball body owned by WASM.
 #[wasm_bindgen]
 pub struct RawBody {
-    field: Field,
+    pub(super) field: Field,
     binding: Option<Binding>,
     pose_positions: Vec<f32>,
     pose_rotations: Vec<f32>,
-    mesher: Mesher,
-    out: MeshBuffers,
+    pub(super) mesher: Mesher,
+    pub(super) out: MeshBuffers,
     iso: f32,
     cell_size: Option<f32>,
     resolution: u32,
     bounds: Option<(Vec3, Vec3)>,
-    stats: MeshStats,
+    pub(super) stats: MeshStats,
     /// The jobs of a frame made in parts (see `polygonizeBegin`), taken by `meshPart`.
-    jobs: Option<Box<[Option<Job<'static>>; MAX_PARTS]>>,
-    started: bool,
-}
-
-/// Runs part `part` of the frame whose jobs are at `jobs` (`RawBody.jobsPtr`), on the
-/// calling thread. Returns false when that part has already run or does not exist.
-///
-/// Each part runs once; parts may run at the same time on different threads.
-#[wasm_bindgen(js_name = meshPart)]
-pub fn mesh_part(jobs: usize, part: u32) -> bool {
-    if jobs == 0 || part as usize >= MAX_PARTS || !jobs.is_multiple_of(std::mem::align_of::<Option<Job<'static>>>()) {
-        return false;
-    }
-    // SAFETY: `jobs` is the address of a body's job table (`jobsPtr`), alive until its
-    // `polygonizeFinish`; each slot is touched only by the one call that takes its job.
-    let slot = unsafe { &mut *(jobs as *mut Option<Job<'static>>).add(part as usize) };
-    match slot.take() {
-        Some(job) => {
-            job.run();
-            true
-        }
-        None => false,
-    }
+    pub(super) jobs: Option<Box<[Option<Job<'static>>; MAX_PARTS]>>,
+    pub(super) started: bool,
 }
 
 impl RawBody {
     fn with_field(field: Field, max_vertices: f64, max_triangles: f64) -> Result<RawBody, JsError> {
         let max = MeshBuffers::MAX_CAPACITY as u32;
-        let (max_vertices, max_triangles) = (super::whole("maxVertices", max_vertices, max)?, super::whole("maxTriangles", max_triangles, max)?);
-        let mv = if max_vertices == 0 { DEFAULT_MAX_VERTICES } else { max_vertices };
-        let mt = if max_triangles == 0 { DEFAULT_MAX_TRIANGLES } else { max_triangles };
+        let (max_vertices, max_triangles) = (whole("maxVertices", max_vertices, max)?, whole("maxTriangles", max_triangles, max)?);
+        let mv = if max_vertices == 0 { DEFAULT_MAX_VERTICES } else { max_vertices as usize };
+        let mt = if max_triangles == 0 { DEFAULT_MAX_TRIANGLES } else { max_triangles as usize };
         Ok(RawBody {
             field,
             binding: None,
             pose_positions: Vec::new(),
             pose_rotations: Vec::new(),
             mesher: Mesher::new(),
-            out: MeshBuffers::new(mv as usize, mt as usize).map_err(js)?,
+            out: MeshBuffers::new(mv, mt).map_err(to_js)?,
             iso: 0.5,
             cell_size: None,
             resolution: 64,
@@ -89,7 +62,7 @@ impl RawBody {
             return Ok(None);
         }
         if !(g.is_finite() && b.is_finite() && r.is_finite()) {
-            return Err(js("colour components must be finite"));
+            return Err(to_js(InputError::Colour));
         }
         Ok(Some([r, g, b]))
     }
@@ -105,19 +78,19 @@ impl RawBody {
             group: u8::try_from(group).unwrap_or(u8::MAX),
             color: RawBody::color(rgb[0], rgb[1], rgb[2])?,
         };
-        self.field.add(source).map(|i| i as u32).map_err(|e| js(e.0))
+        self.field.add(source).map(|i| i as u32).map_err(to_js)
     }
 
     fn kernel(code: f64) -> Result<Kernel, JsError> {
-        let code = super::whole("kernel code", code, u32::MAX)?;
-        Kernel::from_code(code).ok_or_else(|| js(format!("unknown kernel code {code} (0 polynomial, 1 inverseSquare, 2 three)")))
+        let code = whole("kernel code", code, u32::MAX)?;
+        Kernel::from_code(code).ok_or_else(|| to_js(InputError::Kernel(code)))
     }
 }
 
 #[wasm_bindgen]
 impl RawBody {
     /// An empty body with one group ("default") and room for `max_vertices` vertices and
-    /// `max_triangles` triangles (0: the defaults, 131 072 and 262 144).
+    /// `max_triangles` triangles (0: the defaults, [`DEFAULT_MAX_VERTICES`] and [`DEFAULT_MAX_TRIANGLES`]).
     ///
     /// # Errors
     /// A capacity above 16 777 216.
@@ -133,16 +106,16 @@ impl RawBody {
     /// The document's parse or binding error, e.g. "source 3: bone hip–toe does not exist".
     #[wasm_bindgen(js_name = fromDoc)]
     pub fn from_doc(doc_json: &str, joint_names: Vec<String>, bones: &[u32], rest_positions: &[f32], max_vertices: f64, max_triangles: f64) -> Result<RawBody, JsError> {
-        let doc = BodyDoc::from_json(doc_json).map_err(|e| js(e.0))?;
-        let (field, binding) = doc.bind(&joint_names, bones, rest_positions).map_err(|e| js(e.0))?;
+        let doc = BodyDoc::from_json(doc_json).map_err(to_js)?;
+        let (field, binding) = doc.bind(&joint_names, bones, rest_positions).map_err(to_js)?;
         let mut body = RawBody::with_field(field, max_vertices, max_triangles)?;
         if !(doc.iso.is_finite() && doc.iso > 0.0) {
-            return Err(js(format!("body document: iso must be a positive finite number, got {}", doc.iso)));
+            return Err(to_js(InputError::DocumentIso(doc.iso)));
         }
         body.iso = doc.iso;
         if let Some(h) = doc.cell_size {
             if !(h.is_finite() && h > 0.0) {
-                return Err(js(format!("body document: cellSize must be a positive finite number of metres, got {h}")));
+                return Err(to_js(InputError::DocumentCellSize(h)));
             }
             body.cell_size = Some(h);
         }
@@ -180,16 +153,16 @@ impl RawBody {
     pub fn add_group(&mut self, name: &str, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
         self.idle()?;
         let c = RawBody::color(r, g, b)?.unwrap_or(crate::field::DEFAULT_COLOR);
-        self.field.add_group(name, c).map(u32::from).map_err(|e| js(e.0))
+        self.field.add_group(name, c).map(u32::from).map_err(to_js)
     }
 
     /// Makes groups `a` and `b` blend (sum) with each other.
     #[wasm_bindgen(js_name = setBlend)]
     pub fn set_blend(&mut self, a: f64, b: f64) -> Result<(), JsError> {
         self.idle()?;
-        let (a, b) = (super::whole("group", a, u32::MAX)?, super::whole("group", b, u32::MAX)?);
+        let (a, b) = (whole("group", a, u32::MAX)?, whole("group", b, u32::MAX)?);
         let (a, b) = (u8::try_from(a).unwrap_or(u8::MAX), u8::try_from(b).unwrap_or(u8::MAX));
-        self.field.set_blend(a, b).map_err(|e| js(e.0))
+        self.field.set_blend(a, b).map_err(to_js)
     }
 
     /// The index of a group by name, or -1.
@@ -218,7 +191,7 @@ impl RawBody {
     #[allow(clippy::too_many_arguments)]
     pub fn add_ball(&mut self, x: f32, y: f32, z: f32, strength: f32, radius: f32, subtract: f32, group: f64, kernel: f64, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
         self.idle()?;
-        let group = super::whole("group", group, u32::MAX)?;
+        let group = whole("group", group, u32::MAX)?;
         self.add_source(Shape::Ball(Vec3::new(x, y, z)), strength, radius, subtract, group, kernel, [r, g, b])
     }
 
@@ -227,7 +200,7 @@ impl RawBody {
     #[allow(clippy::too_many_arguments)]
     pub fn add_capsule(&mut self, ax: f32, ay: f32, az: f32, bx: f32, by: f32, bz: f32, strength: f32, radius: f32, subtract: f32, group: f64, kernel: f64, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
         self.idle()?;
-        let group = super::whole("group", group, u32::MAX)?;
+        let group = whole("group", group, u32::MAX)?;
         self.add_source(Shape::Capsule(Vec3::new(ax, ay, az), Vec3::new(bx, by, bz)), strength, radius, subtract, group, kernel, [r, g, b])
     }
 
@@ -244,8 +217,8 @@ impl RawBody {
     #[wasm_bindgen(js_name = placeFromPose)]
     pub fn place_from_pose(&mut self) -> Result<(), JsError> {
         self.idle()?;
-        let binding = self.binding.as_ref().ok_or_else(|| js("this body is not bound to a rig (use Body.forRig)"))?;
-        binding.place(&mut self.field, &self.pose_positions, &self.pose_rotations).map_err(|e| js(e.0))
+        let binding = self.binding.as_ref().ok_or_else(|| to_js(InputError::NotBound))?;
+        binding.place(&mut self.field, &self.pose_positions, &self.pose_rotations).map_err(to_js)
     }
 
     /// Moves the bound sources to a pose given as arrays (copied in by wasm-bindgen).
@@ -254,8 +227,8 @@ impl RawBody {
     /// As `placeFromPose`, plus wrong lengths.
     pub fn place(&mut self, positions: &[f32], rotations: &[f32]) -> Result<(), JsError> {
         self.idle()?;
-        let binding = self.binding.as_ref().ok_or_else(|| js("this body is not bound to a rig (use Body.forRig)"))?;
-        binding.place(&mut self.field, positions, rotations).map_err(|e| js(e.0))?;
+        let binding = self.binding.as_ref().ok_or_else(|| to_js(InputError::NotBound))?;
+        binding.place(&mut self.field, positions, rotations).map_err(to_js)?;
         self.pose_positions.copy_from_slice(positions);
         self.pose_rotations.copy_from_slice(rotations);
         Ok(())
@@ -267,7 +240,7 @@ impl RawBody {
     pub fn set_bounds(&mut self, min_x: f32, min_y: f32, min_z: f32, max_x: f32, max_y: f32, max_z: f32) -> Result<(), JsError> {
         let (lo, hi) = (Vec3::new(min_x, min_y, min_z), Vec3::new(max_x, max_y, max_z));
         if !(lo.is_finite() && hi.is_finite() && lo.cmplt(hi).all()) {
-            return Err(js(format!("box min {lo} must be below max {hi}, finite")));
+            return Err(to_js(InputError::Box { lo, hi }));
         }
         self.bounds = Some((lo, hi));
         Ok(())
@@ -295,99 +268,24 @@ impl RawBody {
             }
             Err(e) => {
                 self.stats = MeshStats::default();
-                Err(js(e))
+                Err(to_js(e))
             }
         }
-    }
-
-    /// Starts a frame made in up to `parts` slabs on several threads (the arguments as
-    /// [`RawBody::polygonize`]): returns the number of slabs n (0: nothing to mesh). Then
-    /// call `meshPart(jobsPtr, p)` once for each p < n, from any threads sharing this
-    /// module's memory, and `polygonizeFinish()` when all have returned. Until then, call
-    /// nothing else on this body. Part p's mesh lies in `partRange(p)`.
-    ///
-    /// # Errors
-    /// As `polygonize`; and a frame already started.
-    #[wasm_bindgen(js_name = polygonizeBegin)]
-    pub fn polygonize_begin(&mut self, iso: f32, cell_size: f32, resolution: f64, parts: u32) -> Result<u32, JsError> {
-        self.idle()?;
-        if parts == 0 || parts as usize > MAX_PARTS {
-            return Err(js(format!("parts must be between 1 and {MAX_PARTS}, got {parts}")));
-        }
-        let settings = self.settings(iso, cell_size, resolution)?;
-        let n = match self.mesher.begin(&self.field, &settings, &mut self.out, parts as usize) {
-            Ok(n) => n,
-            Err(e) => {
-                self.stats = MeshStats::default();
-                return Err(js(e));
-            }
-        };
-        let mut jobs = self.mesher.jobs(&self.field, &mut self.out);
-        let table = self.jobs.get_or_insert_with(Default::default);
-        for slot in table.iter_mut() {
-            // SAFETY: the jobs borrow this body's field, mesher and buffers, which stay in
-            // place (the body is boxed by wasm-bindgen) and untouched until
-            // `polygonizeFinish` drops the jobs: every other method checks `idle` first.
-            *slot = jobs.next().map(|job| unsafe { std::mem::transmute::<Job<'_>, Job<'static>>(job) });
-        }
-        self.started = true;
-        Ok(n as u32)
-    }
-
-    /// Address of the jobs of the frame started by `polygonizeBegin` (for `meshPart`).
-    #[wasm_bindgen(js_name = jobsPtr)]
-    pub fn jobs_ptr(&self) -> usize {
-        self.jobs.as_ref().map_or(0, |t| t.as_ptr() as usize)
-    }
-
-    /// Ends a frame started by `polygonizeBegin` once every part has run: welds the slabs
-    /// and returns the triangle count.
-    ///
-    /// # Errors
-    /// No frame started, or a part that has not run.
-    #[wasm_bindgen(js_name = polygonizeFinish)]
-    pub fn polygonize_finish(&mut self) -> Result<u32, JsError> {
-        if !self.started {
-            return Err(js("no frame started: call polygonizeBegin first"));
-        }
-        let pending = self.jobs.as_ref().map_or(0, |t| t.iter().filter(|j| j.is_some()).count());
-        if pending > 0 {
-            return Err(js(format!("{pending} part(s) of the frame have not run: call meshPart for each")));
-        }
-        self.started = false;
-        self.stats = self.mesher.finish(&mut self.out);
-        Ok(self.stats.triangles as u32)
-    }
-
-    /// How many parts the last mesh was made in (1 after `polygonize`).
-    #[wasm_bindgen(getter, js_name = partCount)]
-    pub fn part_count(&self) -> u32 {
-        self.out.part_count() as u32
-    }
-
-    /// Part p's range: first vertex, vertices, first triangle, triangles.
-    #[wasm_bindgen(js_name = partRange)]
-    pub fn part_range(&self, p: u32) -> Result<Vec<u32>, JsError> {
-        if p as usize >= self.out.part_count() {
-            return Err(js(format!("part {p} out of range (the mesh has {} parts)", self.out.part_count())));
-        }
-        let r = self.out.part(p as usize);
-        Ok(vec![r.first_vertex as u32, r.vertices as u32, r.first_triangle as u32, r.triangles as u32])
     }
 
     /// Refuses calls while a frame made in parts runs (see `polygonizeBegin`).
-    fn idle(&self) -> Result<(), JsError> {
+    pub(super) fn idle(&self) -> Result<(), JsError> {
         if self.started {
-            return Err(js("a frame made in parts is running: call polygonizeFinish first"));
+            return Err(to_js(InputError::FrameRunning));
         }
         Ok(())
     }
 
     /// The mesh settings from `polygonize`'s arguments.
-    fn settings(&self, iso: f32, cell_size: f32, resolution: f64) -> Result<MeshSettings, JsError> {
-        let resolution = super::whole("resolution", resolution, u32::MAX)?;
+    pub(super) fn settings(&self, iso: f32, cell_size: f32, resolution: f64) -> Result<MeshSettings, JsError> {
+        let resolution = whole("resolution", resolution, u32::MAX)?;
         if iso.is_nan() || cell_size.is_nan() {
-            return Err(js(format!("iso and cell size must be numbers (0: the body's), got {iso} and {cell_size}")));
+            return Err(to_js(InputError::MeshNumbers { iso, cell_size }));
         }
         let iso = if iso > 0.0 { iso } else if iso.is_nan() || iso == 0.0 { self.iso } else { iso };
         let res = if cell_size > 0.0 || cell_size.is_infinite() {
@@ -400,11 +298,11 @@ impl RawBody {
             Resolution::Cells(self.resolution)
         };
         if cell_size < 0.0 {
-            return Err(js(format!("cell size must be a positive finite number of metres, got {cell_size}")));
+            return Err(to_js(InputError::CellSize(cell_size)));
         }
         let settings = MeshSettings { iso, resolution: res, bounds: self.bounds };
         // Refused settings leave the last mesh as it was.
-        settings.validate().map_err(js)?;
+        settings.validate().map_err(to_js)?;
         Ok(settings)
     }
 
@@ -440,11 +338,19 @@ impl RawBody {
         self.iso
     }
 
-    /// Last grid: cells x, y, z, cell size, bricks, touched, evaluated.
+    /// The last grid, laid out as [`grid_stats`] (cells, cell size, bricks, touched, evaluated).
     #[wasm_bindgen(js_name = gridStats)]
     pub fn grid_stats(&self) -> Vec<f32> {
         let s = &self.stats;
-        vec![s.cells[0] as f32, s.cells[1] as f32, s.cells[2] as f32, s.cell_size, s.bricks as f32, s.bricks_touched as f32, s.bricks_evaluated as f32]
+        let mut out = vec![0.0; grid_stats::LEN];
+        for (k, &n) in s.cells.iter().enumerate() {
+            out[grid_stats::CELLS + k] = n as f32;
+        }
+        out[grid_stats::CELL_SIZE] = s.cell_size;
+        out[grid_stats::BRICKS] = s.bricks as f32;
+        out[grid_stats::TOUCHED] = s.bricks_touched as f32;
+        out[grid_stats::EVALUATED] = s.bricks_evaluated as f32;
+        out
     }
 }
 

@@ -2,16 +2,11 @@
 //! to each call, so the rig stays one object with one API whether it walks or is dragged.
 //! The walk's state is published into a reused f64 buffer read through a view.
 
+use super::error::{to_js, InputError};
+use super::layout::{gait_joints, gait_phase, gait_state as at, gait_support};
 use super::rig::RawRig;
 use crate::gait::{Gait, GaitDoc, GaitError, Phase};
 use wasm_bindgen::prelude::*;
-
-fn js(e: impl std::fmt::Display) -> JsError {
-    JsError::new(&e.to_string())
-}
-
-/// Layout of the state buffer (f64 each), mirrored by web/src/gait.ts.
-pub const STATE_LEN: usize = 22;
 
 /// The walk of a biped over a rig.
 #[wasm_bindgen]
@@ -25,31 +20,41 @@ impl RawGait {
     fn check_rig(&self, rig: &RawRig) -> Result<(), JsError> {
         let n = rig.inner.skeleton().joint_count();
         if n != self.joint_count {
-            return Err(js(format!("this gait was built for a rig of {} joints, not {n}", self.joint_count)));
+            return Err(to_js(InputError::OtherRig { expected: self.joint_count, got: n }));
         }
         Ok(())
     }
 
     fn then_publish(&mut self, rig: &RawRig, result: Result<(), GaitError>) -> Result<(), JsError> {
         self.publish(rig);
-        result.map_err(js)
+        result.map_err(to_js)
     }
 
+    /// Writes the walk's state into the buffer JS reads, laid out as [`super::layout::gait_state`].
     fn publish(&mut self, rig: &RawRig) {
         let s = self.inner.state(&rig.inner);
         let phase = match s.phase {
-            Phase::Standing => 0.0,
-            Phase::Swing => 1.0,
-            Phase::Shift => 2.0,
+            Phase::Standing => gait_phase::STANDING,
+            Phase::Swing => gait_phase::SWING,
+            Phase::Shift => gait_phase::SHIFT,
         };
+        let support = if s.support == 0 { gait_support::LEFT } else { gait_support::RIGHT };
         let (l, _) = self.inner.rail(0);
         let (r, d) = self.inner.rail(1);
-        let values = [
-            phase, s.phase_progress, s.heading, s.steps as f64, s.pending as f64, s.dropped as f64,
-            if s.walking { 1.0 } else { 0.0 }, s.support as f64, s.head.x, s.head.y, s.head.z,
-            s.max_dip, s.max_rail_error, l.x, l.y, l.z, r.x, r.y, r.z, d.x, d.y, d.z,
-        ];
-        self.state.copy_from_slice(&values);
+        let st = &mut self.state;
+        st[at::PHASE] = f64::from(phase);
+        st[at::PROGRESS] = s.phase_progress;
+        st[at::HEADING] = s.heading;
+        st[at::STEPS] = s.steps as f64;
+        st[at::PENDING] = s.pending as f64;
+        st[at::DROPPED] = s.dropped as f64;
+        st[at::WALKING] = if s.walking { 1.0 } else { 0.0 };
+        st[at::SUPPORT] = f64::from(support);
+        st[at::MAX_DIP] = s.max_dip;
+        st[at::MAX_RAIL_ERROR] = s.max_rail_error;
+        for (offset, v) in [(at::HEAD, s.head), (at::RAIL_LEFT, l), (at::RAIL_RIGHT, r), (at::RAIL_DIRECTION, d)] {
+            st[offset..offset + 3].copy_from_slice(&v.to_array());
+        }
     }
 }
 
@@ -62,9 +67,9 @@ impl RawGait {
     /// A message for bad JSON, unknown joints or numbers out of range.
     #[wasm_bindgen(constructor)]
     pub fn new(rig: &mut RawRig, doc_json: &str) -> Result<RawGait, JsError> {
-        let doc: GaitDoc = serde_json::from_str(doc_json).map_err(|e| js(format!("gait: {e}")))?;
-        let inner = Gait::new(&mut rig.inner, &doc).map_err(js)?;
-        let mut gait = RawGait { inner, joint_count: rig.inner.skeleton().joint_count(), state: vec![0.0; STATE_LEN] };
+        let doc: GaitDoc = serde_json::from_str(doc_json).map_err(|e| to_js(InputError::GaitJson(e.to_string())))?;
+        let inner = Gait::new(&mut rig.inner, &doc).map_err(to_js)?;
+        let mut gait = RawGait { inner, joint_count: rig.inner.skeleton().joint_count(), state: vec![0.0; at::LEN] };
         gait.publish(rig);
         Ok(gait)
     }
@@ -108,7 +113,7 @@ impl RawGait {
     /// Stride in metres (from the next step on).
     #[wasm_bindgen(js_name = setStride)]
     pub fn set_stride(&mut self, stride: f64) -> Result<(), JsError> {
-        self.inner.set_stride(stride).map_err(js)
+        self.inner.set_stride(stride).map_err(to_js)
     }
 
     #[wasm_bindgen(getter)]
@@ -119,17 +124,21 @@ impl RawGait {
     /// Duration of one step in seconds.
     #[wasm_bindgen(js_name = setStepSeconds)]
     pub fn set_step_seconds(&mut self, seconds: f64) -> Result<(), JsError> {
-        self.inner.set_step_seconds(seconds).map_err(js)
+        self.inner.set_step_seconds(seconds).map_err(to_js)
     }
 
-    /// Indices of the left foot, right foot and head joints.
+    /// The walk's joint indices, laid out as [`gait_joints`] (left foot, right foot, head).
     pub fn joints(&self) -> Vec<u32> {
         let (l, r, h) = self.inner.joints();
-        vec![l as u32, r as u32, h as u32]
+        let mut out = vec![0; gait_joints::LEN];
+        out[gait_joints::LEFT_FOOT] = l as u32;
+        out[gait_joints::RIGHT_FOOT] = r as u32;
+        out[gait_joints::HEAD] = h as u32;
+        out
     }
 }
 
 buffer_views!(RawGait {
-    "Address of the state buffer (f64 × [`STATE_LEN`]), refreshed by every call that moves the walk."
+    "Address of the state buffer (f64, laid out as `layout::gait_state`), refreshed by every call that moves the walk."
         => statePtr / stateLen: f64 = |s| s.state;
 });

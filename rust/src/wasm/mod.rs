@@ -3,7 +3,9 @@
 //! Each `Raw*` type owns a core value and its reused output buffers. JavaScript reads those
 //! buffers through views over `memory.buffer` built from `*_ptr()` and `*_len()`; the views
 //! stay valid until the buffer is reallocated or WASM memory grows (see web/src/wasm.ts).
-//! Errors cross as `JsError` with the core error's message; nothing here panics on bad input.
+//! The layout of every array returned is named in [`layout`]; errors cross as `JsError` with
+//! the core error's message, converted in one place (`error::to_js`); nothing here panics on
+//! bad input. Test hooks exist only with the `test-hooks` feature (`npm run build:wasm:test`).
 
 /// Exposes buffers a `Raw*` type owns to JavaScript as address/length pairs (for
 /// `WasmView`), as one separate `#[wasm_bindgen] impl` block:
@@ -38,11 +40,15 @@ macro_rules! buffer_views {
 }
 
 mod body;
+mod body_parts;
+mod error;
 mod gait;
+#[cfg(feature = "test-hooks")]
+mod hooks;
+pub mod layout;
 mod rig;
 mod swing;
 
-use rig::RawRig;
 use wasm_bindgen::prelude::*;
 
 /// Called once by the JS loader after instantiation.
@@ -53,39 +59,6 @@ use wasm_bindgen::prelude::*;
 pub fn skeg_start() {
     #[cfg(feature = "panic-hook")]
     console_error_panic_hook::set_once();
-}
-
-/// A JS number that must be a whole number in [0, `max`] (an id, index, code or count).
-///
-/// wasm-bindgen's `u32` would take NaN as 0 and 1.5 as 1 without a word, so such arguments
-/// cross as f64 and are checked here.
-///
-/// # Errors
-/// "`what` must be a whole number in [0, max], got v".
-pub(crate) fn whole(what: &str, v: f64, max: u32) -> Result<u32, JsError> {
-    if v.is_finite() && v.fract() == 0.0 && (0.0..=f64::from(max)).contains(&v) {
-        Ok(v as u32)
-    } else {
-        Err(JsError::new(&format!("{what} must be a whole number in [0, {max}], got {v}")))
-    }
-}
-
-/// Panics on purpose: a test hook for the trap path (tests/unit/boundary-input.test.ts
-/// measures what stays usable after a Rust panic). Never called by the library.
-#[doc(hidden)]
-#[wasm_bindgen(js_name = debugPanic)]
-pub fn debug_panic(message: &str) {
-    panic!("debugPanic: {message}");
-}
-
-#[wasm_bindgen]
-impl RawRig {
-    /// Panics inside a method of a live rig (test hook, as [`debug_panic`]).
-    #[doc(hidden)]
-    #[wasm_bindgen(js_name = debugPanic)]
-    pub fn debug_panic(&mut self) {
-        panic!("RawRig.debugPanic with {} joints", self.inner.skeleton().joint_count());
-    }
 }
 
 /// The crate version, for diagnostics and for the loader to check it got the right module.

@@ -3,14 +3,12 @@
 //! Every input is checked here or in the core; errors become `JsError`s with the core
 //! message and leave the rig unchanged.
 
-use crate::ik::{Axes, Goal, GoalId, GoalKind, IkError, Rig, SolveOptions, SolverSettings};
+use super::error::{to_js, whole, InputError};
+use super::layout::{goal_kind, solve_status, solver_settings};
+use crate::ik::{Axes, Goal, GoalId, GoalKind, IkError, Rig, SolveOptions, SolveStatus, SolverSettings};
 use crate::skeleton::Skeleton;
 use glam::DVec3;
 use wasm_bindgen::prelude::*;
-
-fn js(e: impl std::fmt::Display) -> JsError {
-    JsError::new(&e.to_string())
-}
 
 /// A skeleton with its pose, goals and solver, owned by WASM.
 #[wasm_bindgen]
@@ -27,7 +25,7 @@ impl RawRig {
     }
 
     fn joint(&self, name: &str) -> Result<usize, JsError> {
-        self.inner.skeleton().joint_index(name).ok_or_else(|| js(IkError::UnknownJoint(name.to_string())))
+        self.inner.skeleton().joint_index(name).ok_or_else(|| to_js(IkError::UnknownJoint(name.to_string())))
     }
 }
 
@@ -39,7 +37,7 @@ impl RawRig {
     /// The parse or validation message.
     #[wasm_bindgen(js_name = fromJSON)]
     pub fn from_json(json: &str) -> Result<RawRig, JsError> {
-        Rig::from_json(json).map(RawRig::wrap).map_err(js)
+        Rig::from_json(json).map(RawRig::wrap).map_err(to_js)
     }
 
     /// A rig from an n × n adjacency matrix (row-major, non-zero = bone) and 3n positions.
@@ -48,7 +46,7 @@ impl RawRig {
     /// The validation message.
     #[wasm_bindgen(js_name = fromAdjacency)]
     pub fn from_adjacency(adjacency: &[u8], positions: &[f32]) -> Result<RawRig, JsError> {
-        Skeleton::from_adjacency(adjacency, positions).map(|s| RawRig::wrap(Rig::new(s))).map_err(js)
+        Skeleton::from_adjacency(adjacency, positions).map(|s| RawRig::wrap(Rig::new(s))).map_err(to_js)
     }
 
     #[wasm_bindgen(getter, js_name = jointCount)]
@@ -86,11 +84,11 @@ impl RawRig {
     #[wasm_bindgen(js_name = setRoot)]
     pub fn set_root(&mut self, name: &str) -> Result<(), JsError> {
         let j = self.joint(name)?;
-        self.inner.set_root(j).map_err(js)
+        self.inner.set_root(j).map_err(to_js)
     }
 
-    /// Sets the goal of (joint, kind): axes bits x = 1, y = 2, z = 4; kind 0 = equality,
-    /// 1 = at least, 2 = at most. Returns the goal's id.
+    /// Sets the goal of (joint, kind): axes bits x = 1, y = 2, z = 4; kind a [`goal_kind`]
+    /// code. Returns the goal's id.
     ///
     /// # Errors
     /// Unknown joint, bad axes or kind, non-finite target, bad weight, too many goals.
@@ -98,19 +96,19 @@ impl RawRig {
     #[allow(clippy::too_many_arguments)]
     pub fn set_goal(&mut self, name: &str, x: f64, y: f64, z: f64, axes: f64, weight: f64, kind: f64) -> Result<u32, JsError> {
         let joint = self.joint(name)?;
-        let (axes, kind) = (super::whole("axes", axes, u32::MAX)?, super::whole("goal kind", kind, u32::MAX)?);
+        let (axes, kind) = (whole("axes", axes, u32::MAX)?, whole("goal kind", kind, u32::MAX)?);
         let axes = u8::try_from(axes)
             .ok()
             .and_then(Axes::from_bits)
-            .ok_or_else(|| JsError::new(&format!("axes must be a non-empty subset of x, y, z (bits 1..7), got {axes}")))?;
+            .ok_or_else(|| to_js(InputError::Axes(axes)))?;
         let kind = match kind {
-            0 => GoalKind::Equality,
-            1 => GoalKind::AtLeast,
-            2 => GoalKind::AtMost,
-            k => return Err(JsError::new(&format!("goal kind must be 0 (equality), 1 (atLeast) or 2 (atMost), got {k}"))),
+            goal_kind::EQUALITY => GoalKind::Equality,
+            goal_kind::AT_LEAST => GoalKind::AtLeast,
+            goal_kind::AT_MOST => GoalKind::AtMost,
+            k => return Err(to_js(InputError::GoalKind(k))),
         };
         let goal = Goal { joint, target: DVec3::new(x, y, z), axes, weight, kind };
-        self.inner.set_goal(goal).map(|id| id.0).map_err(js)
+        self.inner.set_goal(goal).map(|id| id.0).map_err(to_js)
     }
 
     /// Moves an existing goal's target.
@@ -119,7 +117,7 @@ impl RawRig {
     /// Unknown goal or non-finite target.
     #[wasm_bindgen(js_name = setGoalTarget)]
     pub fn set_goal_target(&mut self, id: f64, x: f64, y: f64, z: f64) -> Result<(), JsError> {
-        self.inner.set_goal_target(GoalId(super::whole("goal id", id, u32::MAX)?), DVec3::new(x, y, z)).map_err(js)
+        self.inner.set_goal_target(GoalId(whole("goal id", id, u32::MAX)?), DVec3::new(x, y, z)).map_err(to_js)
     }
 
     /// Removes a goal.
@@ -128,7 +126,7 @@ impl RawRig {
     /// Unknown goal.
     #[wasm_bindgen(js_name = removeGoal)]
     pub fn remove_goal(&mut self, id: f64) -> Result<(), JsError> {
-        self.inner.remove_goal(GoalId(super::whole("goal id", id, u32::MAX)?)).map_err(js)
+        self.inner.remove_goal(GoalId(whole("goal id", id, u32::MAX)?)).map_err(to_js)
     }
 
     #[wasm_bindgen(js_name = clearGoals)]
@@ -151,8 +149,8 @@ impl RawRig {
     }
 
     /// Solves: `max_steps` a non-negative integer or +Infinity (unlimited), `tolerance` in
-    /// metres, `step_angle` in radians. Returns the status: 0 converged, 1 stalled,
-    /// 2 unreachable, 3 max steps; `lastSteps` and `lastError` give the rest.
+    /// metres, `step_angle` in radians. Returns the status, a [`solve_status`]
+    /// code; `lastSteps` and `lastError` give the rest.
     ///
     /// # Errors
     /// Out-of-range numbers (nothing moves).
@@ -162,12 +160,17 @@ impl RawRig {
         } else if max_steps.is_finite() && max_steps >= 0.0 && max_steps.fract() == 0.0 && max_steps <= u32::MAX as f64 {
             Some(max_steps as u32)
         } else {
-            return Err(JsError::new(&format!("maxSteps must be a non-negative integer or Infinity, got {max_steps}")));
+            return Err(to_js(InputError::MaxSteps(max_steps)));
         };
-        let report = self.inner.solve(SolveOptions { max_steps, tolerance, step_angle }).map_err(js)?;
+        let report = self.inner.solve(SolveOptions { max_steps, tolerance, step_angle }).map_err(to_js)?;
         self.last_steps = report.steps;
         self.last_error = report.error;
-        Ok(report.status as u32)
+        Ok(match report.status {
+            SolveStatus::Converged => solve_status::CONVERGED,
+            SolveStatus::Stalled => solve_status::STALLED,
+            SolveStatus::Unreachable => solve_status::UNREACHABLE,
+            SolveStatus::MaxSteps => solve_status::MAX_STEPS,
+        })
     }
 
     #[wasm_bindgen(getter, js_name = lastSteps)]
@@ -191,19 +194,25 @@ impl RawRig {
         self.inner.error()
     }
 
-    /// Solver settings as [stepAngle, targetStep, dampingGain, dampingMin, restGain].
+    /// The solver settings, laid out as [`solver_settings`].
     pub fn settings(&self) -> Vec<f64> {
         let s = self.inner.settings();
-        vec![s.step_angle, s.target_step, s.damping_gain, s.damping_min, s.rest_gain]
+        let mut out = vec![0.0; solver_settings::LEN];
+        out[solver_settings::STEP_ANGLE] = s.step_angle;
+        out[solver_settings::TARGET_STEP] = s.target_step;
+        out[solver_settings::DAMPING_GAIN] = s.damping_gain;
+        out[solver_settings::DAMPING_MIN] = s.damping_min;
+        out[solver_settings::REST_GAIN] = s.rest_gain;
+        out
     }
 
-    /// Replaces the solver settings (same order as `settings()`).
+    /// Replaces the solver settings (the arguments in the order of [`solver_settings`]).
     ///
     /// # Errors
     /// A field out of range (nothing changes).
     #[wasm_bindgen(js_name = setSettings)]
     pub fn set_settings(&mut self, step_angle: f64, target_step: f64, damping_gain: f64, damping_min: f64, rest_gain: f64) -> Result<(), JsError> {
-        self.inner.set_settings(SolverSettings { step_angle, target_step, damping_gain, damping_min, rest_gain }).map_err(js)
+        self.inner.set_settings(SolverSettings { step_angle, target_step, damping_gain, damping_min, rest_gain }).map_err(to_js)
     }
 
     /// Moves the whole skeleton by (x, y, z) metres.
@@ -211,7 +220,7 @@ impl RawRig {
     /// # Errors
     /// Non-finite or out-of-range values.
     pub fn translate(&mut self, x: f64, y: f64, z: f64) -> Result<(), JsError> {
-        self.inner.translate(DVec3::new(x, y, z)).map_err(js)
+        self.inner.translate(DVec3::new(x, y, z)).map_err(to_js)
     }
 
     /// Back to the rest pose, the root staying where it is.
@@ -226,7 +235,7 @@ impl RawRig {
     /// Wrong length or unusable numbers (nothing changes).
     #[wasm_bindgen(js_name = setPose)]
     pub fn set_pose(&mut self, rotations: &[f32], x: f64, y: f64, z: f64) -> Result<(), JsError> {
-        self.inner.set_pose(rotations, DVec3::new(x, y, z)).map_err(js)
+        self.inner.set_pose(rotations, DVec3::new(x, y, z)).map_err(to_js)
     }
 
     /// Rest positions, x, y, z per joint (a copy: read once).

@@ -1,6 +1,7 @@
 //! `RawSwing`: the foundation demo chain for JavaScript, and the reference for the boundary
 //! pattern (own the buffer, expose pointer + length, reuse it every frame).
 
+use super::error::to_js;
 use crate::swing::Swing;
 use wasm_bindgen::prelude::*;
 
@@ -20,7 +21,7 @@ impl RawSwing {
     pub fn new(joint_count: usize, bone_length: f32) -> Result<RawSwing, JsError> {
         Swing::new(joint_count, bone_length)
             .map(|inner| RawSwing { inner })
-            .map_err(|e| JsError::new(&e.to_string()))
+            .map_err(to_js)
     }
 
     /// Poses the chain at time `t` seconds (one call per frame; allocates nothing).

@@ -85,17 +85,21 @@ describe('browser soak', () => {
     await page.close();
   }, 600_000);
 
-  it('reports a Rust panic in the IK and mesh steps once each and keeps drawing', async () => {
+  it('reports a WASM trap in the IK and mesh steps once each and keeps drawing', async () => {
     const page = await app.browser.newPage(320, 240);
     await page.goto(app.server.url, { waitUntil: 'load' });
     await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
     const report = await page.evaluate(() => {
       const v = window.skeg!.viewer;
       const c = v.character!;
-      const RigClass = c.rig.constructor as unknown as { fromJSON(d: unknown): typeof c.rig; rawOf(r: typeof c.rig): { debugPanic(): void } };
+      const RigClass = c.rig.constructor as unknown as { rawOf(r: typeof c.rig): { step(): number } };
+      const RawRig = RigClass.rawOf(c.rig).constructor as { prototype: { step(): number } };
       const [polygonize, tick] = [c.polygonize, c.tick];
-      const trap = () => RigClass.rawOf(RigClass.fromJSON(c.document.skeleton)).debugPanic();
-      // A throwaway rig panics inside WASM (a real trap) in the IK step and in the mesh step, for 3 frames.
+      // The shipped module has no test hook: a real trap comes from a rig method called on a
+      // forged object whose address lies beyond WASM memory (reading its borrow flag traps).
+      const forged = Object.create(RawRig.prototype, { __wbg_ptr: { value: 0xfffffff0 } }) as { step(): number };
+      const trap = () => RawRig.prototype.step.call(forged);
+      // A trap inside WASM in the IK step and in the mesh step, for 3 frames.
       let [meshLeft, ikLeft] = [3, 3];
       c.polygonize = function (this: typeof c, ...args: Parameters<typeof polygonize>) {
         if (meshLeft-- > 0) trap();
@@ -112,7 +116,7 @@ describe('browser soak', () => {
     await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, start + 10, { timeout: 90_000 });
     const after = await page.evaluate(() => ({ errors: window.skeg!.errors.slice(), shown: document.getElementById('error')!.textContent, triangles: window.skeg!.viewer.times.triangles }));
     // One report per step for three failing frames, with a message that says what happened.
-    const message = 'internal error in the Skeg WASM module (RuntimeError: unreachable) during RawRig.debugPanic';
+    const message = 'internal error in the Skeg WASM module (RuntimeError: memory access out of bounds) during RawRig.step';
     expect(after.errors).toEqual([message, `${message}; the viewer keeps the last good frame`]);
     expect(after.shown).toContain('internal error in the Skeg WASM module');
     expect(after.triangles).toBeGreaterThan(1000); // meshing again after the traps

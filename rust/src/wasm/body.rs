@@ -90,7 +90,7 @@ impl RawBody {
 #[wasm_bindgen]
 impl RawBody {
     /// An empty body with one group ("default") and room for `max_vertices` vertices and
-    /// `max_triangles` triangles (0: the defaults, [`DEFAULT_MAX_VERTICES`] and [`DEFAULT_MAX_TRIANGLES`]).
+    /// `max_triangles` triangles (0: the defaults of `crate::limits`, 131 072 and 262 144).
     ///
     /// # Errors
     /// A capacity above 16 777 216.

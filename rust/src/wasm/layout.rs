@@ -95,7 +95,7 @@ struct Entry {
 }
 
 layouts! {
-    /// The walk's state (f64 each): `RawGait.statePtr` / `stateLen`, refreshed by every call
+    /// The walk's state, `RawGait.statePtr` / `stateLen`, refreshed by every call
     /// that moves the walk.
     gait_state / GAIT_STATE: "f64" {
         /// The phase, a [`super::gait_phase`] code.
@@ -128,7 +128,7 @@ layouts! {
         RAIL_DIRECTION[3],
     }
 
-    /// The walk's joints (u32 joint indices): `RawGait.joints()`.
+    /// The walk's joints (joint indices): `RawGait.joints()`.
     gait_joints / GAIT_JOINTS: "u32" {
         /// The left foot.
         LEFT_FOOT[1],
@@ -138,7 +138,7 @@ layouts! {
         HEAD[1],
     }
 
-    /// The solver settings (f64 each): `RawRig.settings()`, and the order of the arguments of
+    /// The solver settings, `RawRig.settings()`, and the order of the arguments of
     /// `RawRig.setSettings`.
     solver_settings / SOLVER_SETTINGS: "f64" {
         /// Largest joint rotation per step, radians.
@@ -153,7 +153,7 @@ layouts! {
         REST_GAIN[1],
     }
 
-    /// The last grid (f32 each): `RawBody.gridStats()`.
+    /// The last grid, `RawBody.gridStats()`.
     grid_stats / GRID_STATS: "f32" {
         /// Cells along x, y, z.
         CELLS[3],
@@ -167,7 +167,7 @@ layouts! {
         EVALUATED[1],
     }
 
-    /// One part of a mesh made in parts (u32 each): `RawBody.partRange(p)`.
+    /// One part of a mesh made in parts, `RawBody.partRange(p)`.
     part_range / PART_RANGE: "u32" {
         /// The part's first vertex.
         FIRST_VERTEX[1],
@@ -247,7 +247,7 @@ fn render_typescript() -> String {
     for set in LAYOUTS.iter().chain(CODES) {
         out.push('\n');
         let doc = set.doc.trim().trim_end_matches('.');
-        let doc = if set.len > 0 { format!("{doc}; {} elements.", set.len) } else { format!("{doc}.") };
+        let doc = if set.len > 0 { format!("{doc}; {} elements ({}).", set.len, set.elem) } else { format!("{doc}.") };
         jsdoc(&mut out, &doc, "");
         out.push_str(&format!("export const {} = {{\n", set.name));
         for e in set.fields {

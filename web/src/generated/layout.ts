@@ -2,7 +2,7 @@
 // `SKEG_WRITE_LAYOUT=1 cargo test --manifest-path rust/Cargo.toml --lib layout`
 // (`cargo test` fails while this file and the Rust definitions disagree).
 
-/** The walk's state (f64 each): `RawGait.statePtr` / `stateLen`, refreshed by every call that moves the walk; 22 elements. */
+/** The walk's state, `RawGait.statePtr` / `stateLen`, refreshed by every call that moves the walk; 22 elements (f64). */
 export const GAIT_STATE = {
   /** The phase, a `GAIT_PHASE` code. */
   PHASE: 0,
@@ -36,7 +36,7 @@ export const GAIT_STATE = {
   LEN: 22,
 } as const;
 
-/** The walk's joints (u32 joint indices): `RawGait.joints()`; 3 elements. */
+/** The walk's joints (joint indices): `RawGait.joints()`; 3 elements (u32). */
 export const GAIT_JOINTS = {
   /** The left foot. */
   LEFT_FOOT: 0,
@@ -48,7 +48,7 @@ export const GAIT_JOINTS = {
   LEN: 3,
 } as const;
 
-/** The solver settings (f64 each): `RawRig.settings()`, and the order of the arguments of `RawRig.setSettings`; 5 elements. */
+/** The solver settings, `RawRig.settings()`, and the order of the arguments of `RawRig.setSettings`; 5 elements (f64). */
 export const SOLVER_SETTINGS = {
   /** Largest joint rotation per step, radians. */
   STEP_ANGLE: 0,
@@ -64,7 +64,7 @@ export const SOLVER_SETTINGS = {
   LEN: 5,
 } as const;
 
-/** The last grid (f32 each): `RawBody.gridStats()`; 7 elements. */
+/** The last grid, `RawBody.gridStats()`; 7 elements (f32). */
 export const GRID_STATS = {
   /** Cells along x, y, z; 3 elements from here. */
   CELLS: 0,
@@ -80,7 +80,7 @@ export const GRID_STATS = {
   LEN: 7,
 } as const;
 
-/** One part of a mesh made in parts (u32 each): `RawBody.partRange(p)`; 4 elements. */
+/** One part of a mesh made in parts, `RawBody.partRange(p)`; 4 elements (u32). */
 export const PART_RANGE = {
   /** The part's first vertex. */
   FIRST_VERTEX: 0,

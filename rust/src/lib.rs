@@ -8,7 +8,8 @@
 //! - [`gait`]: the walk, a state machine of IK moves advanced by `tick(dt)`;
 //! - [`character`]: a character file (skeleton + body + gait) as one per-frame unit;
 //! - [`swing`]: a small procedural chain used by the foundation demo and boundary tests;
-//! - [`json`]: the one JSON parse of every document (a leading byte-order mark ignored).
+//! - [`json`]: the one JSON parse of every document (a leading byte-order mark ignored);
+//! - [`limits`]: limits shared with the TypeScript library (file size, mesh capacity).
 //!
 //! [`wasm`] is the only module that touches wasm-bindgen: it wraps the core types for
 //! JavaScript (types prefixed `Raw`), exposing pointer + length of reused buffers.
@@ -20,6 +21,7 @@ pub mod field;
 pub mod gait;
 pub mod ik;
 pub mod json;
+pub mod limits;
 pub mod mesh;
 mod message;
 pub mod skeleton;

@@ -4,7 +4,8 @@
 // disconnect. Styles are constructed stylesheets, so a strict CSP needs no 'unsafe-inline'.
 
 import { init, isReady, wasmMemory } from './wasm.js';
-import { Viewer, type ViewerMode, type ViewerSettings } from './viewer/viewer.js';
+import { Viewer } from './viewer/viewer.js';
+import type { ViewerMode, ViewerSettings } from './viewer/settings.js';
 import type { Character } from './character.js';
 
 const STYLE = `

@@ -140,6 +140,31 @@ export class Gait {
     };
   }
 
+  /**
+   * Fills `out` with the walk's state, as `state()` decodes it, without allocating: `out.head`
+   * and the `out.rails` points are written in place (for the frame loop).
+   */
+  readState(out: GaitState): GaitState {
+    const s = this.stateView.get();
+    out.phase = PHASES[s[0]!] ?? 'standing';
+    out.progress = s[1]!;
+    out.heading = s[2]!;
+    out.steps = s[3]!;
+    out.pending = s[4]!;
+    out.dropped = s[5]!;
+    out.walking = s[6] === 1;
+    out.support = s[7] === 0 ? 'left' : 'right';
+    for (let i = 0; i < 3; i++) {
+      out.head[i] = s[8 + i]!;
+      out.rails.left[i] = s[13 + i]!;
+      out.rails.right[i] = s[16 + i]!;
+      out.rails.direction[i] = s[19 + i]!;
+    }
+    out.maxDip = s[11]!;
+    out.maxRailError = s[12]!;
+    return out;
+  }
+
   dispose(): void {
     this.raw?.free();
     this.raw = null;

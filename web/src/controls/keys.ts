@@ -17,6 +17,8 @@ export interface KeyBinding {
   mode?: 'walk' | 'interactive';
   /** Held: the action starts on keydown and stops on keyup. */
   hold?: boolean;
+  /** Acts again on the keyboard's auto-repeat while held (others act once per press). */
+  repeat?: boolean;
 }
 
 export const KEY_BINDINGS: KeyBinding[] = [
@@ -28,8 +30,8 @@ export const KEY_BINDINGS: KeyBinding[] = [
   { action: 'cameraFront', codes: ['Digit1'], label: '1', description: 'camera: front' },
   { action: 'cameraSide', codes: ['Digit2'], label: '2', description: 'camera: side' },
   { action: 'cameraTop', codes: ['Digit3'], label: '3', description: 'camera: above' },
-  { action: 'zoomIn', codes: ['Equal', 'NumpadAdd'], label: '+', description: 'zoom in' },
-  { action: 'zoomOut', codes: ['Minus', 'NumpadSubtract'], label: '−', description: 'zoom out' },
+  { action: 'zoomIn', codes: ['Equal', 'NumpadAdd'], label: '+', description: 'zoom in', repeat: true },
+  { action: 'zoomOut', codes: ['Minus', 'NumpadSubtract'], label: '−', description: 'zoom out', repeat: true },
   { action: 'mode', codes: ['KeyM'], label: 'M', description: 'switch mode (interactive / walk)' },
   { action: 'nextCharacter', codes: ['KeyN'], label: 'N', description: 'next character' },
   { action: 'body', codes: ['KeyB'], label: 'B', description: 'show the metaball body' },

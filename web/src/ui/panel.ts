@@ -3,7 +3,9 @@
 // folders. Changes go to the viewer and, through `onChange`, to the URL.
 
 import GUI from 'lil-gui';
-import { CHARACTER_NAMES, type Viewer, type ViewerSettings } from '../viewer/viewer.js';
+import { CHARACTER_NAMES } from '../characters.js';
+import type { ViewerSettings } from '../viewer/settings.js';
+import type { Viewer } from '../viewer/viewer.js';
 
 export interface PanelOptions {
   container?: HTMLElement;

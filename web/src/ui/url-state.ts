@@ -1,7 +1,8 @@
 // Settings and mode in the URL (shareable links): parsed defensively, every value checked,
 // unknown or bad values ignored with a note rather than breaking the page.
 
-import { CHARACTER_NAMES, DEFAULT_SETTINGS, type ViewerSettings } from '../viewer/viewer.js';
+import { CHARACTER_NAMES } from '../characters.js';
+import { DEFAULT_SETTINGS, type ViewerSettings } from '../viewer/settings.js';
 
 export interface UrlState {
   character: string;

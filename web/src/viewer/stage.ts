@@ -3,7 +3,7 @@
 
 import {
   ACESFilmicToneMapping, Color, DirectionalLight, Fog, GridHelper, HemisphereLight, LineBasicMaterial, Mesh, MeshStandardMaterial,
-  PCFSoftShadowMap, PerspectiveCamera, PlaneGeometry, Scene, SRGBColorSpace, WebGLRenderer,
+  PCFShadowMap, PerspectiveCamera, PlaneGeometry, Scene, SRGBColorSpace, WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
@@ -30,7 +30,9 @@ export class Stage {
     this.renderer.toneMapping = ACESFilmicToneMapping;
     this.renderer.toneMappingExposure = 1.05;
     this.renderer.shadowMap.enabled = options.shadows ?? true;
-    this.renderer.shadowMap.type = PCFSoftShadowMap;
+    // three r186 removed PCFSoftShadowMap (it fell back to this with a warning); PCF now
+    // samples a rotated Vogel disk, as soft as the old soft type was.
+    this.renderer.shadowMap.type = PCFShadowMap;
     const canvas = this.renderer.domElement;
     canvas.style.display = 'block';
     canvas.style.width = '100%';

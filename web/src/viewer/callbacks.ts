@@ -1,0 +1,51 @@
+// What a viewer tells its owner (the app, the element): the callbacks, and the one way its
+// feature modules report an error through them.
+
+import type { Character } from '../character.js';
+import type { ViewerSettings } from './settings.js';
+
+export interface ViewerCallbacks {
+  /** A walk step finished (`steps` completed so far). */
+  onStep?(steps: number): void;
+  /** A joint was dragged to `target` (model space, metres). */
+  onDrag?(joint: string, target: [number, number, number]): void;
+  /** Something went wrong; the viewer keeps the last good state. */
+  onError?(message: string): void;
+  /** The status line changed. */
+  onStatus?(text: string): void;
+  /** Settings changed from inside (keys). */
+  onSettings?(settings: ViewerSettings): void;
+  /** The character changed. */
+  onCharacter?(character: Character): void;
+}
+
+/** The message of anything thrown. */
+export function errorMessage(e: unknown): string {
+  return e instanceof Error ? e.message : String(e);
+}
+
+/** Reports `e` through `onError` and returns its message. */
+export function report(callbacks: ViewerCallbacks, e: unknown): string {
+  const message = errorMessage(e);
+  callbacks.onError?.(message);
+  return message;
+}
+
+/**
+ * Reports a step that runs every frame (the IK step, the mesh step) once per new message, not
+ * once per frame; `ok()` after a good frame, so the same failure later is reported again.
+ */
+export class FrameErrors {
+  private last = '';
+
+  constructor(private readonly callbacks: ViewerCallbacks) {}
+
+  ok(): void {
+    this.last = '';
+  }
+
+  fail(message: string): void {
+    if (message !== this.last) this.callbacks.onError?.(message);
+    this.last = message;
+  }
+}

@@ -1,0 +1,165 @@
+// Posing with the pointer (interactive mode): dragging a joint moves an IK goal (or, for the
+// root, the whole skeleton), Shift+click pins a joint where it is, Alt/Ctrl+click makes it the
+// root. Owns the pins and the drag goal, and colours the skeleton's joints by their state.
+
+import { Vector3, type Camera } from 'three';
+import type { Character } from '../character.js';
+import { JointDrag } from '../controls/joint-drag.js';
+import type { SkeletonView } from '../render/skeleton-view.js';
+import { report, type ViewerCallbacks } from './callbacks.js';
+import { jointPosition } from './joints.js';
+import type { ViewerMode } from './settings.js';
+import type { StatusLine } from './status-line.js';
+
+const EMPTY = new Float32Array(0);
+const _p = new Vector3();
+
+/** What posing reads from its viewer. */
+export interface PosingHost {
+  readonly character: Character | null;
+  readonly settings: { readonly mode: ViewerMode };
+}
+
+export class PointerPosing {
+  /** Joints pinned by the user (indices), each held by a goal (its index). */
+  readonly pins = new Map<number, number>();
+  private readonly drag: JointDrag;
+  /** The goal of the joint being dragged (-1: none, or the root, which moves by translation). */
+  private dragGoal = -1;
+
+  constructor(
+    canvas: HTMLElement,
+    camera: Camera,
+    private readonly skeleton: SkeletonView,
+    private readonly host: PosingHost,
+    private readonly status: StatusLine,
+    private readonly callbacks: ViewerCallbacks,
+  ) {
+    this.drag = new JointDrag(canvas, camera, {
+      positions: () => this.posable()?.rig.positions() ?? EMPTY,
+      onHover: (j) => this.refresh(j),
+      onStart: (j, e) => this.start(j, e),
+      onMove: (j, target) => this.move(j, target),
+      onEnd: () => this.end(),
+    });
+  }
+
+  /** Pointer posing on or off (keys and orbiting are switched elsewhere). */
+  set enabled(on: boolean) {
+    this.drag.enabled = on;
+  }
+
+  /** A new character: no pins, no drag, every joint in its plain state. */
+  attach(): void {
+    this.pins.clear();
+    this.dragGoal = -1;
+    this.skeleton.clearStates();
+    this.refresh(-1);
+  }
+
+  /** Pins (or unpins) a joint where it is now. */
+  pinJoint(name: string, on = true): void {
+    const c = this.require();
+    const j = c.rig.jointIndex(name);
+    const existing = this.pins.get(j);
+    if (existing !== undefined) {
+      c.rig.removeGoal(existing);
+      this.pins.delete(j);
+    }
+    if (on) {
+      const p = jointPosition(c, j, _p);
+      this.pins.set(j, c.rig.setGoal(name, [p.x, p.y, p.z], { weight: 4 }));
+    }
+    this.refresh();
+    this.status.set(on ? `pinned ${name}` : `unpinned ${name}`);
+  }
+
+  togglePin(name: string): void {
+    const j = this.require().rig.jointIndex(name);
+    this.pinJoint(name, !this.pins.has(j));
+  }
+
+  /** Makes `name` the root: the fixed point of every IK motion. */
+  setRoot(name: string): void {
+    this.require().rig.setRoot(name);
+    this.refresh();
+    this.status.set(`root: ${name}`);
+  }
+
+  /** Lets go of a dragged joint (its goal goes; the pose stays). */
+  end(): void {
+    if (this.dragGoal >= 0 && this.host.character) {
+      try {
+        this.host.character.rig.removeGoal(this.dragGoal);
+      } catch {
+        /* the goal went with a rebuilt character */
+      }
+    }
+    this.dragGoal = -1;
+    this.refresh();
+  }
+
+  /** Colours each joint: dragged, pinned, root, hovered or plain. */
+  refresh(hovered = this.drag.hovered): void {
+    const c = this.host.character;
+    if (!c) return;
+    const root = c.rig.jointIndex(c.rig.root);
+    for (let j = 0; j < c.rig.jointCount; j++) {
+      const state = j === this.drag.dragging ? 'dragged' : this.pins.has(j) ? 'pinned' : j === root ? 'root' : j === hovered ? 'hovered' : 'normal';
+      this.skeleton.setState(j, state);
+    }
+  }
+
+  dispose(): void {
+    this.drag.dispose();
+  }
+
+  /** The character, when it may be posed (interactive mode). */
+  private posable(): Character | null {
+    return this.host.settings.mode === 'interactive' ? this.host.character : null;
+  }
+
+  private require(): Character {
+    const c = this.host.character;
+    if (!c) throw new Error('no character is loaded');
+    return c;
+  }
+
+  private start(j: number, e: PointerEvent): boolean {
+    const c = this.posable();
+    if (!c) return false;
+    const name = c.rig.jointNames[j]!;
+    if (e.shiftKey) {
+      this.togglePin(name);
+      return false;
+    }
+    if (e.altKey || e.ctrlKey || e.metaKey) {
+      this.setRoot(name);
+      return false;
+    }
+    if (c.rig.root !== name) {
+      const p = jointPosition(c, j, _p);
+      this.dragGoal = c.rig.setGoal(name, [p.x, p.y, p.z]);
+    }
+    this.refresh(j);
+    return true;
+  }
+
+  private move(j: number, target: Vector3): void {
+    const c = this.host.character;
+    if (!c) return;
+    const name = c.rig.jointNames[j]!;
+    try {
+      if (c.rig.root === name) {
+        // The root is the fixed point of IK: dragging it carries the whole skeleton.
+        const p = jointPosition(c, j, _p);
+        c.rig.translate([target.x - p.x, target.y - p.y, target.z - p.z]);
+      } else if (this.dragGoal >= 0) {
+        c.rig.setGoalTarget(this.dragGoal, target);
+      }
+      this.callbacks.onDrag?.(name, [target.x, target.y, target.z]);
+    } catch (e) {
+      report(this.callbacks, e);
+    }
+  }
+}

@@ -1,0 +1,45 @@
+// What a viewer is told: its mode and the settings the panel and the URL control. Shared by
+// the viewer's feature modules and the UI, so it sits below them all.
+
+import type { KernelName } from '../body.js';
+
+export type ViewerMode = 'interactive' | 'walk';
+
+/** What the panel and the URL control. */
+export interface ViewerSettings {
+  mode: ViewerMode;
+  /** Cell size of the body's grid in metres; 0 = the character file's. */
+  cellSize: number;
+  /** Cells along the body's longest side (used when `cellSize` is 0); 0 = the file's. */
+  resolution: number;
+  /** Iso value of the body surface. */
+  iso: number;
+  /** Kernel of the body's sources: 'file' keeps each source's own. */
+  kernel: KernelName | 'file';
+  showSkeleton: boolean;
+  showBody: boolean;
+  wireframe: boolean;
+  /** IK iterations per frame while dragging. */
+  solverSteps: number;
+  /** Damping gain of the solver (λ = max(λmin, gain · |error|)). */
+  damping: number;
+  /** Camera follows the character in walk mode. */
+  follow: boolean;
+  /** Walk continuously (walk mode) without a key held. */
+  autoWalk: boolean;
+}
+
+export const DEFAULT_SETTINGS: ViewerSettings = {
+  mode: 'walk',
+  cellSize: 0,
+  resolution: 0,
+  iso: 0.5,
+  kernel: 'file',
+  showSkeleton: false,
+  showBody: true,
+  wireframe: false,
+  solverSteps: 4,
+  damping: 0.3,
+  follow: true,
+  autoWalk: false,
+};

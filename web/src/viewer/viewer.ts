@@ -80,6 +80,7 @@ export class Viewer {
     this.cameraRig = new CameraRig(this.stage);
     this.posing = new PointerPosing(this.canvas, this.stage.camera, this.skeleton, this, this.statusLine, callbacks);
     this.keys = new KeyActions(this, this.cameraRig);
+    // The one look today; a skinned glTF mesh would be another CharacterLook chosen here.
     this.look = new MetaballLook(callbacks);
     this.ikErrors = new FrameErrors(callbacks);
     this.stage.scene.add(this.skeleton.group, this.rails.object, this.look.object);

@@ -47,28 +47,30 @@ describe('soak through WASM', () => {
     // 50 steps ahead, turn about (π, in 30° turning steps on the spot), 50 steps back, ...:
     // it stays within metres of the origin, where f32 views keep 1e-7 m. (Turns mixed with
     // queued presses are covered by rust/tests/walk_turns.rs.)
-    while (gait.stateBuffer()[3]! < WALK_STEPS) {
+    const walk = gait.state();
+    while (gait.readState(walk).steps < WALK_STEPS) {
       n++;
       const straight = n % 50 >= 25; // the turning steps, and the steps that bring the feet back onto the new rails, are not
       if (n % 50 === 0) c.turn(Math.PI);
       c.walk();
       gait.finish();
       const p = c.rig.positions();
-      const s = gait.stateBuffer();
+      gait.readState(walk);
+      const { rails, head } = walk;
       if (straight) {
         // Distance of each foot from its rail (a point and the common direction), horizontally.
-        for (const [foot, o] of [[footL, 13], [footR, 16]] as const) {
-          const [dx, dz] = [p[3 * foot]! - s[o]!, p[3 * foot + 2]! - s[o + 2]!];
-          worstRail = Math.max(worstRail, Math.abs(dx * s[21]! - dz * s[19]!));
+        for (const [foot, rail] of [[footL, rails.left], [footR, rails.right]] as const) {
+          const [dx, dz] = [p[3 * foot]! - rail[0], p[3 * foot + 2]! - rail[2]];
+          worstRail = Math.max(worstRail, Math.abs(dx * rails.direction[2] - dz * rails.direction[0]));
         }
       }
       if (n % 20 === 0) {
         worst = Math.max(worst, worstBone(rest, p, c.rig.bones()));
-        if (n > 100) headBand = [Math.min(headBand[0]!, s[9]!), Math.max(headBand[1]!, s[9]!)];
+        if (n > 100) headBand = [Math.min(headBand[0]!, head[1]), Math.max(headBand[1]!, head[1])];
         // The head's height whenever the feet stand level (the same stance every time).
-        const along = (p[3 * footL]! - p[3 * footR]!) * s[19]! + (p[3 * footL + 2]! - p[3 * footR + 2]!) * s[21]!;
-        if (straight && Math.abs(along) < 1e-3) legHeights.push(s[9]!);
-        maxRadius = Math.max(maxRadius, Math.hypot(s[8]!, s[10]!));
+        const along = (p[3 * footL]! - p[3 * footR]!) * rails.direction[0] + (p[3 * footL + 2]! - p[3 * footR + 2]!) * rails.direction[2];
+        if (straight && Math.abs(along) < 1e-3) legHeights.push(head[1]);
+        maxRadius = Math.max(maxRadius, Math.hypot(head[0], head[2]));
         if (!p.every(Number.isFinite)) throw new Error(`press ${n}: a joint position is not finite`);
       }
       if (n % 1000 === 0) c.polygonize();

@@ -125,15 +125,6 @@ export class Gait {
     return [j[GAIT_JOINTS.LEFT_FOOT]!, j[GAIT_JOINTS.RIGHT_FOOT]!, j[GAIT_JOINTS.HEAD]!];
   }
 
-  /**
-   * The raw state buffer, laid out as `GAIT_STATE` (web/src/generated/layout.ts): a view, no
-   * allocation.
-   * @deprecated read the walk with {@link Gait.readState} (names, no allocation) instead
-   */
-  stateBuffer(): Float64Array {
-    return this.stateView.get();
-  }
-
   /** A decoded snapshot of the walk (a new object: in a frame loop, use {@link Gait.readState}). */
   state(): GaitState {
     const zero = (): [number, number, number] => [0, 0, 0];
@@ -162,31 +153,6 @@ export class Gait {
     read3(s, GAIT_STATE.RAIL_LEFT, out.rails.left);
     read3(s, GAIT_STATE.RAIL_RIGHT, out.rails.right);
     read3(s, GAIT_STATE.RAIL_DIRECTION, out.rails.direction);
-    return out;
-  }
-
-  /**
-   * Fills `out` with the walk's state, as `state()` decodes it, without allocating: `out.head`
-   * and the `out.rails` points are written in place (for the frame loop).
-   */
-  readState(out: GaitState): GaitState {
-    const s = this.stateView.get();
-    out.phase = PHASES[s[0]!] ?? 'standing';
-    out.progress = s[1]!;
-    out.heading = s[2]!;
-    out.steps = s[3]!;
-    out.pending = s[4]!;
-    out.dropped = s[5]!;
-    out.walking = s[6] === 1;
-    out.support = s[7] === 0 ? 'left' : 'right';
-    for (let i = 0; i < 3; i++) {
-      out.head[i] = s[8 + i]!;
-      out.rails.left[i] = s[13 + i]!;
-      out.rails.right[i] = s[16 + i]!;
-      out.rails.direction[i] = s[19 + i]!;
-    }
-    out.maxDip = s[11]!;
-    out.maxRailError = s[12]!;
     return out;
   }
 

@@ -132,3 +132,15 @@ describe('keyframes', () => {
     c.dispose();
   });
 });
+
+describe('files saved with a byte-order mark (as some Windows editors do)', () => {
+  it('a character file and an imported skeleton file starting with U+FEFF are read', () => {
+    const text = readFileSync(new URL('../../public/characters/penguin.json', import.meta.url), 'utf8');
+    const c = Character.fromJSON(`\uFEFF${text}`);
+    expect(c.name).toBe('penguin');
+    c.dispose();
+    const plan = planImport('penguin-bom.json', `\uFEFF${text}`, null);
+    expect(plan.kind).toBe('character');
+    expect(plan.document.name).toBe('penguin');
+  });
+});

@@ -28,7 +28,8 @@ export function parseCharacter(input: CharacterDocument | string): CharacterDocu
   if (typeof input === 'string') {
     if (input.length > MAX_CHARACTER_BYTES) throw new Error(`character file is ${input.length} bytes; the limit is ${MAX_CHARACTER_BYTES}`);
     try {
-      doc = JSON.parse(input);
+      // A byte-order mark (some Windows editors save one) is not part of the JSON.
+      doc = JSON.parse(input.charCodeAt(0) === 0xfeff ? input.slice(1) : input);
     } catch (e) {
       fail('character file is not valid JSON', e);
     }

@@ -4,6 +4,7 @@
 // a truncated chunk) becomes a message naming the file and the fault; nothing is shown until all
 // of it has been read.
 
+import { Group } from 'three';
 import { GLTFLoader, type GLTF } from 'three/addons/loaders/GLTFLoader.js';
 import { ImportError } from '../io/import.js';
 import { gltfIdentities, rigFromSkins, SkinRigError, type SkinRig } from './skin-rig.js';
@@ -15,7 +16,22 @@ export const MAX_GLTF_BYTES = 256 << 20;
 export interface RiggedGltf {
   fileName: string;
   gltf: GLTF;
+  /** What to add to a scene: `gltf.scene` under a group scaled by `displayScale`. */
+  object: Group;
+  /** The rig, in the display's metres (the file's scene metres × `displayScale`). */
   rig: SkinRig;
+  /** 1, or the scale that brings a character much smaller or larger than a person to `fitHeight`. */
+  displayScale: number;
+}
+
+/** How to read a rigged glTF. */
+export interface RiggedGltfOptions {
+  /**
+   * Shown at this height (metres, joints' vertical extent) when its own lies outside
+   * [fitHeight / 4, fitHeight × 2]; 0 (the default) keeps the file's size. The file's own
+   * transforms and what export writes are unchanged: only the group above its scene scales.
+   */
+  fitHeight?: number;
 }
 
 /** Extensions whose meshes three.js can only read with a decoder we do not ship. */
@@ -46,7 +62,7 @@ interface GltfJson {
  * (Draco, meshopt, KTX2), refers to buffers in other files, cannot be parsed by GLTFLoader
  * (broken buffers, bad accessors), or has no skin to pose.
  */
-export async function loadRiggedGltf(data: ArrayBuffer, fileName: string): Promise<RiggedGltf> {
+export async function loadRiggedGltf(data: ArrayBuffer, fileName: string, options: RiggedGltfOptions = {}): Promise<RiggedGltf> {
   if (data.byteLength > MAX_GLTF_BYTES) {
     throw new ImportError(fileName, `the file is ${(data.byteLength / 2 ** 20).toFixed(1)} MiB; the limit is ${MAX_GLTF_BYTES / 2 ** 20} MiB`);
   }
@@ -58,11 +74,30 @@ export async function loadRiggedGltf(data: ArrayBuffer, fileName: string): Promi
     throw new ImportError(fileName, `three.js GLTFLoader could not read it: ${e instanceof Error ? e.message : String(e)}`);
   }
   try {
-    return { fileName, gltf, rig: rigFromSkins(gltf.scene, gltfIdentities(gltf.parser)) };
+    const object = new Group();
+    object.name = `${fileName} (display)`;
+    object.add(gltf.scene);
+    let rig = rigFromSkins(object, gltfIdentities(gltf.parser));
+    const height = jointHeight(rig);
+    const fit = options.fitHeight ?? 0;
+    let displayScale = 1;
+    if (fit > 0 && (height < fit / 4 || height > 2 * fit)) {
+      displayScale = fit / height;
+      object.scale.setScalar(displayScale);
+      object.updateMatrixWorld(true);
+      rig = rigFromSkins(object, gltfIdentities(gltf.parser));
+      rig.notes.push(`shown at ${displayScale.toPrecision(3)} × its size (${height.toPrecision(3)} m tall in the file)`);
+    }
+    return { fileName, gltf, object, rig, displayScale };
   } catch (e) {
     if (e instanceof SkinRigError) throw new ImportError(fileName, e.message);
     throw e;
   }
+}
+
+function jointHeight(rig: SkinRig): number {
+  const ys = rig.skeleton.joints.map((j) => j.position[1]);
+  return Math.max(...ys) - Math.min(...ys);
 }
 
 /** The glTF JSON of a .glb (its first chunk) or a .gltf (the whole text). */

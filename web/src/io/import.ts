@@ -56,6 +56,8 @@ function lineColumn(text: string, offset: number): string {
 
 /** JSON.parse with a message that says where: V8 names a position only for some errors. */
 function parseJson(text: string): unknown {
+  // A byte-order mark, as some Windows editors save it, is not part of the JSON.
+  if (text.charCodeAt(0) === 0xfeff) text = text.slice(1);
   try {
     return JSON.parse(text);
   } catch (e) {

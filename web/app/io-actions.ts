@@ -108,6 +108,16 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
 
   /** Imports one file; on error shows the message and resolves with null (the scene is unchanged). */
   async function importOne(file: File): Promise<ImportPlan | null> {
+    if (/\.(glb|gltf)$/i.test(file.name)) {
+      try {
+        timeline.stop();
+        await viewer.loadGltf(await file.arrayBuffer(), file.name);
+        options.showNote(viewer.status);
+      } catch (e) {
+        fail(e);
+      }
+      return null;
+    }
     try {
       const plan = planImport(file.name, await readImportFile(file), viewer.character?.document ?? null);
       // Only a good file stops a playback: a bad one changes nothing.
@@ -143,7 +153,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     stageEl.classList.remove('dropping');
     const files = e.dataTransfer?.files;
     if (!files || files.length === 0) {
-      fail('nothing to import: drop a .json character or skeleton file');
+      fail('nothing to import: drop a .json character or skeleton file, or a rigged .glb / .gltf');
       return;
     }
     if (files.length > 1) options.showNote(`importing ${files[0]!.name} (one file at a time)`);

@@ -89,7 +89,12 @@ async function main(): Promise<void> {
     onHelp: () => help.toggle(),
   });
 
-  await viewer.load(characterName);
+  if (initial.src) {
+    // A file named by the link (a character or a rigged glTF); a built-in when it fails.
+    await viewer.load(initial.src).catch(() => viewer.load(characterName));
+  } else {
+    await viewer.load(characterName);
+  }
   if (initial.ignored.length > 0) showError(`Ignored URL settings: ${initial.ignored.join(', ')}`);
 
   const onKey = (e: KeyboardEvent, down: boolean) => {

@@ -55,7 +55,7 @@ const ElementBase = (typeof HTMLElement === 'undefined' ? class {} : HTMLElement
  * background="#fff">`. See README, "Embedding".
  */
 export class SkegViewerElement extends ElementBase {
-  static readonly observedAttributes = ['character', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background'];
+  static readonly observedAttributes = ['character', 'src', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background'];
 
   private viewer: Viewer | null = null;
   private readonly root: ShadowRoot;
@@ -149,6 +149,7 @@ export class SkegViewerElement extends ElementBase {
     if (!v || old === value) return;
     switch (name) {
       case 'character':
+      case 'src':
         void this.loadCharacter();
         break;
       case 'mode':
@@ -217,7 +218,8 @@ export class SkegViewerElement extends ElementBase {
   private async loadCharacter(): Promise<void> {
     const v = this.viewer;
     if (!v) return;
-    const source = this.getAttribute('character') || 'penguin';
+    // `src`: a character file or a rigged glTF by URL; else `character`: a built-in name or a URL.
+    const source = this.getAttribute('src') || this.getAttribute('character') || 'penguin';
     const generation = this.generation;
     const load = v
       .load(source, document.baseURI)

@@ -68,7 +68,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     file.add(f, 'exportGlb').name('export body .glb');
     file.add(f, 'exportSkeleton').name('export skeleton + pose .json');
     file.add(f, 'exportCharacter').name('export posed character .json');
-    file.add(f, 'importFile').name('import skeleton / character…');
+    file.add(f, 'importFile').name('import character, skeleton or rigged glTF…');
     file.close();
   }
   if (options.keyframes) {

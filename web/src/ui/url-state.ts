@@ -6,6 +6,8 @@ import { DEFAULT_SETTINGS, type ViewerSettings } from '../viewer/settings.js';
 
 export interface UrlState {
   character: string;
+  /** `?src=…`: a character file or rigged glTF (.json, .glb, .gltf) to load instead of a built-in. */
+  src?: string;
   settings: ViewerSettings;
   /** Human-readable notes about values that were ignored. */
   ignored: string[];
@@ -24,7 +26,7 @@ function flag(v: string): boolean | undefined {
   return v === '1' || v === 'true' ? true : v === '0' || v === 'false' ? false : undefined;
 }
 
-/** Reads `?character=…&mode=…&cell=…` etc.; anything invalid falls back to the default. */
+/** Reads `?character=…&src=…&mode=…&cell=…` etc.; anything invalid falls back to the default. */
 export function parseUrlState(search: string): UrlState {
   const params = new URLSearchParams(search.length > 4096 ? '' : search);
   const settings: ViewerSettings = { ...DEFAULT_SETTINGS };
@@ -38,6 +40,8 @@ export function parseUrlState(search: string): UrlState {
     else set(v);
   };
   take('character', (v) => ((CHARACTER_NAMES as readonly string[]).includes(v) ? v : undefined), (v) => (character = v));
+  let src: string | undefined;
+  take('src', (v) => (v.length <= 2048 && /\.(json|glb|gltf)([?#].*)?$/i.test(v) ? v : undefined), (v) => (src = v));
   take('mode', (v) => (v === 'walk' || v === 'interactive' ? v : undefined), (v) => (settings.mode = v));
   take('cell', (v) => number(v, 0, 0.2), (v) => (settings.cellSize = v));
   take('iso', (v) => number(v, 0.05, 0.95), (v) => (settings.iso = v));
@@ -48,7 +52,7 @@ export function parseUrlState(search: string): UrlState {
   take('steps', (v) => number(v, 1, 50), (v) => (settings.solverSteps = Math.round(v)));
   take('damping', (v) => number(v, 0, 5), (v) => (settings.damping = v));
   take('follow', flag, (v) => (settings.follow = v));
-  return { character, settings, ignored };
+  return { character, ...(src === undefined ? {} : { src }), settings, ignored };
 }
 
 /** The query string for a state: only values that differ from the defaults. */

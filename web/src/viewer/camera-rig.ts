@@ -16,12 +16,16 @@ export class CameraRig {
     this.stage.controls.enabled = on;
   }
 
-  /** Frames a character whose head is at `head` (or the empty stage when null). */
-  frame(head: Vector3 | null): void {
+  /**
+   * Frames a character whose head is at `head` (or the empty stage when null) and whose joints
+   * span `size` metres at most (the view backs off for characters larger than the built-in ones,
+   * about 1 m).
+   */
+  frame(head: Vector3 | null, size = 1): void {
     const { camera, controls } = this.stage;
     if (head) controls.target.set(head.x, Math.max(0.35, head.y * 0.55), head.z);
     else controls.target.set(0, 0.35, 0);
-    camera.position.copy(controls.target).add(_v.set(1.5, 0.75, 2.1));
+    camera.position.copy(controls.target).add(_v.set(1.5, 0.75, 2.1).multiplyScalar(Math.max(1, size)));
     controls.update();
   }
 

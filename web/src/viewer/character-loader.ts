@@ -67,6 +67,22 @@ export class CharacterLoader {
     }
   }
 
+  /** The bytes at `url` (a rigged glTF). @throws Error (reported) naming the URL */
+  async fetchBytes(url: URL): Promise<ArrayBuffer> {
+    try {
+      let response: Response;
+      try {
+        response = await fetch(url);
+      } catch (e) {
+        throw new Error(`could not fetch '${url.href}': ${errorMessage(e)}`);
+      }
+      if (!response.ok) throw new Error(`could not fetch '${url.href}': HTTP ${response.status}`);
+      return await response.arrayBuffer();
+    } catch (e) {
+      this.fail(e);
+    }
+  }
+
   /**
    * A new character from `input` (object or JSON text) with `settings`' kernel; its `document`
    * is the file as given (not the kernel-converted one), for later rebuilds.

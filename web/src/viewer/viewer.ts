@@ -20,6 +20,9 @@ import { FrameTimer, type FrameTimes } from './frame-times.js';
 import { headJoint, jointPosition } from './joints.js';
 import { KeyActions } from './key-actions.js';
 import { MetaballLook } from './metaball-look.js';
+import { SkinnedLook } from './skinned-look.js';
+import { loadRiggedGltf, type RiggedGltf } from '../gltf/load.js';
+import { importedCharacter } from '../gltf/imported-character.js';
 import { PointerPosing } from './pointer-posing.js';
 import { DEFAULT_SETTINGS, type ViewerMode, type ViewerSettings } from './settings.js';
 import { Stage } from './stage.js';
@@ -34,6 +37,27 @@ export type { FrameTimes } from './frame-times.js';
 export { characterUrl, fetchCharacter } from './character-loader.js';
 
 const MAX_JOINTS = 512;
+/** Imported characters far from a person's size are shown at this height (metres). */
+const FIT_HEIGHT = 1.2;
+
+/** The largest side of the joints' bounding box (metres). */
+function jointExtent(p: Float32Array): number {
+  let size = 0;
+  for (let k = 0; k < 3; k++) {
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (let i = k; i < p.length; i += 3) {
+      lo = Math.min(lo, p[i]!);
+      hi = Math.max(hi, p[i]!);
+    }
+    size = Math.max(size, hi - lo);
+  }
+  return size;
+}
+
+function isGltfUrl(nameOrUrl: string): boolean {
+  return /\.(glb|gltf)([?#].*)?$/i.test(nameOrUrl);
+}
 const _head = new Vector3();
 const _v = new Vector3();
 
@@ -60,7 +84,10 @@ export class Viewer {
   private readonly cameraRig: CameraRig;
   private readonly posing: PointerPosing;
   private readonly keys: KeyActions;
-  private readonly look: CharacterLook;
+  /** The metaball body, the look of characters from Skeg files. */
+  private readonly metaballLook: MetaballLook;
+  /** The current character's look: the metaball body, or an imported file's skinned meshes. */
+  private look: CharacterLook;
   private readonly skeleton = new SkeletonView(MAX_JOINTS, 0.022);
   private readonly rails = new WalkRails();
   private readonly timer = new FrameTimer();
@@ -68,6 +95,7 @@ export class Viewer {
   /** Reused every frame (no allocation in the frame loop). */
   private readonly walkState = gaitStateScratch();
   private readonly solveOptions: SolveOptions = { maxSteps: DEFAULT_SETTINGS.solverSteps, tolerance: 1e-4, stepAngle: 0.1 };
+  private imported: RiggedGltf | null = null;
   private headJoint = 0;
   private lastSteps = 0;
   private disposed = false;
@@ -80,8 +108,9 @@ export class Viewer {
     this.cameraRig = new CameraRig(this.stage);
     this.posing = new PointerPosing(this.canvas, this.stage.camera, this.skeleton, this, this.statusLine, callbacks);
     this.keys = new KeyActions(this, this.cameraRig);
-    // The one look today; a skinned glTF mesh would be another CharacterLook chosen here.
-    this.look = new MetaballLook(callbacks);
+    // Skeg characters look like their metaball body; an imported glTF brings its own look.
+    this.metaballLook = new MetaballLook(callbacks);
+    this.look = this.metaballLook;
     this.ikErrors = new FrameErrors(callbacks);
     this.stage.scene.add(this.skeleton.group, this.rails.object, this.look.object);
   }
@@ -107,18 +136,61 @@ export class Viewer {
 
   // ---- characters ----
 
-  /** Loads a character by name (built-in) or URL; on error the current one stays. */
+  /**
+   * Loads a character by name (built-in) or URL: a character file, or a rigged glTF (.glb,
+   * .gltf with embedded buffers). On error the current one stays.
+   */
   async load(nameOrUrl: string, base?: string | URL): Promise<Character> {
+    if (isGltfUrl(nameOrUrl)) {
+      const url = new URL(nameOrUrl, base ?? globalThis.location?.href);
+      const bytes = await this.loader.fetchBytes(url);
+      return this.loadGltf(bytes, decodeURIComponent(url.pathname.replace(/^.*\//, '')) || url.href);
+    }
     return this.setCharacter(await this.loader.fetch(nameOrUrl, base));
   }
 
   /**
-   * Replaces the character with one built from `doc` (object or JSON text).
+   * Shows a rigged glTF (the bytes of `fileName`) as the character: its skins become the rig,
+   * its meshes the look (see web/src/gltf/). On error (no skin, a broken file) the current
+   * character stays and the message names the file.
+   */
+  async loadGltf(bytes: ArrayBuffer, fileName: string): Promise<Character> {
+    let imported: RiggedGltf;
+    try {
+      imported = await loadRiggedGltf(bytes, fileName, { fitHeight: FIT_HEIGHT });
+    } catch (e) {
+      report(this.callbacks, e);
+      throw e;
+    }
+    const { document, summary } = importedCharacter(imported);
+    const look = new SkinnedLook(imported, this.callbacks);
+    const character = this.setCharacter(document, look);
+    this.imported = imported;
+    this.statusLine.set(summary);
+    return character;
+  }
+
+  /** The rigged glTF the current character was imported from, or null. */
+  get importedGltf(): RiggedGltf | null {
+    return this.look === this.metaballLook ? null : this.imported;
+  }
+
+  /**
+   * Replaces the character with one built from `doc` (object or JSON text), drawn by `look`
+   * (default: the metaball body; the current imported look when `doc` is the current
+   * character's document, as on reset and mode changes).
    * @throws Error (and reports it through onError) when the file is invalid; the current
    *   character stays
    */
-  setCharacter(input: CharacterDocument | string): Character {
+  setCharacter(input: CharacterDocument | string, look?: CharacterLook): Character {
     const character = this.loader.build(input, this.settings);
+    const next = look ?? (this.character && input === this.character.document ? this.look : this.metaballLook);
+    if (next !== this.look) {
+      this.stage.scene.remove(this.look.object);
+      if (this.look !== this.metaballLook) this.look.dispose();
+      this.look = next;
+      this.stage.scene.add(next.object);
+    }
     this.character?.dispose();
     this.character = character;
     this.headJoint = headJoint(character);
@@ -241,7 +313,8 @@ export class Viewer {
 
   /** Frames the character (or the empty stage). */
   resetCamera(): void {
-    this.cameraRig.frame(this.character ? jointPosition(this.character, this.headJoint, _head) : null);
+    const c = this.character;
+    this.cameraRig.frame(c ? jointPosition(c, this.headJoint, _head) : null, c ? jointExtent(c.rig.positions()) : 1);
   }
 
   private requireCharacter(): Character {
@@ -339,7 +412,8 @@ export class Viewer {
     this.character?.dispose();
     this.character = null;
     this.skeleton.dispose();
-    this.look.dispose();
+    if (this.look !== this.metaballLook) this.look.dispose();
+    this.metaballLook.dispose();
     this.rails.dispose();
     this.stage.dispose();
   }

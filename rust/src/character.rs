@@ -98,7 +98,7 @@ impl Character {
         };
         let mesh_settings = MeshSettings::new(doc.body.iso, resolution);
         mesh_settings.validate().map_err(|e| CharacterError(format!("body: {e}")))?;
-        let mesh = MeshBuffers::new(Self::MAX_VERTICES, Self::MAX_TRIANGLES).map_err(CharacterError)?;
+        let mesh = MeshBuffers::new(Self::MAX_VERTICES, Self::MAX_TRIANGLES).map_err(|e| CharacterError(e.to_string()))?;
         let mut character = Character { name: doc.name, rig, field, binding, gait, mesh_settings, mesher: Mesher::new(), mesh };
         character.place_body();
         Ok(character)
@@ -121,7 +121,7 @@ impl Character {
     /// The mesher's message for invalid settings (they are validated when set).
     pub fn polygonize(&mut self) -> Result<MeshStats, String> {
         self.place_body();
-        self.mesher.polygonize(&self.field, &self.mesh_settings, &mut self.mesh)
+        self.mesher.polygonize(&self.field, &self.mesh_settings, &mut self.mesh).map_err(|e| e.to_string())
     }
 
     /// Moves every metaball source with its bone, from the rig's current pose.

@@ -1,5 +1,8 @@
 //! Kernels: how one source's contribution falls off with the squared distance d² (model
-//! space, metres²) from its core (a point for balls, a segment for capsules).
+//! space, metres²) from its core (a point for balls, a segment for capsules): the maths of
+//! each kernel, scalar ([`Profile`]) and over 4 lanes ([`KernelLanes`], [`KernelLaw`]).
+
+use super::lanes::F4;
 
 /// The fall-off law of a source.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -150,6 +153,159 @@ impl Profile {
                 }
             }
         }
+    }
+}
+
+/// One source's kernel constants splat over 4 lanes, for the 4-lane evaluators: the field
+/// over a brick (`mesh/eval.rs`) and the normals 4 vertices at a time (`mesh/normals.rs`).
+/// The kernel's maths is in [`KernelLaw`], one type per kernel.
+#[derive(Clone, Copy)]
+pub struct KernelLanes {
+    /// Signed strength.
+    pub s: F4,
+    /// Three: |strength|.
+    pub a: F4,
+    /// Three: subtract.
+    pub b: F4,
+    /// Three: the sign of the strength.
+    pub sign: F4,
+    /// Support radius squared, and its inverse.
+    pub r2: F4,
+    pub inv_r2: F4,
+    /// The d² floor (as [`Profile::eps`]).
+    pub eps: F4,
+    /// Polynomial: d value / d(d²) per t² (−3 s / R²).
+    pub slope_scale: F4,
+}
+
+impl KernelLanes {
+    /// The constants of `p`, splat.
+    #[inline(always)]
+    pub fn new(p: &Profile) -> KernelLanes {
+        KernelLanes {
+            s: F4::splat(p.s),
+            a: F4::splat(p.a),
+            b: F4::splat(p.b),
+            sign: F4::splat(p.sign),
+            r2: F4::splat(p.r2),
+            inv_r2: F4::splat(p.inv_r2),
+            eps: F4::splat(p.eps),
+            slope_scale: F4::splat(-3.0 * p.s * p.inv_r2),
+        }
+    }
+
+    /// The value and dv/d(d²) at 4 points from their squared distances, the kernel chosen at
+    /// run time (sources of several kernels in one loop). As [`KernelLaw::value_slope`].
+    #[inline(always)]
+    pub fn value_slope(&self, kernel: Kernel, d2: F4) -> (F4, F4) {
+        match kernel {
+            Kernel::Polynomial => PolynomialLaw::value_slope(self, d2),
+            Kernel::InverseSquare => InverseSquareLaw::value_slope(self, d2),
+            Kernel::Three => ThreeLaw::value_slope(self, d2),
+        }
+    }
+}
+
+/// A kernel's maths at 4 points (the scalar form is [`Profile::value`] /
+/// [`Profile::value_slope`]). A loop over sources of one kernel is generic over its law, so
+/// the kernel is chosen once, outside the loop.
+///
+/// The three functions compute the same quantities with the operations in the order each
+/// consumer has always used (`value`: the field evaluator; `slope`: the ball path's normals;
+/// `value_slope`: the general path's normals and colours). Where those orders differ, the
+/// results differ in the last bit, and unifying them would move every mesh by that much.
+pub trait KernelLaw {
+    /// The kernel this law computes.
+    const KERNEL: Kernel;
+    /// The contribution at squared distances `d2`.
+    fn value(c: &KernelLanes, d2: F4) -> F4;
+    /// 2 · dv/d(d²) (the gradient is `slope · (p − q)`, q the nearest core point).
+    fn slope(c: &KernelLanes, d2: F4) -> F4;
+    /// The contribution and dv/d(d²).
+    fn value_slope(c: &KernelLanes, d2: F4) -> (F4, F4);
+}
+
+/// [`Kernel::Polynomial`]: `s (1 − d²/R²)³` inside the support.
+pub struct PolynomialLaw;
+/// [`Kernel::InverseSquare`]: `s / max(d², floor)` inside the support.
+pub struct InverseSquareLaw;
+/// [`Kernel::Three`]: `sign · max(a / (ε + d²) − b, 0)`.
+pub struct ThreeLaw;
+
+impl KernelLaw for PolynomialLaw {
+    const KERNEL: Kernel = Kernel::Polynomial;
+    #[inline(always)]
+    fn value(c: &KernelLanes, d2: F4) -> F4 {
+        let t = F4::splat(1.0).sub(d2.mul(c.inv_r2)).max(F4::splat(0.0));
+        c.s.mul(t).mul(t).mul(t)
+    }
+    #[inline(always)]
+    fn slope(c: &KernelLanes, d2: F4) -> F4 {
+        let t = F4::splat(1.0).sub(d2.mul(c.inv_r2));
+        // −3 s / R² · t², where t > 0
+        let slope = c.slope_scale.mul(t).mul(t).keep_lt(F4::splat(0.0), t);
+        slope.add(slope)
+    }
+    #[inline(always)]
+    fn value_slope(c: &KernelLanes, d2: F4) -> (F4, F4) {
+        let zero = F4::splat(0.0);
+        let t = F4::splat(1.0).sub(d2.mul(c.inv_r2));
+        let t2 = t.mul(t);
+        (c.s.mul(t2).mul(t).keep_lt(zero, t), c.slope_scale.mul(t2).keep_lt(zero, t))
+    }
+}
+
+impl KernelLaw for InverseSquareLaw {
+    const KERNEL: Kernel = Kernel::InverseSquare;
+    #[inline(always)]
+    fn value(c: &KernelLanes, d2: F4) -> F4 {
+        c.s.div(d2.max(c.eps)).keep_lt(d2, c.r2)
+    }
+    #[inline(always)]
+    fn slope(c: &KernelLanes, d2: F4) -> F4 {
+        // −s / d⁴ inside the support (d² · (1/R²) < 1), above the floor
+        let inside = d2.mul(c.inv_r2);
+        let slope = F4::splat(0.0).sub(c.s).div(d2.mul(d2)).keep_lt(inside, F4::splat(1.0)).keep_lt(c.eps, d2);
+        slope.add(slope)
+    }
+    #[inline(always)]
+    fn value_slope(c: &KernelLanes, d2: F4) -> (F4, F4) {
+        (Self::value(c, d2), F4::splat(0.0).sub(c.s).div(d2.mul(d2)).keep_lt(d2, c.r2).keep_lt(c.eps, d2))
+    }
+}
+
+impl ThreeLaw {
+    /// `max(a / (ε + d²) − b, 0)`: the value of a positive source (no multiply by the sign).
+    #[inline(always)]
+    pub fn magnitude(c: &KernelLanes, d2: F4) -> F4 {
+        c.a.div(c.eps.add(d2)).sub(c.b).max(F4::splat(0.0))
+    }
+
+    /// dv/d(d²) = −sign · a / (ε + d²)² where the value is above 0, and the unclamped
+    /// magnitude `a / (ε + d²) − b` (from 1 / (ε + d²)).
+    #[inline(always)]
+    fn raw_slope(c: &KernelLanes, d2: F4) -> (F4, F4) {
+        let q = F4::splat(1.0).div(c.eps.add(d2));
+        let v = c.a.mul(q).sub(c.b);
+        (F4::splat(0.0).sub(c.sign).mul(c.a).mul(q).mul(q).keep_lt(F4::splat(0.0), v), v)
+    }
+}
+
+impl KernelLaw for ThreeLaw {
+    const KERNEL: Kernel = Kernel::Three;
+    #[inline(always)]
+    fn value(c: &KernelLanes, d2: F4) -> F4 {
+        c.sign.mul(Self::magnitude(c, d2))
+    }
+    #[inline(always)]
+    fn slope(c: &KernelLanes, d2: F4) -> F4 {
+        let (slope, _) = Self::raw_slope(c, d2);
+        slope.add(slope)
+    }
+    #[inline(always)]
+    fn value_slope(c: &KernelLanes, d2: F4) -> (F4, F4) {
+        let (slope, v) = Self::raw_slope(c, d2);
+        (c.sign.mul(v).keep_lt(F4::splat(0.0), v), slope)
     }
 }
 

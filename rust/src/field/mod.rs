@@ -17,9 +17,10 @@
 
 mod body;
 mod kernel;
+pub mod lanes;
 
 pub use body::{BodyDoc, BodyError, Binding};
-pub use kernel::{Kernel, Profile, THREE_EPSILON};
+pub use kernel::{InverseSquareLaw, Kernel, KernelLanes, KernelLaw, PolynomialLaw, Profile, ThreeLaw, THREE_EPSILON};
 
 use glam::Vec3;
 

@@ -1,8 +1,9 @@
 //! Interval bounds on F over a brick: which bricks the surface may cross (the others are
 //! wholly inside or outside and are skipped), and which sources reach a brick at all.
 
-use super::lanes::F4;
-use super::mesher::{grow, Grid, B};
+use super::capacity::reserve_len;
+use super::grid::{Grid, BRICK_CELLS};
+use crate::field::lanes::F4;
 use crate::field::{Field, Profile, Shape, MAX_GROUPS};
 use glam::Vec3;
 
@@ -29,16 +30,16 @@ impl Bounds {
         let nb = nbx * nby * nbz;
         for v in [&mut self.up, &mut self.down] {
             v.clear();
-            grow(v, nb);
+            reserve_len(v, nb);
             v.resize(nb, 0.0);
         }
         for a in 0..3 {
             let slabs = &mut self.slabs[a];
             slabs.clear();
-            grow(slabs, grid.bricks[a]);
+            reserve_len(slabs, grid.bricks[a]);
             for i in 0..grid.bricks[a] {
-                let last = (i * B + B).min(grid.cells[a] as usize);
-                slabs.push((grid.coord(a, i * B), grid.coord(a, last)));
+                let last = (i * BRICK_CELLS + BRICK_CELLS).min(grid.cells[a] as usize);
+                slabs.push((grid.coord(a, i * BRICK_CELLS), grid.coord(a, last)));
             }
         }
         for (si, r) in brick_range.iter().enumerate() {
@@ -52,7 +53,7 @@ impl Bounds {
                     for a in 0..3 {
                         let nf = &mut self.near_far[a];
                         nf.clear();
-                        grow(nf, grid.bricks[a]);
+                        reserve_len(nf, grid.bricks[a]);
                         for &(l, h) in &self.slabs[a][range[a].0..=range[a].1] {
                             let x = c[a];
                             let n = if x < l { l - x } else if x > h { x - h } else { 0.0 };

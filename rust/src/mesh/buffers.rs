@@ -1,6 +1,8 @@
 //! `MeshBuffers`: the reusable output of the mesher (positions, normals, colours, indices),
 //! allocated once to a documented capacity.
 
+use super::error::MeshError;
+
 /// Caller-owned output buffers, sized once and reused every frame.
 ///
 /// Capacity: `max_vertices` vertices (3 f32 each in `positions`, `normals`, `colors`: 36 bytes
@@ -41,7 +43,7 @@ pub struct PartRange {
 
 /// One part's window on the buffers: what the mesher writes through. Vertex numbers in the
 /// indices are global (`first_vertex` + the local number).
-pub(crate) struct Out<'a> {
+pub(crate) struct PartWindow<'a> {
     pub(crate) positions: &'a mut [f32],
     pub(crate) normals: &'a mut [f32],
     pub(crate) colors: &'a mut [f32],
@@ -52,7 +54,7 @@ pub(crate) struct Out<'a> {
     pub(crate) first_vertex: u32,
 }
 
-impl Out<'_> {
+impl PartWindow<'_> {
     pub(crate) fn max_vertices(&self) -> usize {
         self.positions.len() / 3
     }
@@ -83,10 +85,10 @@ impl MeshBuffers {
     ///
     /// # Errors
     /// A capacity of 0 or above [`MeshBuffers::MAX_CAPACITY`].
-    pub fn new(max_vertices: usize, max_triangles: usize) -> Result<MeshBuffers, String> {
+    pub fn new(max_vertices: usize, max_triangles: usize) -> Result<MeshBuffers, MeshError> {
         for (what, n) in [("vertex", max_vertices), ("triangle", max_triangles)] {
             if n == 0 || n > Self::MAX_CAPACITY {
-                return Err(format!("{what} capacity must be between 1 and {}, got {n}", Self::MAX_CAPACITY));
+                return Err(MeshError::Capacity { what, max: Self::MAX_CAPACITY, got: n });
             }
         }
         Ok(MeshBuffers {
@@ -124,14 +126,14 @@ impl MeshBuffers {
 
     /// The windows of the parts (see [`MeshBuffers::reset_parts`]); those past the part count
     /// are empty.
-    pub(crate) fn windows(&mut self) -> [Out<'_>; MAX_PARTS] {
+    pub(crate) fn windows(&mut self) -> [PartWindow<'_>; MAX_PARTS] {
         let (n, nv, nt) = (self.part_count, self.max_vertices(), self.max_triangles());
         let (mut pos, mut nor, mut col, mut ind) = (&mut self.positions[..], &mut self.normals[..], &mut self.colors[..], &mut self.indices[..]);
         std::array::from_fn(|p| {
             let ((v0, v), (_, t)) = if p < n { (share(nv, p, n), share(nt, p, n)) } else { ((nv, 0), (nt, 0)) };
             let (positions, normals, colors) = (take(&mut pos, 3 * v), take(&mut nor, 3 * v), take(&mut col, 3 * v));
             let indices = take(&mut ind, 3 * t);
-            Out { positions, normals, colors, indices, vertex_count: 0, triangle_count: 0, first_vertex: v0 as u32 }
+            PartWindow { positions, normals, colors, indices, vertex_count: 0, triangle_count: 0, first_vertex: v0 as u32 }
         })
     }
 

@@ -2,17 +2,15 @@
 //! built with it), each source only over the rows its support reaches, per group when the
 //! brick holds several (then the max over blend sets of their sums).
 
-use super::lanes::F4;
-use super::mesher::{BrickScratch, Grid, P, PTS};
-use crate::field::{Field, Kernel, Profile, Shape, MAX_GROUPS};
+use super::brick::BrickScratch;
+use super::grid::{Grid, BRICK_POINTS, FACE_POINTS, LAYER, SIDE};
+use crate::field::lanes::F4;
+use crate::field::{Field, InverseSquareLaw, Kernel, KernelLanes, KernelLaw, PolynomialLaw, Profile, Shape, ThreeLaw, MAX_GROUPS};
 use glam::Vec3;
 
 /// F on a brick's lower z face (its 8 × 8 points, x fastest) or lower y face (8 × 8, x
 /// then z) as the neighbour below computed it, with that neighbour's one group.
 pub(super) type Face<'a> = Option<(&'a [f32; FACE_POINTS], u8)>;
-
-/// Points on a brick face.
-pub(super) const FACE_POINTS: usize = P * P;
 
 /// Fills `brick.value` with F at the brick's 8³ points. Returns the brick's group when it
 /// has one (F is then a plain sum, and its upper faces may be handed to the bricks above)
@@ -39,13 +37,13 @@ pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Ve
         n += 1;
         m &= m - 1;
     }
-    let xc: [f32; P] = std::array::from_fn(|i| grid.coord(0, g0[0] + i));
+    let xc: [f32; SIDE] = std::array::from_fn(|i| grid.coord(0, g0[0] + i));
     let xs = [0, 4].map(|o| F4::new(xc[o], xc[o + 1], xc[o + 2], xc[o + 3]));
-    let ys: [f32; P] = std::array::from_fn(|j| grid.coord(1, g0[1] + j));
-    let zs: [f32; P] = std::array::from_fn(|k| grid.coord(2, g0[2] + k));
-    let acc_len = if single { PTS } else { PTS * n as usize };
+    let ys: [f32; SIDE] = std::array::from_fn(|j| grid.coord(1, g0[1] + j));
+    let zs: [f32; SIDE] = std::array::from_fn(|k| grid.coord(2, g0[2] + k));
+    let acc_len = if single { BRICK_POINTS } else { BRICK_POINTS * n as usize };
     let (value, acc) = (&mut brick.value, &mut brick.acc);
-    let target: &mut [f32] = if single { &mut value[..PTS] } else { &mut acc[..acc_len] };
+    let target: &mut [f32] = if single { &mut value[..BRICK_POINTS] } else { &mut acc[..acc_len] };
     target.fill(0.0);
     // Rows already known from a lower face start the ranges one row up.
     let (mut skip_j, mut skip_k) = (0, 0);
@@ -58,8 +56,8 @@ pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Ve
         }
         if let Some((face, g)) = below_y {
             if g == group {
-                for k in 0..P {
-                    target[P * P * k..P * P * k + P].copy_from_slice(&face[P * k..P * k + P]);
+                for k in 0..SIDE {
+                    target[LAYER * k..LAYER * k + SIDE].copy_from_slice(&face[SIDE * k..SIDE * k + SIDE]);
                 }
                 skip_j = 1;
             }
@@ -72,37 +70,24 @@ pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Ve
         let (slo, shi) = support[i];
         // Point ranges the support reaches, widened by a point (exact zeros outside it).
         let r = [0, 1, 2].map(|a| {
-            let f = (((slo[a] - base[a]) / grid.h).floor() - 1.0).clamp(0.0, (P - 1) as f32) as usize;
-            let l = (((shi[a] - base[a]) / grid.h).ceil() + 1.0).clamp(-1.0, (P - 1) as f32);
+            let f = (((slo[a] - base[a]) / grid.h).floor() - 1.0).clamp(0.0, (SIDE - 1) as f32) as usize;
+            let l = (((shi[a] - base[a]) / grid.h).ceil() + 1.0).clamp(-1.0, (SIDE - 1) as f32);
             (f, l as isize)
         });
         if r.iter().any(|&(f, l)| (f as isize) > l) {
             continue;
         }
         let rows = RowRange { x: (r[0].0 < 4, r[0].1 >= 4), y: (r[1].0.max(skip_j), r[1].1 as usize), z: (r[2].0.max(skip_k), r[2].1 as usize) };
-        let out: &mut [f32; PTS] = if single { &mut target[..PTS] } else { &mut target[PTS * slot[s.group as usize] as usize..][..PTS] }.try_into().expect("a brick of values");
+        let out: &mut [f32; BRICK_POINTS] = if single { &mut target[..BRICK_POINTS] } else { &mut target[BRICK_POINTS * slot[s.group as usize] as usize..][..BRICK_POINTS] }.try_into().expect("a brick of values");
         let p = &profiles[i];
-        match (s.kernel, s.shape) {
-            (Kernel::Polynomial, shape) => {
-                let (k, s1) = (F4::splat(p.inv_r2), F4::splat(p.s));
-                accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| {
-                    let t = F4::splat(1.0).sub(d2.mul(k)).max(F4::splat(0.0));
-                    s1.mul(t).mul(t).mul(t)
-                })
-            }
-            (Kernel::InverseSquare, shape) => {
-                let (s1, eps, r2) = (F4::splat(p.s), F4::splat(p.eps), F4::splat(p.r2));
-                accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| s1.div(d2.max(eps)).keep_lt(d2, r2))
-            }
-            (Kernel::Three, shape) => {
-                let (a, b, eps, sign) = (F4::splat(p.a), F4::splat(p.b), F4::splat(p.eps), F4::splat(p.sign));
-                if p.sign > 0.0 {
-                    // The common positive source: no multiply by the sign.
-                    accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| a.div(eps.add(d2)).sub(b).max(F4::splat(0.0)))
-                } else {
-                    accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| sign.mul(a.div(eps.add(d2)).sub(b).max(F4::splat(0.0))))
-                }
-            }
+        let c = KernelLanes::new(p);
+        let shape = s.shape;
+        match s.kernel {
+            Kernel::Polynomial => accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| PolynomialLaw::value(&c, d2)),
+            Kernel::InverseSquare => accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| InverseSquareLaw::value(&c, d2)),
+            // The common positive source: no multiply by the sign.
+            Kernel::Three if p.sign > 0.0 => accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| ThreeLaw::magnitude(&c, d2)),
+            Kernel::Three => accumulate(out, shape, &xs, &ys, &zs, &rows, |d2| ThreeLaw::value(&c, d2)),
         }
     }
     if single {
@@ -118,14 +103,14 @@ pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Ve
             nm += 1;
         }
     }
-    for q in (0..PTS).step_by(4) {
+    for q in (0..BRICK_POINTS).step_by(4) {
         let mut best = F4::splat(f32::NEG_INFINITY);
         for &mask in &masks[..nm] {
             let mut sum = F4::splat(0.0);
             let mut m = mask;
             while m != 0 {
                 let h = m.trailing_zeros() as usize;
-                sum = sum.add(F4::load(&acc[PTS * slot[h] as usize + q..]));
+                sum = sum.add(F4::load(&acc[BRICK_POINTS * slot[h] as usize + q..]));
                 m &= m - 1;
             }
             best = best.max(sum);
@@ -137,10 +122,10 @@ pub(super) fn evaluate(field: &Field, profiles: &[Profile], support: &[(Vec3, Ve
 
 /// Saves the brick's upper z and y faces (see [`evaluate`]) into `z`, `y`.
 pub(super) fn upper_faces(value: &[f32], z: &mut [f32; FACE_POINTS], y: &mut [f32; FACE_POINTS]) {
-    z.copy_from_slice(&value[P * P * (P - 1)..PTS]);
-    for k in 0..P {
-        let row = P * (P - 1) + P * P * k;
-        y[P * k..P * k + P].copy_from_slice(&value[row..row + P]);
+    z.copy_from_slice(&value[LAYER * (SIDE - 1)..BRICK_POINTS]);
+    for k in 0..SIDE {
+        let row = SIDE * (SIDE - 1) + LAYER * k;
+        y[SIDE * k..SIDE * k + SIDE].copy_from_slice(&value[row..row + SIDE]);
     }
 }
 
@@ -153,7 +138,7 @@ struct RowRange {
 
 /// Adds `kernel(d²)` to `out` over the reached rows; d² from the ball centre or capsule axis.
 #[inline(always)]
-fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, kernel: impl Fn(F4) -> F4) {
+fn accumulate(out: &mut [f32; BRICK_POINTS], shape: Shape, xs: &[F4; 2], ys: &[f32; SIDE], zs: &[f32; SIDE], rows: &RowRange, kernel: impl Fn(F4) -> F4) {
     match shape {
         Shape::Ball(c) => {
             let dxs = [xs[0].sub(F4::splat(c.x)), xs[1].sub(F4::splat(c.x))];
@@ -204,16 +189,16 @@ fn accumulate(out: &mut [f32; PTS], shape: Shape, xs: &[F4; 2], ys: &[f32; P], z
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // j, k index the value rows as well as ys, zs
 #[allow(clippy::too_many_arguments)]
-fn add_rows<L: Copy, R>(out: &mut [f32; PTS], ys: &[f32; P], zs: &[f32; P], rows: &RowRange, per_layer: impl Fn(f32) -> L, per_row: impl Fn(f32, L) -> R, term: impl Fn(usize, &R) -> F4) {
+fn add_rows<L: Copy, R>(out: &mut [f32; BRICK_POINTS], ys: &[f32; SIDE], zs: &[f32; SIDE], rows: &RowRange, per_layer: impl Fn(f32) -> L, per_row: impl Fn(f32, L) -> R, term: impl Fn(usize, &R) -> F4) {
     let halves = [rows.x.0, rows.x.1];
     for k in rows.z.0..=rows.z.1 {
-        // k, j < P already (the ranges are clamped): the masks change nothing but let the
+        // k, j < SIDE already (the ranges are clamped): the masks change nothing but let the
         // compiler drop the bounds checks.
-        let k = k & (P - 1);
+        let k = k & (SIDE - 1);
         let layer = per_layer(zs[k]);
         for j in rows.y.0..=rows.y.1 {
-            let j = j & (P - 1);
-            let row = P * j + P * P * k;
+            let j = j & (SIDE - 1);
+            let row = SIDE * j + LAYER * k;
             let r = per_row(ys[j], layer);
             for h in 0..2 {
                 if halves[h] {
@@ -229,7 +214,7 @@ fn add_rows<L: Copy, R>(out: &mut [f32; PTS], ys: &[f32; P], zs: &[f32; P], rows
 mod tests {
     use super::*;
     use crate::field::Source;
-    use crate::mesh::mesher::B;
+    use crate::mesh::grid::BRICK_CELLS;
 
     /// Evaluates the brick at brick coordinates `at` (all of the field's sources listed, as a
     /// brick whose bin holds them all).
@@ -238,7 +223,7 @@ mod tests {
         let support: Vec<(Vec3, Vec3)> = field.sources().iter().map(|s| s.support_bounds()).collect();
         let list: Vec<u32> = (0..field.sources().len() as u32).collect();
         let mut brick = Box::<BrickScratch>::default();
-        let (group, copied) = evaluate(field, &profiles, &support, &list, grid, at.map(|b| b * B), faces, &mut brick);
+        let (group, copied) = evaluate(field, &profiles, &support, &list, grid, at.map(|b| b * BRICK_CELLS), faces, &mut brick);
         (brick, group, copied)
     }
 
@@ -263,9 +248,9 @@ mod tests {
         assert_eq!(copied, 0);
         let (reused, group, copied) = brick_values(&field, &grid, [2, 2, 2], (Some((&z, 0)), Some((&y, 0))));
         assert_eq!((group, copied), (Some(0), 2));
-        let bits = |b: &BrickScratch| b.value[..PTS].iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let bits = |b: &BrickScratch| b.value[..BRICK_POINTS].iter().map(|v| v.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&reused), bits(&plain), "copied faces are bit-identical to evaluated ones");
-        assert!(plain.value[..PTS].iter().any(|&v| v > 0.0) && plain.value[..PTS].iter().any(|&v| v < 0.0));
+        assert!(plain.value[..BRICK_POINTS].iter().any(|&v| v > 0.0) && plain.value[..BRICK_POINTS].iter().any(|&v| v < 0.0));
 
         // A face from another group's brick is not taken.
         let (_, _, copied) = brick_values(&field, &grid, [2, 2, 2], (Some((&z, 1)), Some((&y, 1))));
@@ -281,6 +266,6 @@ mod tests {
         let face = [1e6; FACE_POINTS];
         let (brick, group, copied) = brick_values(&field, &grid, [2, 2, 2], (Some((&face, 0)), Some((&face, 0))));
         assert_eq!((group, copied), (None, 0));
-        assert!(brick.value[..PTS].iter().all(|&v| v < 1e6));
+        assert!(brick.value[..BRICK_POINTS].iter().all(|&v| v < 1e6));
     }
 }

@@ -1,8 +1,10 @@
 //! Vertex sharing between bricks: each brick hands the vertices on its upper faces to the
 //! bricks above it through face planes (no hash of edges), so every crossed edge of the grid
-//! gets one vertex even where bricks meet.
+//! gets one vertex even where bricks meet; and the field values on the upper faces of
+//! one-group bricks, handed up the same way (see [`FaceValues`]).
 
-use super::mesher::{grow, MAX_BRICKS, P};
+use super::capacity::reserve_len;
+use super::grid::{FACE_POINTS, LAYER, MAX_BRICKS};
 
 /// Vertices on bricks' upper faces, handed on to the bricks above them (no hashing).
 ///
@@ -26,16 +28,16 @@ pub(super) struct Faces {
 }
 
 /// Slots per face plane: 64 points × 2 in-plane edges.
-const FACE: usize = 2 * P * P;
+const FACE: usize = 2 * LAYER;
 
 impl Faces {
     /// Sizes the planes for a grid of `bricks` and starts a frame.
     pub(super) fn begin(&mut self, bricks: [usize; 3]) {
         let planes = 1 + bricks[0] + bricks[0] * bricks[1];
         if self.owner.len() < planes {
-            grow(&mut self.owner, planes);
+            reserve_len(&mut self.owner, planes);
             self.owner.resize(planes, (u32::MAX, 0));
-            grow(&mut self.slots, planes * FACE);
+            reserve_len(&mut self.slots, planes * FACE);
             self.slots.resize(planes * FACE, 0);
         }
         self.nbx = bricks[0];
@@ -105,5 +107,44 @@ impl Faces {
     fn last_written(&self, plane: usize, b: usize) -> Option<(u32, &[u64])> {
         let (owner, serial) = *self.owner.get(plane)?;
         (owner == b as u32 && serial > self.frame_start).then(|| (serial, &self.slots[plane * FACE..plane * FACE + FACE]))
+    }
+}
+
+/// F on the upper z faces of the last layer of bricks (one per brick column) and the upper
+/// y faces of the last row (one per x), each with the brick that wrote it, the frame and the
+/// brick's group: a brick takes a face only from its neighbour below, evaluated this frame.
+#[derive(Default, Clone)]
+pub(super) struct FaceValues {
+    pub(super) z: Vec<[f32; FACE_POINTS]>,
+    pub(super) z_owner: Vec<(u32, u32, u8)>,
+    pub(super) y: Vec<[f32; FACE_POINTS]>,
+    pub(super) y_owner: Vec<(u32, u32, u8)>,
+    /// This frame's stamp (never 0).
+    pub(super) frame: u32,
+}
+
+impl FaceValues {
+    /// Sizes the faces for a grid of `bricks` and starts a frame.
+    pub(super) fn begin(&mut self, bricks: [usize; 3]) {
+        let (nz, ny) = (bricks[0] * bricks[1], bricks[0]);
+        if self.z.len() < nz {
+            reserve_len(&mut self.z, nz);
+            self.z.resize(nz, [0.0; FACE_POINTS]);
+            reserve_len(&mut self.z_owner, nz);
+            self.z_owner.resize(nz, (u32::MAX, 0, 0));
+        }
+        if self.y.len() < ny {
+            reserve_len(&mut self.y, ny);
+            self.y.resize(ny, [0.0; FACE_POINTS]);
+            reserve_len(&mut self.y_owner, ny);
+            self.y_owner.resize(ny, (u32::MAX, 0, 0));
+        }
+        self.frame = self.frame.wrapping_add(1);
+        if self.frame == 0 {
+            // Frames would repeat: forget every stamp (frame 0 is never used).
+            self.z_owner.fill((u32::MAX, 0, 0));
+            self.y_owner.fill((u32::MAX, 0, 0));
+            self.frame = 1;
+        }
     }
 }

@@ -17,15 +17,27 @@
 //! Grid bricks are untouched where no source reaches: the cost follows the surface, not the
 //! box volume.
 
+mod bin;
 mod bounds;
+mod brick;
+mod brick_sources;
 mod buffers;
+mod capacity;
+mod error;
 mod eval;
 mod faces;
-pub mod lanes;
+mod grid;
 mod mesher;
+mod normals;
+mod slabs;
 pub mod tables;
+mod triangles;
+mod vertices;
 
+/// The 4-lane type the evaluators are written against (it lives with the field's kernels).
+pub use crate::field::lanes;
 pub use buffers::{MeshBuffers, PartRange, MAX_PARTS};
+pub use error::MeshError;
 pub use mesher::{Job, Mesher};
 
 use glam::Vec3;
@@ -64,22 +76,18 @@ impl MeshSettings {
     ///
     /// # Errors
     /// A non-positive or non-finite iso value, cell size or cell count, or a bad box.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), MeshError> {
         if !(self.iso.is_finite() && self.iso > 0.0) {
-            return Err(format!("iso must be a positive finite number, got {}", self.iso));
+            return Err(MeshError::Iso(self.iso));
         }
         match self.resolution {
-            Resolution::Cells(n) if n == 0 || n > MAX_CELLS_PER_AXIS => {
-                return Err(format!("resolution must be between 1 and {MAX_CELLS_PER_AXIS} cells, got {n}"))
-            }
-            Resolution::CellSize(h) if !(h.is_finite() && h > 0.0) => {
-                return Err(format!("cell size must be a positive finite number of metres, got {h}"))
-            }
+            Resolution::Cells(n) if n == 0 || n > MAX_CELLS_PER_AXIS => return Err(MeshError::Resolution(n)),
+            Resolution::CellSize(h) if !(h.is_finite() && h > 0.0) => return Err(MeshError::CellSize(h)),
             _ => {}
         }
         if let Some((lo, hi)) = self.bounds {
             if !(lo.is_finite() && hi.is_finite() && lo.cmplt(hi).all()) {
-                return Err(format!("box min {lo} must be below max {hi}, finite"));
+                return Err(MeshError::Box { min: lo, max: hi });
             }
         }
         Ok(())

@@ -72,7 +72,7 @@ impl RawBody {
             pose_positions: Vec::new(),
             pose_rotations: Vec::new(),
             mesher: Mesher::new(),
-            out: MeshBuffers::new(mv as usize, mt as usize).map_err(js)?,
+            out: MeshBuffers::new(mv as usize, mt as usize).map_err(|e| js(e.to_string()))?,
             iso: 0.5,
             cell_size: None,
             resolution: 64,
@@ -295,7 +295,7 @@ impl RawBody {
             }
             Err(e) => {
                 self.stats = MeshStats::default();
-                Err(js(e))
+                Err(js(e.to_string()))
             }
         }
     }
@@ -319,7 +319,7 @@ impl RawBody {
             Ok(n) => n,
             Err(e) => {
                 self.stats = MeshStats::default();
-                return Err(js(e));
+                return Err(js(e.to_string()));
             }
         };
         let mut jobs = self.mesher.jobs(&self.field, &mut self.out);
@@ -404,7 +404,7 @@ impl RawBody {
         }
         let settings = MeshSettings { iso, resolution: res, bounds: self.bounds };
         // Refused settings leave the last mesh as it was.
-        settings.validate().map_err(js)?;
+        settings.validate().map_err(|e| js(e.to_string()))?;
         Ok(settings)
     }
 

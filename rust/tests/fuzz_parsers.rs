@@ -177,7 +177,7 @@ fn fuzz_body(text: &str, rig: &Rig) -> Result<(), TestCaseError> {
         Ok(d) => d,
         Err(e) => {
             tally(BODY, false);
-            return message_ok("BodyDoc::from_json", e.0);
+            return message_ok("BodyDoc::from_json", e.to_string());
         }
     };
     let rest: Vec<f32> = rig.skeleton().rest_positions().iter().flat_map(|p| p.to_array()).collect();
@@ -185,7 +185,7 @@ fn fuzz_body(text: &str, rig: &Rig) -> Result<(), TestCaseError> {
         Ok(b) => b,
         Err(e) => {
             tally(BODY, false);
-            return message_ok("BodyDoc::bind", e.0);
+            return message_ok("BodyDoc::bind", e.to_string());
         }
     };
     if let Err(e) = binding.place(&mut field, rig.positions(), rig.bone_rotations()) {
@@ -204,7 +204,7 @@ fn fuzz_body(text: &str, rig: &Rig) -> Result<(), TestCaseError> {
     let mut out = MeshBuffers::new(1 << 15, 1 << 16).unwrap();
     match Mesher::new().polygonize(&field, &settings, &mut out) {
         Ok(_) => check_mesh(&out),
-        Err(e) => message_ok("polygonize", e),
+        Err(e) => message_ok("polygonize", e.to_string()),
     }
 }
 

@@ -6,7 +6,8 @@
 //! the bone's rotation relative to the rest pose. Capsule endpoints likewise. Sources
 //! without a bone stay where the document puts them. See README.md, "Body file format".
 
-use super::{Field, FieldError, Kernel, Shape, Source};
+use super::error::{BodyError, ColorError, SourceError};
+use super::{Field, Kernel, Shape, Source};
 use glam::{Quat, Vec3};
 use serde::Deserialize;
 
@@ -90,34 +91,21 @@ pub struct SourceDoc {
     pub kernel: Option<String>,
 }
 
-/// Why a body document could not be parsed or bound, or a pose not applied.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BodyError(pub String);
-
-impl std::fmt::Display for BodyError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for BodyError {}
-
-fn err<T>(msg: String) -> Result<T, BodyError> {
-    Err(BodyError(msg))
-}
-
 /// Parses `"#rgb"`, `"#rrggbb"` (sRGB hex, as CSS) into linear RGB, or takes `[r, g, b]`.
-pub fn parse_color(c: &ColorDoc) -> Result<[f32; 3], String> {
+///
+/// # Errors
+/// Non-finite components, or a string that is not `#` and 3 or 6 hexadecimal digits.
+pub fn parse_color(c: &ColorDoc) -> Result<[f32; 3], ColorError> {
     match c {
         ColorDoc::Rgb(rgb) if rgb.iter().all(|v| v.is_finite()) => Ok(*rgb),
-        ColorDoc::Rgb(_) => Err("colour components must be finite".into()),
+        ColorDoc::Rgb(_) => Err(ColorError::NonFinite),
         ColorDoc::Hex(s) => {
-            let h = s.strip_prefix('#').ok_or_else(|| format!("colour '{s}' must start with #"))?;
-            let digits: Vec<u32> = h.chars().map(|ch| ch.to_digit(16)).collect::<Option<_>>().ok_or_else(|| format!("colour '{s}' is not hexadecimal"))?;
+            let h = s.strip_prefix('#').ok_or_else(|| ColorError::NoHash(s.clone()))?;
+            let digits: Vec<u32> = h.chars().map(|ch| ch.to_digit(16)).collect::<Option<_>>().ok_or_else(|| ColorError::NotHex(s.clone()))?;
             let bytes = match digits.len() {
                 3 => [digits[0] * 17, digits[1] * 17, digits[2] * 17],
                 6 => [digits[0] * 16 + digits[1], digits[2] * 16 + digits[3], digits[4] * 16 + digits[5]],
-                _ => return Err(format!("colour '{s}' must be #rgb or #rrggbb")),
+                _ => return Err(ColorError::Length(s.clone())),
             };
             Ok(bytes.map(|b| srgb_to_linear(b as f32 / 255.0)))
         }
@@ -138,7 +126,7 @@ impl BodyDoc {
     /// # Errors
     /// The JSON parser's message (with line and column) for malformed or unknown fields.
     pub fn from_json(text: &str) -> Result<BodyDoc, BodyError> {
-        serde_json::from_str(text).map_err(|e| BodyError(format!("body document: {e}")))
+        serde_json::from_str(text).map_err(|e| BodyError::Json(e.to_string()))
     }
 
     /// Builds the field and the binding for a rig.
@@ -153,27 +141,27 @@ impl BodyDoc {
     pub fn bind<S: AsRef<str>>(&self, joint_names: &[S], bones: &[u32], rest_positions: &[f32]) -> Result<(Field, Binding), BodyError> {
         let n = joint_names.len();
         if rest_positions.len() != 3 * n {
-            return err(format!("rest positions hold {} numbers, expected 3 per joint ({})", rest_positions.len(), 3 * n));
+            return Err(BodyError::RestLength { got: rest_positions.len(), expected: 3 * n });
         }
         if !bones.len().is_multiple_of(2) {
-            return err(format!("the bone list holds {} indices, expected pairs", bones.len()));
+            return Err(BodyError::OddBoneList(bones.len()));
         }
         if let Some(&j) = bones.iter().find(|&&j| j as usize >= n) {
-            return err(format!("bone list refers to joint {j}, but the rig has {n} joints"));
+            return Err(BodyError::BoneJoint { joint: j, joints: n });
         }
         if !rest_positions.iter().all(|v| v.is_finite()) {
-            return err("rest positions must be finite".into());
+            return Err(BodyError::NonFiniteRest);
         }
         let mut field = self.build_groups()?;
         let default_kernel = match &self.kernel {
             None => Kernel::Polynomial,
-            Some(k) => Kernel::from_name(k).ok_or_else(|| BodyError(format!("unknown kernel '{k}' (polynomial, inverseSquare, three)")))?,
+            Some(k) => Kernel::from_name(k).ok_or_else(|| BodyError::UnknownKernel(k.clone()))?,
         };
         let joint = |name: &str| joint_names.iter().position(|j| j.as_ref() == name);
         let rest = |j: usize| Vec3::from_slice(&rest_positions[3 * j..3 * j + 3]);
         let mut entries = Vec::with_capacity(self.sources.len());
         for (i, sd) in self.sources.iter().enumerate() {
-            let at = |m: String| BodyError(format!("source {i}: {m}"));
+            let at = |error: SourceError| BodyError::Source { index: i, error };
             let (bone, anchor) = match &sd.bone {
                 None => (None, None),
                 Some([x, y]) => {
@@ -185,33 +173,32 @@ impl BodyDoc {
                         _ => None,
                     };
                     let Some(b) = b else {
-                        let missing: Vec<&str> = [x, y].into_iter().filter(|s| joint(s).is_none()).map(|s| s.as_str()).collect();
-                        let why = if missing.is_empty() { String::new() } else { format!(" (no joint named {})", missing.iter().map(|m| format!("'{m}'")).collect::<Vec<_>>().join(", ")) };
-                        return Err(at(format!("bone {x}–{y} does not exist{why}")));
+                        let missing = [x, y].into_iter().filter(|s| joint(s).is_none()).cloned().collect();
+                        return Err(at(SourceError::NoBone { from: x.clone(), to: y.clone(), missing }));
                     };
                     (Some(b as u32), Some(bones[2 * b] as usize))
                 }
             };
             let kernel = match &sd.kernel {
                 None => default_kernel,
-                Some(k) => Kernel::from_name(k).ok_or_else(|| at(format!("unknown kernel '{k}' (polynomial, inverseSquare, three)")))?,
+                Some(k) => Kernel::from_name(k).ok_or_else(|| at(SourceError::UnknownKernel(k.clone())))?,
             };
             let group = match &sd.group {
                 None => 0,
-                Some(g) => field.group_index(g).ok_or_else(|| at(format!("group '{g}' is not declared in groups")))?,
+                Some(g) => field.group_index(g).ok_or_else(|| at(SourceError::UndeclaredGroup(g.clone())))?,
             };
-            let color = sd.color.as_ref().map(parse_color).transpose().map_err(at)?;
+            let color = sd.color.as_ref().map(parse_color).transpose().map_err(|e| at(e.into()))?;
             let shape = match sd.kind.as_str() {
-                "ball" => Shape::Ball(Vec3::from(sd.center.ok_or_else(|| at("a ball needs center: [x, y, z]".into()))?)),
+                "ball" => Shape::Ball(Vec3::from(sd.center.ok_or_else(|| at(SourceError::Missing("a ball needs center: [x, y, z]")))?)),
                 "capsule" => {
-                    let a = sd.from.ok_or_else(|| at("a capsule needs from: [x, y, z]".into()))?;
-                    let b = sd.to.ok_or_else(|| at("a capsule needs to: [x, y, z]".into()))?;
+                    let a = sd.from.ok_or_else(|| at(SourceError::Missing("a capsule needs from: [x, y, z]")))?;
+                    let b = sd.to.ok_or_else(|| at(SourceError::Missing("a capsule needs to: [x, y, z]")))?;
                     Shape::Capsule(Vec3::from(a), Vec3::from(b))
                 }
-                k => return Err(at(format!("unknown kind '{k}' (ball, capsule)"))),
+                k => return Err(at(SourceError::UnknownKind(k.to_string()))),
             };
             if kernel != Kernel::Three && sd.radius.is_none() {
-                return Err(at("radius is required".into()));
+                return Err(at(SourceError::Missing("radius is required")));
             }
             let source = Source {
                 shape,
@@ -222,7 +209,7 @@ impl BodyDoc {
                 group,
                 color,
             };
-            field.add(source).map_err(|FieldError(m)| at(m))?;
+            field.add(source).map_err(|e| at(e.into()))?;
             let (la, lb) = match (anchor, shape) {
                 (None, _) => (Vec3::ZERO, Vec3::ZERO),
                 (Some(j), Shape::Ball(c)) => (c - rest(j), Vec3::ZERO),
@@ -236,20 +223,20 @@ impl BodyDoc {
     /// The groups of the document as a field without sources.
     fn build_groups(&self) -> Result<Field, BodyError> {
         if self.groups.is_empty() {
-            let mut f = Field::with_groups(&["body"]).map_err(|e| BodyError(e.0))?;
-            f.set_group_color(0, super::DEFAULT_COLOR).map_err(|e| BodyError(e.0))?;
+            let mut f = Field::with_groups(&["body"])?;
+            f.set_group_color(0, super::DEFAULT_COLOR)?;
             return Ok(f);
         }
         let names: Vec<&str> = self.groups.iter().map(|g| g.name.as_str()).collect();
-        let mut f = Field::with_groups(&names).map_err(|e| BodyError(format!("groups: {}", e.0)))?;
+        let mut f = Field::with_groups(&names).map_err(BodyError::Groups)?;
         for (i, g) in self.groups.iter().enumerate() {
             if let Some(c) = &g.color {
-                let rgb = parse_color(c).map_err(|m| BodyError(format!("group '{}': {m}", g.name)))?;
-                f.set_group_color(i as u8, rgb).map_err(|e| BodyError(e.0))?;
+                let rgb = parse_color(c).map_err(|error| BodyError::GroupColor { group: g.name.clone(), error })?;
+                f.set_group_color(i as u8, rgb)?;
             }
             for other in &g.blends_with {
-                let j = f.group_index(other).ok_or_else(|| BodyError(format!("group '{}' blends with '{other}', which is not declared", g.name)))?;
-                f.set_blend(i as u8, j).map_err(|e| BodyError(e.0))?;
+                let j = f.group_index(other).ok_or_else(|| BodyError::UndeclaredBlend { group: g.name.clone(), other: other.clone() })?;
+                f.set_blend(i as u8, j)?;
             }
         }
         Ok(f)
@@ -304,16 +291,16 @@ impl Binding {
     /// is then unchanged.
     pub fn place(&self, field: &mut Field, positions: &[f32], rotations: &[f32]) -> Result<(), BodyError> {
         if positions.len() != 3 * self.joints {
-            return err(format!("pose has {} position numbers, expected 3 per joint ({})", positions.len(), 3 * self.joints));
+            return Err(BodyError::PosePositions { got: positions.len(), expected: 3 * self.joints });
         }
         if rotations.len() != 4 * self.bones {
-            return err(format!("pose has {} rotation numbers, expected 4 per bone ({})", rotations.len(), 4 * self.bones));
+            return Err(BodyError::PoseRotations { got: rotations.len(), expected: 4 * self.bones });
         }
         if !positions.iter().chain(rotations).all(|v| v.is_finite()) {
-            return err("pose contains NaN or infinite numbers".into());
+            return Err(BodyError::NonFinitePose);
         }
         if field.sources().len() < self.entries.len() {
-            return err(format!("the body has {} sources but {} are bound (cleared?)", field.sources().len(), self.entries.len()));
+            return Err(BodyError::Cleared { sources: field.sources().len(), bound: self.entries.len() });
         }
         for (i, e) in self.entries.iter().enumerate() {
             let Some(b) = e.bone else { continue };
@@ -381,10 +368,10 @@ mod tests {
         let text = DOC.replace(r#"["hip", "footL"]"#, r#"["hip", "toe"]"#);
         let (names, bones, rest) = rig();
         let e = BodyDoc::from_json(&text).unwrap().bind(&names, &bones, &rest).unwrap_err();
-        assert_eq!(e.0, "source 2: bone hip–toe does not exist (no joint named 'toe')");
+        assert_eq!(e.to_string(), "source 2: bone hip–toe does not exist (no joint named 'toe')");
         let text = DOC.replace(r#"["hip", "footL"]"#, r#"["head", "footL"]"#);
         let e = BodyDoc::from_json(&text).unwrap().bind(&names, &bones, &rest).unwrap_err();
-        assert_eq!(e.0, "source 2: bone head–footL does not exist");
+        assert_eq!(e.to_string(), "source 2: bone head–footL does not exist");
     }
 
     #[test]
@@ -392,15 +379,15 @@ mod tests {
         let (names, bones, rest) = rig();
         let bind = |t: &str| BodyDoc::from_json(t).and_then(|d| d.bind(&names, &bones, &rest).map(|_| ()));
         let e = bind(&DOC.replace("\"group\": \"footL\"", "\"group\": \"feet\"")).unwrap_err();
-        assert_eq!(e.0, "source 2: group 'feet' is not declared in groups");
+        assert_eq!(e.to_string(), "source 2: group 'feet' is not declared in groups");
         let e = bind(&DOC.replace("\"radius\": 0.2,", "\"radius\": -0.2,")).unwrap_err();
-        assert!(e.0.starts_with("source 2: radius must be a positive"), "{e}");
+        assert!(e.to_string().starts_with("source 2: radius must be a positive"), "{e}");
         let e = bind(&DOC.replace("\"center\"", "\"centre\"")).unwrap_err();
-        assert!(e.0.contains("unknown field `centre`"), "{e}");
+        assert!(e.to_string().contains("unknown field `centre`"), "{e}");
         let e = bind(&DOC.replace("\"blendsWith\": [\"head\"]", "\"blendsWith\": [\"neck\"]")).unwrap_err();
-        assert_eq!(e.0, "group 'torso' blends with 'neck', which is not declared");
+        assert_eq!(e.to_string(), "group 'torso' blends with 'neck', which is not declared");
         let e = bind(&DOC.replace("\"#f80\"", "\"orange\"")).unwrap_err();
-        assert_eq!(e.0, "source 1: colour 'orange' must start with #");
+        assert_eq!(e.to_string(), "source 1: colour 'orange' must start with #");
     }
 
     #[test]
@@ -409,10 +396,10 @@ mod tests {
         let (mut field, binding) = BodyDoc::from_json(DOC).unwrap().bind(&names, &bones, &rest).unwrap();
         let before = field.clone();
         let rot = [0.0, 0.0, 0.0, 1.0].repeat(3);
-        assert!(binding.place(&mut field, &rest[..9], &rot).unwrap_err().0.contains("expected 3 per joint"));
+        assert!(binding.place(&mut field, &rest[..9], &rot).unwrap_err().to_string().contains("expected 3 per joint"));
         let mut bad = rest.clone();
         bad[4] = f32::NAN;
-        assert!(binding.place(&mut field, &bad, &rot).unwrap_err().0.contains("NaN"));
+        assert!(binding.place(&mut field, &bad, &rot).unwrap_err().to_string().contains("NaN"));
         assert_eq!(field, before);
     }
 

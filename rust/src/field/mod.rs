@@ -16,10 +16,12 @@
 //! `iso > 0`; the inside is `F > iso`.
 
 mod body;
+mod error;
 mod kernel;
 pub mod lanes;
 
-pub use body::{BodyDoc, BodyError, Binding};
+pub use body::{BodyDoc, Binding};
+pub use error::{BodyError, ColorError, FieldError, SourceError};
 pub use kernel::{InverseSquareLaw, Kernel, KernelLanes, KernelLaw, PolynomialLaw, Profile, ThreeLaw, THREE_EPSILON};
 
 use glam::Vec3;
@@ -127,29 +129,29 @@ impl Source {
 
     fn validate(&self, groups: usize) -> Result<(), FieldError> {
         if !self.shape.is_finite() {
-            return Err(FieldError::new("source position must be finite numbers (metres)"));
+            return Err(FieldError::NonFinitePosition);
         }
         if !(self.strength.is_finite() && self.strength != 0.0) {
-            return Err(FieldError(format!("strength must be a finite non-zero number, got {}", self.strength)));
+            return Err(FieldError::Strength(self.strength));
         }
         match self.kernel {
             Kernel::Three => {
                 if !(self.subtract.is_finite() && self.subtract > 0.0) {
-                    return Err(FieldError(format!("the three kernel needs a positive finite subtract, got {}", self.subtract)));
+                    return Err(FieldError::Subtract(self.subtract));
                 }
             }
             _ => {
                 if !(self.radius.is_finite() && self.radius > 0.0) {
-                    return Err(FieldError(format!("radius must be a positive finite number of metres, got {}", self.radius)));
+                    return Err(FieldError::Radius(self.radius));
                 }
             }
         }
         if self.group as usize >= groups {
-            return Err(FieldError(format!("group {} does not exist (the field has {groups})", self.group)));
+            return Err(FieldError::NoGroup { group: self.group, groups });
         }
         if let Some(c) = self.color {
             if !c.iter().all(|v| v.is_finite()) {
-                return Err(FieldError::new("colour components must be finite"));
+                return Err(FieldError::NonFiniteColor);
             }
         }
         Ok(())
@@ -165,24 +167,6 @@ pub struct Group {
     /// Bit h set: this group blends with group h (always includes itself; symmetric).
     pub blend: u32,
 }
-
-/// Why a source or group was refused.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FieldError(pub String);
-
-impl FieldError {
-    fn new(msg: &str) -> FieldError {
-        FieldError(msg.to_string())
-    }
-}
-
-impl std::fmt::Display for FieldError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for FieldError {}
 
 /// The field's value, gradient and colour at one point (see [`Field::sample`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -253,7 +237,7 @@ impl Field {
     /// No names, more than [`MAX_GROUPS`], or a repeated name.
     pub fn with_groups(names: &[&str]) -> Result<Field, FieldError> {
         if names.is_empty() {
-            return Err(FieldError::new("a field needs at least one group"));
+            return Err(FieldError::NoGroups);
         }
         let mut f = Field { sources: Vec::new(), groups: Vec::new(), cliques: Vec::new() };
         for n in names {
@@ -268,13 +252,13 @@ impl Field {
     /// More than [`MAX_GROUPS`] groups, a repeated name, or a non-finite colour.
     pub fn add_group(&mut self, name: &str, color: [f32; 3]) -> Result<u8, FieldError> {
         if self.groups.len() >= MAX_GROUPS {
-            return Err(FieldError(format!("at most {MAX_GROUPS} groups")));
+            return Err(FieldError::TooManyGroups);
         }
         if self.group_index(name).is_some() {
-            return Err(FieldError(format!("group '{name}' is declared twice")));
+            return Err(FieldError::DuplicateGroup(name.to_string()));
         }
         if !color.iter().all(|c| c.is_finite()) {
-            return Err(FieldError::new("colour components must be finite"));
+            return Err(FieldError::NonFiniteColor);
         }
         let i = self.groups.len();
         self.groups.push(Group { name: name.to_string(), color, blend: 1 << i });
@@ -290,7 +274,7 @@ impl Field {
     pub fn set_blend(&mut self, a: u8, b: u8) -> Result<(), FieldError> {
         let n = self.groups.len();
         if a as usize >= n || b as usize >= n {
-            return Err(FieldError(format!("group {} does not exist (the field has {n})", a.max(b))));
+            return Err(FieldError::NoGroup { group: a.max(b), groups: n });
         }
         let before = (self.groups[a as usize].blend, self.groups[b as usize].blend);
         self.groups[a as usize].blend |= 1 << b;
@@ -301,7 +285,7 @@ impl Field {
         if cliques.len() > MAX_BLEND_SETS {
             self.groups[a as usize].blend = before.0;
             self.groups[b as usize].blend = before.1;
-            return Err(FieldError(format!("the blend graph has more than {MAX_BLEND_SETS} blend sets; declare fewer blends")));
+            return Err(FieldError::TooManyBlendSets);
         }
         self.cliques = cliques;
         Ok(())
@@ -315,7 +299,7 @@ impl Field {
 
     /// Sets a group's colour.
     pub fn set_group_color(&mut self, group: u8, color: [f32; 3]) -> Result<(), FieldError> {
-        let g = self.groups.get_mut(group as usize).ok_or_else(|| FieldError(format!("group {group} does not exist")))?;
+        let g = self.groups.get_mut(group as usize).ok_or(FieldError::UnknownGroup(group))?;
         g.color = color;
         Ok(())
     }
@@ -338,7 +322,7 @@ impl Field {
     pub fn add(&mut self, source: Source) -> Result<usize, FieldError> {
         source.validate(self.groups.len())?;
         if self.sources.len() >= MAX_SOURCES {
-            return Err(FieldError(format!("at most {MAX_SOURCES} sources")));
+            return Err(FieldError::TooManySources);
         }
         self.sources.push(source);
         Ok(self.sources.len() - 1)
@@ -528,15 +512,15 @@ mod tests {
     fn rejects_bad_sources_with_messages() {
         let mut f = Field::new();
         let e = f.add(Source::ball(Vec3::new(f32::NAN, 0.0, 0.0), 1.0, 0.5)).unwrap_err();
-        assert!(e.0.contains("finite"), "{e}");
+        assert!(e.to_string().contains("finite"), "{e}");
         let e = f.add(Source::ball(Vec3::ZERO, 1.0, -0.5)).unwrap_err();
-        assert!(e.0.contains("radius"), "{e}");
+        assert!(e.to_string().contains("radius"), "{e}");
         let e = f.add(Source::ball(Vec3::ZERO, 0.0, 0.5)).unwrap_err();
-        assert!(e.0.contains("strength"), "{e}");
+        assert!(e.to_string().contains("strength"), "{e}");
         let e = f.add(Source::three_ball(Vec3::ZERO, 1.0, 0.0)).unwrap_err();
-        assert!(e.0.contains("subtract"), "{e}");
+        assert!(e.to_string().contains("subtract"), "{e}");
         let e = f.add(Source::ball(Vec3::ZERO, 1.0, 0.5).in_group(3)).unwrap_err();
-        assert!(e.0.contains("group 3"), "{e}");
+        assert!(e.to_string().contains("group 3"), "{e}");
         assert!(f.sources().is_empty());
     }
 

@@ -105,7 +105,7 @@ impl RawBody {
             group: u8::try_from(group).unwrap_or(u8::MAX),
             color: RawBody::color(rgb[0], rgb[1], rgb[2])?,
         };
-        self.field.add(source).map(|i| i as u32).map_err(|e| js(e.0))
+        self.field.add(source).map(|i| i as u32).map_err(|e| js(e.to_string()))
     }
 
     fn kernel(code: f64) -> Result<Kernel, JsError> {
@@ -133,8 +133,8 @@ impl RawBody {
     /// The document's parse or binding error, e.g. "source 3: bone hip–toe does not exist".
     #[wasm_bindgen(js_name = fromDoc)]
     pub fn from_doc(doc_json: &str, joint_names: Vec<String>, bones: &[u32], rest_positions: &[f32], max_vertices: f64, max_triangles: f64) -> Result<RawBody, JsError> {
-        let doc = BodyDoc::from_json(doc_json).map_err(|e| js(e.0))?;
-        let (field, binding) = doc.bind(&joint_names, bones, rest_positions).map_err(|e| js(e.0))?;
+        let doc = BodyDoc::from_json(doc_json).map_err(|e| js(e.to_string()))?;
+        let (field, binding) = doc.bind(&joint_names, bones, rest_positions).map_err(|e| js(e.to_string()))?;
         let mut body = RawBody::with_field(field, max_vertices, max_triangles)?;
         if !(doc.iso.is_finite() && doc.iso > 0.0) {
             return Err(js(format!("body document: iso must be a positive finite number, got {}", doc.iso)));
@@ -180,7 +180,7 @@ impl RawBody {
     pub fn add_group(&mut self, name: &str, r: f32, g: f32, b: f32) -> Result<u32, JsError> {
         self.idle()?;
         let c = RawBody::color(r, g, b)?.unwrap_or(crate::field::DEFAULT_COLOR);
-        self.field.add_group(name, c).map(u32::from).map_err(|e| js(e.0))
+        self.field.add_group(name, c).map(u32::from).map_err(|e| js(e.to_string()))
     }
 
     /// Makes groups `a` and `b` blend (sum) with each other.
@@ -189,7 +189,7 @@ impl RawBody {
         self.idle()?;
         let (a, b) = (super::whole("group", a, u32::MAX)?, super::whole("group", b, u32::MAX)?);
         let (a, b) = (u8::try_from(a).unwrap_or(u8::MAX), u8::try_from(b).unwrap_or(u8::MAX));
-        self.field.set_blend(a, b).map_err(|e| js(e.0))
+        self.field.set_blend(a, b).map_err(|e| js(e.to_string()))
     }
 
     /// The index of a group by name, or -1.
@@ -245,7 +245,7 @@ impl RawBody {
     pub fn place_from_pose(&mut self) -> Result<(), JsError> {
         self.idle()?;
         let binding = self.binding.as_ref().ok_or_else(|| js("this body is not bound to a rig (use Body.forRig)"))?;
-        binding.place(&mut self.field, &self.pose_positions, &self.pose_rotations).map_err(|e| js(e.0))
+        binding.place(&mut self.field, &self.pose_positions, &self.pose_rotations).map_err(|e| js(e.to_string()))
     }
 
     /// Moves the bound sources to a pose given as arrays (copied in by wasm-bindgen).
@@ -255,7 +255,7 @@ impl RawBody {
     pub fn place(&mut self, positions: &[f32], rotations: &[f32]) -> Result<(), JsError> {
         self.idle()?;
         let binding = self.binding.as_ref().ok_or_else(|| js("this body is not bound to a rig (use Body.forRig)"))?;
-        binding.place(&mut self.field, positions, rotations).map_err(|e| js(e.0))?;
+        binding.place(&mut self.field, positions, rotations).map_err(|e| js(e.to_string()))?;
         self.pose_positions.copy_from_slice(positions);
         self.pose_rotations.copy_from_slice(rotations);
         Ok(())

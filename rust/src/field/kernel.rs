@@ -357,4 +357,35 @@ mod tests {
         assert_eq!(Kernel::from_code(2), Some(Kernel::Three));
         assert_eq!(Kernel::from_code(3), None);
     }
+
+    /// The 4-lane laws compute the scalar kernel's quantities (to rounding: their operation
+    /// orders differ, see [`KernelLaw`]).
+    #[test]
+    fn lane_laws_match_the_scalar_kernels() {
+        fn check<L: KernelLaw>(p: &Profile) {
+            let c = KernelLanes::new(p);
+            for d2 in [0.0001f32, 0.01, 0.05, 0.2, 0.6, 3.0] {
+                let (v, s) = p.value_slope(d2);
+                let lanes = |x: F4| {
+                    let mut o = [0.0; 4];
+                    x.store(&mut o);
+                    o[0]
+                };
+                let d = F4::splat(d2);
+                let (lv, ls) = L::value_slope(&c, d);
+                let close = |a: f32, b: f32| (a - b).abs() <= 1e-5 * b.abs() + 1e-7;
+                assert!(close(lanes(L::value(&c, d)), p.value(d2)) && close(lanes(lv), v), "{:?} value at d² {d2}", L::KERNEL);
+                assert!(close(lanes(L::slope(&c, d)), 2.0 * s) && close(lanes(ls), s), "{:?} slope at d² {d2}", L::KERNEL);
+            }
+        }
+        for strength in [0.8, -1.3] {
+            check::<PolynomialLaw>(&Profile::new(Kernel::Polynomial, strength, 0.7, 0.0));
+            check::<InverseSquareLaw>(&Profile::new(Kernel::InverseSquare, strength, 0.7, 0.0));
+            check::<ThreeLaw>(&Profile::new(Kernel::Three, strength, 0.0, 2.0));
+        }
+        let p = Profile::new(Kernel::Three, 0.5, 0.0, 2.0);
+        let mut o = [0.0; 4];
+        ThreeLaw::magnitude(&KernelLanes::new(&p), F4::splat(0.1)).store(&mut o);
+        assert_eq!(o[0], p.value(0.1), "a positive source's magnitude is its value");
+    }
 }

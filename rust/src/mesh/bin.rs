@@ -87,3 +87,26 @@ impl Bins {
         self.start[b + 1] != self.start[b]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sources_land_in_the_bricks_their_support_touches() {
+        let grid = Grid { origin: Vec3::ZERO, h: 0.1, cells: [21; 3], bricks: [3; 3] };
+        // Inside brick (0, 0, 0) only (with the one-cell margin); across bricks x 1–2 at y, z 2.
+        let support = [(Vec3::splat(0.2), Vec3::splat(0.4)), (Vec3::new(0.9, 1.6, 1.6), Vec3::new(1.9, 1.9, 1.9)), (Vec3::splat(5.0), Vec3::splat(6.0))];
+        let mut bins = Bins::default();
+        bins.sort(&support, &grid);
+        let at = |i: usize, j: usize, k: usize| i + 3 * (j + 3 * k);
+        let sources = |b: usize| &bins.list[bins.start[b] as usize..bins.start[b + 1] as usize];
+        assert_eq!(sources(at(0, 0, 0)), &[0]);
+        assert_eq!(sources(at(1, 2, 2)), &[1]);
+        assert_eq!(sources(at(2, 2, 2)), &[1]);
+        assert_eq!(sources(at(0, 2, 2)), &[] as &[u32]);
+        assert!(!bins.touched(at(1, 1, 1)));
+        assert_eq!(bins.list.len(), 3, "the source outside the grid is in no brick");
+        assert_eq!(bins.range[2], [1, 0, 1, 0, 1, 0]);
+    }
+}

@@ -102,3 +102,32 @@ impl Grid {
         Ok(Some(Grid { origin, h, cells, bricks }))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::Source;
+
+    #[test]
+    fn cell_size_grids_are_anchored_at_multiples_of_the_cell_and_padded() {
+        let mut field = Field::new();
+        field.add(Source::ball(Vec3::new(0.33, 0.0, 0.0), 1.0, 0.5)).unwrap();
+        let support: Vec<_> = field.sources().iter().map(|s| s.support_bounds()).collect();
+        let grid = Grid::derive(&field, &support, &MeshSettings::new(0.5, Resolution::CellSize(0.1))).unwrap().unwrap();
+        // Support x in [−0.17, 0.83]: floor −0.2 − 0.1, ceil 0.9 + 0.1.
+        assert!((grid.origin.x + 0.3).abs() < 1e-6, "{}", grid.origin);
+        assert_eq!(grid.cells, [13, 12, 12]);
+        assert_eq!(grid.bricks, [2, 2, 2]);
+    }
+
+    #[test]
+    fn too_fine_a_grid_is_refused_with_the_axis() {
+        let mut field = Field::new();
+        field.add(Source::ball(Vec3::ZERO, 1.0, 1.0)).unwrap();
+        let support: Vec<_> = field.sources().iter().map(|s| s.support_bounds()).collect();
+        let e = Grid::derive(&field, &support, &MeshSettings::new(0.5, Resolution::CellSize(1e-3))).unwrap_err();
+        assert_eq!(e.to_string(), "the grid would need 2002 cells along x (at most 1024); use a larger cell size or a smaller resolution");
+        let empty = Field::new();
+        assert!(Grid::derive(&empty, &[], &MeshSettings::new(0.5, Resolution::Cells(10))).unwrap().is_none());
+    }
+}

@@ -118,3 +118,19 @@ pub struct MeshStats {
     /// the replaced copies stay in the buffers, unused).
     pub seam_welds: usize,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_settings_are_refused_with_what_to_change() {
+        let msg = |s: MeshSettings| s.validate().unwrap_err().to_string();
+        assert_eq!(msg(MeshSettings::new(-1.0, Resolution::Cells(10))), "iso must be a positive finite number, got -1");
+        assert_eq!(msg(MeshSettings::new(0.5, Resolution::Cells(0))), "resolution must be between 1 and 1024 cells, got 0");
+        assert_eq!(msg(MeshSettings::new(0.5, Resolution::CellSize(f32::NAN))), "cell size must be a positive finite number of metres, got NaN");
+        let boxed = MeshSettings { bounds: Some((Vec3::ONE, Vec3::ZERO)), ..MeshSettings::new(0.5, Resolution::Cells(10)) };
+        assert_eq!(msg(boxed), "box min [1, 1, 1] must be below max [0, 0, 0], finite");
+        assert_eq!(MeshBuffers::new(0, 10).unwrap_err().to_string(), "vertex capacity must be between 1 and 16777216, got 0");
+    }
+}

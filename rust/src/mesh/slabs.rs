@@ -141,7 +141,7 @@ impl SlabSeam {
             }
         }
         // Lower y faces of the first row, when it does not start a layer.
-        if r0 % nby != 0 {
+        if !r0.is_multiple_of(nby) {
             for bi in 0..nbx {
                 if self.y_frame.get(bi) != Some(&frame) {
                     continue;
@@ -199,5 +199,32 @@ pub(super) fn record(brick: &BrickScratch, seams: Seams, layers: usize, (cells_x
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cut_covers_every_row_once_with_at_least_a_layer_per_slab() {
+        // 4 layers of 3 rows; the work sits in the last two layers.
+        let weights = [0, 0, 0, 0, 0, 0, 5, 5, 5, 5, 5, 5];
+        for n in 1..=4 {
+            let mut slabs = vec![(0, 0); n];
+            cut(&weights, 3, &mut slabs);
+            assert_eq!(slabs[0].0, 0);
+            assert_eq!(slabs[n - 1].1, weights.len());
+            for p in 0..n {
+                assert!(slabs[p].1 - slabs[p].0 >= 3, "slab {p} of {n}: {slabs:?}");
+                if p > 0 {
+                    assert_eq!(slabs[p].0, slabs[p - 1].1);
+                }
+            }
+        }
+        let mut two = [(0, 0); 2];
+        cut(&weights, 3, &mut two);
+        // Half the work (15 of 30) below the cut.
+        assert_eq!(two, [(0, 9), (9, 12)]);
     }
 }

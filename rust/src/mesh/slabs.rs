@@ -167,7 +167,7 @@ impl SlabSeam {
 /// x-point bits `points_x`, row bits `rows_in` / `rows_y` as in the vertex walk; `layers`:
 /// the brick's cells along z).
 #[inline(always)]
-pub(super) fn record(brick: &BrickScratch, seams: Seams, layers: usize, (cells_x, points_x, rows_in, rows_y): (u64, u64, u64, u64)) {
+pub(super) fn record_seams(brick: &BrickScratch, seams: Seams, layers: usize, (cells_x, points_x, rows_in, rows_y): (u64, u64, u64, u64)) {
     if let Some(seam) = seams.z {
         // The vertices on the lower z face (x and y edges of layer 0), for the weld with the
         // slab below (the brick below ran on another part).

@@ -8,7 +8,7 @@ use super::faces::{Faces, Lower};
 use super::grid::{LAYER, SIDE, STEP};
 use super::brick_sources::VertexCtx;
 use super::normals::{flat_code, normal_color};
-use super::slabs::{record, Seams};
+use super::slabs::{record_seams, Seams};
 use glam::Vec3;
 
 /// Interpolation parameters are kept this far from the corners so no triangle collapses.
@@ -68,7 +68,7 @@ pub(super) fn make_vertices(ctx: &VertexCtx, ncell: [usize; 3], lower: Lower, br
         // Some crossed edges have no vertex: record no seam (its triangles are dropped).
         return false;
     }
-    record(brick, seam, ncell[2], (cells_x, points_x, rows_in, rows_y));
+    record_seams(brick, seam, ncell[2], (cells_x, points_x, rows_in, rows_y));
     true
 }
 

@@ -12,6 +12,8 @@ export default defineConfig({
           include: ['tests/unit/**/*.test.ts'],
           environment: 'node',
           testTimeout: 60_000,
+          // Prints any opt-out (SKEG_NO_THREADS=1) at the top of the run.
+          globalSetup: ['tests/support/run-banner.ts'],
         },
       },
       {

@@ -8,7 +8,11 @@ NIGHTLY_RUSTC="rustc 1.97.0-nightly (e50aa6fba 2026-05-19)"
 # Sets NIGHTLY to an installed toolchain of the pinned version, if any.
 nightly_find() {
   NIGHTLY=""
+  local installed
+  installed=$(rustup toolchain list 2>/dev/null || true)
   for t in "$NIGHTLY_PINNED" nightly; do
+    # Listed first: `rustup run` of a toolchain that is not installed is slow to fail.
+    grep -q "^$t-" <<<"$installed" || continue
     if [ "$(rustup run "$t" rustc -V 2>/dev/null)" = "$NIGHTLY_RUSTC" ]; then
       NIGHTLY=$t
       return 0

@@ -3,8 +3,10 @@
 # present. Idempotent. Called by the npm scripts (prestart, pretest, prebench, build).
 #   scripts/setup.sh            Rust wasm32 target, wasm-pack, wasm-bindgen-cli (pinned), and
 #                               the pinned nightly with rust-src for the threaded build
-#                               (optional: warns when it cannot be installed)
+#                               (warns when it cannot be installed: the threaded build, and so
+#                               npm test, then fails unless SKEG_NO_THREADS=1 opts out)
 #   scripts/setup.sh --browser  the same, plus a Chromium for the browser tests
+# Each check is a version query (~0.1 s in all when everything is present).
 # Versions are pinned here and must match rust/Cargo.toml (wasm-bindgen "=0.2.130").
 set -euo pipefail
 
@@ -42,10 +44,13 @@ else
   cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
 fi
 
-# The threaded build's nightly (scripts/nightly.sh): optional, so a failure here warns and
-# the rest goes on (the threaded build is then skipped, and its tests say so).
+# The threaded build's nightly (scripts/nightly.sh). `npm start` does not need it, so a
+# failure here only warns; scripts/build-threads.sh then fails pretest and prebench, unless
+# SKEG_NO_THREADS=1 says to go without it.
 source "$(dirname "$0")/nightly.sh"
-if nightly_ready; then
+if [ "${SKEG_NO_THREADS:-}" = 1 ]; then
+  say "SKEG_NO_THREADS=1: no nightly for the threaded build (its tests are skipped)"
+elif nightly_ready; then
   say "$NIGHTLY (threaded build) with rust-src and wasm32: present"
 else
   if ! nightly_find; then
@@ -57,7 +62,11 @@ else
     rustup component add rust-src --toolchain "$NIGHTLY" || true
     rustup target add wasm32-unknown-unknown --toolchain "$NIGHTLY" || true
   fi
-  nightly_ready && say "$NIGHTLY (threaded build): ready" || say "warning: no threaded build: $NIGHTLY_MISSING"
+  if nightly_ready; then
+    say "$NIGHTLY (threaded build): ready"
+  else
+    say "warning: $NIGHTLY_MISSING: the threaded build (npm test, npm run bench) will fail; set SKEG_NO_THREADS=1 to go without it"
+  fi
 fi
 
 if [ "${1:-}" = "--browser" ]; then

@@ -117,7 +117,9 @@ fn relative(rig: &Rig) -> Vec<DQuat> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 32, max_shrink_iters: 200, .. ProptestConfig::default() })]
+    // A failing case is saved beside this file (tests/<name>.proptest-regressions: commit it)
+    // and replayed first; the default place needs a lib.rs, which tests/ has not.
+    #![proptest_config(ProptestConfig { cases: 32, max_shrink_iters: 200, failure_persistence: Some(Box::new(prop::test_runner::FileFailurePersistence::WithSource("proptest-regressions"))), .. ProptestConfig::default() })]
 
     #[test]
     fn a_thousand_steps_keep_the_skeleton_sound(t in tree(200, false), specs in goals(), root in 0.0..1.0f64) {

@@ -27,7 +27,8 @@ function worstBone(page: Page): Promise<number> {
 describe('the app under abuse', () => {
   it('takes 100 presses of Space in one second and ends standing on its rails', async () => {
     const page = await open();
-    for (let k = 0; k < 100; k++) {
+    const presses = 100;
+    for (let k = 0; k < presses; k++) {
       await page.keyboard.press('Space');
       await page.waitForTimeout(10);
     }
@@ -35,7 +36,10 @@ describe('the app under abuse', () => {
     const s = await page.evaluate(() => window.skeg!.viewer.character!.state()!);
     expect(s.steps).toBeGreaterThanOrEqual(2);
     expect(s.pending).toBe(0);
-    expect(s.steps + s.dropped).toBeGreaterThan(50); // presses were taken or counted, none lost silently
+    // Each press is counted once (Gait::walk in rust/src/gait.rs): it starts a step when
+    // standing, is queued when none is (a queued press becomes a step when the current one
+    // ends), or is dropped. Standing, nothing queued: every press is a step or a drop.
+    expect(s.steps + s.pending + s.dropped).toBe(presses);
     expect(s.maxRailError).toBeLessThan(1e-4);
     expect(s.maxDip).toBeLessThan(2e-4);
     expect(await worstBone(page)).toBeLessThan(1e-5);

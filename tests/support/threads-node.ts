@@ -36,7 +36,17 @@ export interface ThreadedSkeg {
   memory: WebAssembly.Memory;
 }
 
-/** True when the threaded build is there (the nightly toolchain may be missing). */
+/**
+ * True when the run opted out of the threaded build (`SKEG_NO_THREADS=1`: a machine without
+ * the pinned nightly). Its tests are then skipped, and the run says so at its top
+ * (tests/support/run-banner.ts); otherwise a missing threaded build fails them.
+ */
+export const NO_THREADS = process.env.SKEG_NO_THREADS === '1';
+
+/** What to do when the threaded build is missing. */
+export const NO_THREADS_HINT = 'run npm run build:wasm:threads (it needs the pinned nightly: npm run setup), or set SKEG_NO_THREADS=1 to skip the threaded tests';
+
+/** True when the threaded build is there. */
 export function threadedBuilt(): boolean {
   return existsSync(`${THREADS_DIR}skeg_bg.wasm`);
 }
@@ -82,7 +92,7 @@ export class MeshPool {
    */
   static async start(workers: number, { spinMs = 0, slabs = 1 + workers }: { spinMs?: number; slabs?: number } = {}): Promise<MeshPool> {
     if (!(Number.isInteger(slabs) && slabs >= 1 && slabs <= 4)) throw new Error(`slabs must be 1 … 4, got ${slabs}`);
-    if (!threadedBuilt()) throw new Error(`no threaded build in ${THREADS_DIR}: run npm run build:wasm:threads`);
+    if (!threadedBuilt()) throw new Error(`no threaded build in ${THREADS_DIR}: ${NO_THREADS_HINT}`);
     const { glue, module, memory } = await loadThreaded();
     // 8 words per worker: wake, jobs address, slab count, done, go, µs; then the next slab
     // to take (see mesh-worker.mjs).

@@ -7,7 +7,7 @@ import { meshPart, RawBody } from '../../rust/pkg/skeg.js';
 import { ballAt, ISO, strengthFor, SUBTRACT } from '../../bench/scene.js';
 import { loadSkeg } from '../support/wasm-node.js';
 import { wasmMemory } from '../../web/src/wasm.js';
-import { MeshPool, threadedBuilt, THREADS_DIR, type ThreadedRawBody } from '../support/threads-node.js';
+import { MeshPool, NO_THREADS, NO_THREADS_HINT, threadedBuilt, THREADS_DIR, type ThreadedRawBody } from '../support/threads-node.js';
 
 beforeAll(loadSkeg);
 
@@ -94,13 +94,22 @@ describe('a frame made in parts on one thread (default build)', () => {
   });
 });
 
-describe.skipIf(!threadedBuilt())('a frame made on two threads (threaded build)', () => {
+// Skipped only on the explicit opt-out (printed at the top of the run); a missing or broken
+// threaded build fails here instead.
+describe.skipIf(NO_THREADS)('a frame made on two threads (threaded build)', () => {
   let pool: MeshPool;
   beforeAll(async () => {
+    // Throws when the build is missing ("no threaded build in …: run …"): every test below fails.
     pool = await MeshPool.start(1);
   });
   afterAll(async () => {
     await pool?.close();
+  });
+
+  it('is built, on a shared memory, with simd128', () => {
+    expect(threadedBuilt(), `no threaded build in ${THREADS_DIR}: ${NO_THREADS_HINT}`).toBe(true);
+    expect(pool.skeg.memory.buffer).toBeInstanceOf(SharedArrayBuffer);
+    expect(pool.skeg.RawBody.simd()).toBe(true);
   });
 
   it('equals the one-thread mesh, frame after frame, at 64³ and 128³', () => {
@@ -174,8 +183,3 @@ describe.skipIf(!threadedBuilt())('a frame made on two threads (threaded build)'
     body.free();
   });
 });
-
-if (!threadedBuilt()) {
-  // Visible in the run's output: the threaded tests above did not run.
-  console.warn(`threads.test.ts: no threaded build in ${THREADS_DIR} (no nightly toolchain?): its tests are skipped`);
-}

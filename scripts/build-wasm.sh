@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# A wasm-pack build of the crate (--target web, out-name skeg), skipped when its stamp says
+# nothing changed (scripts/wasm-stamp.sh): `npm start` and `npm test` on a warm tree then
+# spend no time on wasm-bindgen and wasm-opt.
+#   scripts/build-wasm.sh OUT_DIR --release|--dev [-- CARGO_ARGS…]
+#   OUT_DIR: relative to rust/ (as wasm-pack's --out-dir) or absolute.
+# Used by npm run build:wasm (pkg --release), build:wasm:dev (pkg --dev -- --features
+# panic-hook) and bench/build-nosimd.sh. SKEG_WASM_FORCE=1 builds even when up to date.
+# Prints "[wasm] up to date (DIR)" or "[wasm] building DIR (why)".
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/wasm-stamp.sh
+
+[ $# -ge 2 ] || { echo "usage: scripts/build-wasm.sh OUT_DIR --release|--dev [-- CARGO_ARGS…]" >&2; exit 2; }
+out=$1
+profile=$2
+shift 2
+case $profile in --release | --dev | --profiling) ;; *) echo "[wasm] unknown profile '$profile'" >&2; exit 2 ;; esac
+if [ $# -gt 0 ]; then
+  [ "$1" = "--" ] || { echo "[wasm] expected -- before the cargo arguments, got '$1'" >&2; exit 2; }
+  shift
+fi
+case $out in /*) dir=$out ;; *) dir=rust/$out ;; esac
+
+args=(build rust --target web "$profile" --out-dir "$out" --out-name skeg --no-pack)
+if [ $# -gt 0 ]; then args+=(-- "$@"); fi
+inputs=$(wasm_inputs "wasm-pack ${args[*]}" "$(cd rust && rustc -V)" "$(tool_version wasm-pack)" \
+  "$(tool_version wasm-bindgen)" "$(tool_version wasm-opt)")
+
+why=$(wasm_stale "$dir" "$inputs")
+[ "${SKEG_WASM_FORCE:-}" = 1 ] && why="SKEG_WASM_FORCE=1"
+if [ -z "$why" ]; then
+  echo "[wasm] up to date ($dir)"
+  exit 0
+fi
+echo "[wasm] building $dir ($why): wasm-pack ${args[*]}"
+start=$(date +%s)
+wasm_unstamp "$dir"
+wasm-pack "${args[@]}"
+wasm_stamp "$dir" "$inputs"
+echo "[wasm] built $dir in $(( $(date +%s) - start )) s ($(wc -c <"$dir/skeg_bg.wasm") bytes)"

@@ -2,16 +2,18 @@
 # A wasm-pack build of the crate (--target web, out-name skeg), skipped when its stamp says
 # nothing changed (scripts/wasm-stamp.sh): `npm start` and `npm test` on a warm tree then
 # spend no time on wasm-bindgen and wasm-opt.
-#   scripts/build-wasm.sh OUT_DIR --release|--dev [-- CARGO_ARGS…]
-#   OUT_DIR: relative to rust/ (as wasm-pack's --out-dir) or absolute.
-# Used by npm run build:wasm (pkg --release), build:wasm:dev (pkg --dev -- --features
-# panic-hook) and bench/build-nosimd.sh. SKEG_WASM_FORCE=1 builds even when up to date.
+#   scripts/build-wasm.sh [OUT_DIR --release|--dev [-- CARGO_ARGS…]]
+#   OUT_DIR: relative to rust/ (as wasm-pack's --out-dir) or absolute; no arguments: the
+#   release build into rust/pkg (npm run build:wasm, prestart).
+# Also used by build:wasm:dev (pkg --dev -- --features panic-hook) and bench/build-nosimd.sh.
+# SKEG_WASM_FORCE=1 builds even when up to date.
 # Prints "[wasm] up to date (DIR)" or "[wasm] building DIR (why)".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/wasm-stamp.sh
 
-[ $# -ge 2 ] || { echo "usage: scripts/build-wasm.sh OUT_DIR --release|--dev [-- CARGO_ARGS…]" >&2; exit 2; }
+[ $# -gt 0 ] || set -- pkg --release
+[ $# -ge 2 ] || { echo "usage: scripts/build-wasm.sh [OUT_DIR --release|--dev [-- CARGO_ARGS…]]" >&2; exit 2; }
 out=$1
 profile=$2
 shift 2

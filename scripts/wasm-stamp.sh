@@ -13,7 +13,15 @@ STAMP_NAME=.skeg-stamp
 
 # The version line of a tool on PATH, or "none".
 tool_version() {
-  if command -v "$1" >/dev/null; then "$1" --version 2>&1 | head -n 1; else echo "$1: none"; fi
+  local path
+  path=$(command -v "$1") || { echo "$1: none"; return 0; }
+  path=$(readlink -f "$path")
+  case $path in
+    # The npm package binaryen's tools are 10 MB scripts that take ~0.6 s to start: the
+    # package's version names them.
+    */node_modules/binaryen/bin/*) echo "$1: npm binaryen $(grep -m 1 '"version"' "${path%/bin/*}/package.json")" ;;
+    *) "$1" --version 2>&1 | head -n 1 ;;
+  esac
 }
 
 # A hash of the crate's sources and config, the build scripts, the compile environment and

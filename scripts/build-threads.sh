@@ -13,6 +13,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/nightly.sh
 source scripts/wasm-stamp.sh
+# wasm-opt from the npm package binaryen (TOOLCHAIN.md), in or out of an npm script.
+export PATH="$PWD/node_modules/.bin:$PATH"
 OUT=rust/pkg-threads
 
 if [ "${SKEG_NO_THREADS:-}" = 1 ]; then

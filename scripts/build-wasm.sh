@@ -11,6 +11,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/wasm-stamp.sh
+# wasm-opt from the npm package binaryen (TOOLCHAIN.md), in or out of an npm script.
+export PATH="$PWD/node_modules/.bin:$PATH"
 
 [ $# -gt 0 ] || set -- pkg --release
 [ $# -ge 2 ] || { echo "usage: scripts/build-wasm.sh [OUT_DIR --release|--dev [-- CARGO_ARGS…]]" >&2; exit 2; }

@@ -38,15 +38,7 @@ OPT=(-O3 --enable-threads --enable-simd --enable-bulk-memory --enable-nontrappin
 
 inputs=$(wasm_inputs "threads $FLAGS" "wasm-opt ${OPT[*]}" "$(rustup run "$NIGHTLY" rustc -V)" \
   "$(tool_version wasm-bindgen)" "$(tool_version wasm-opt)")
-why=$(wasm_stale "$OUT" "$inputs")
-[ "${SKEG_WASM_FORCE:-}" = 1 ] && why="SKEG_WASM_FORCE=1"
-if [ -z "$why" ]; then
-  echo "[build-threads] up to date ($OUT)"
-  exit 0
-fi
-echo "[build-threads] building $OUT ($why) with $NIGHTLY"
-start=$(date +%s)
-wasm_unstamp "$OUT"
+if wasm_skip build-threads "$OUT" "$inputs" "$NIGHTLY"; then exit 0; fi
 # Its own target dir: different flags would otherwise rebuild the default build each time.
 RUSTFLAGS="$FLAGS" cargo "+$NIGHTLY" build --manifest-path rust/Cargo.toml --release --target wasm32-unknown-unknown \
   --target-dir rust/target/threads -Z build-std=panic_abort,std
@@ -56,5 +48,4 @@ wasm-bindgen --target web --out-dir "$OUT" --out-name skeg "$WASM"
 if command -v wasm-opt >/dev/null; then
   wasm-opt "${OPT[@]}" "$OUT/skeg_bg.wasm" -o "$OUT/skeg_bg.wasm"
 fi
-wasm_stamp "$OUT" "$inputs"
-echo "[build-threads] built $OUT in $(( $(date +%s) - start )) s ($(wc -c < "$OUT/skeg_bg.wasm") bytes)"
+wasm_built build-threads "$OUT" "$inputs"

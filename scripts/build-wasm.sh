@@ -31,15 +31,6 @@ if [ $# -gt 0 ]; then args+=(-- "$@"); fi
 inputs=$(wasm_inputs "wasm-pack ${args[*]}" "$(cd rust && rustc -V)" "$(tool_version wasm-pack)" \
   "$(tool_version wasm-bindgen)" "$(tool_version wasm-opt)")
 
-why=$(wasm_stale "$dir" "$inputs")
-[ "${SKEG_WASM_FORCE:-}" = 1 ] && why="SKEG_WASM_FORCE=1"
-if [ -z "$why" ]; then
-  echo "[wasm] up to date ($dir)"
-  exit 0
-fi
-echo "[wasm] building $dir ($why): wasm-pack ${args[*]}"
-start=$(date +%s)
-wasm_unstamp "$dir"
+if wasm_skip wasm "$dir" "$inputs" "wasm-pack ${args[*]}"; then exit 0; fi
 wasm-pack "${args[@]}"
-wasm_stamp "$dir" "$inputs"
-echo "[wasm] built $dir in $(( $(date +%s) - start )) s ($(wc -c <"$dir/skeg_bg.wasm") bytes)"
+wasm_built wasm "$dir" "$inputs"

@@ -56,12 +56,25 @@ wasm_stale() {
   if [ "$(sed -n 2p "$stamp")" != "$out" ]; then echo "output files changed since the last build"; fi
 }
 
-# Removes the stamp of folder $1 (before a build: a build that fails leaves none).
-wasm_unstamp() {
-  rm -f "$1/$STAMP_NAME"
+# True, after "[$1] up to date ($2)", when the build into folder $2 with inputs hash $3 can
+# be skipped (SKEG_WASM_FORCE=1: never). Otherwise prints "[$1] building $2 (why)", then $4,
+# and removes the stamp, so that a build that fails leaves none.
+wasm_skip() {
+  local why
+  why=$(wasm_stale "$2" "$3")
+  if [ "${SKEG_WASM_FORCE:-}" = 1 ]; then why="SKEG_WASM_FORCE=1"; fi
+  if [ -z "$why" ]; then
+    echo "[$1] up to date ($2)"
+    return 0
+  fi
+  echo "[$1] building $2 ($why)${4:+: $4}"
+  WASM_BUILD_START=$(date +%s)
+  rm -f "$2/$STAMP_NAME"
+  return 1
 }
 
-# Writes the stamp of folder $1 after a successful build with inputs hash $2.
-wasm_stamp() {
-  printf '%s\n%s\n' "$2" "$(wasm_outputs "$1")" >"$1/$STAMP_NAME"
+# After a successful build into folder $2 with inputs hash $3: writes its stamp and says so.
+wasm_built() {
+  printf '%s\n%s\n' "$3" "$(wasm_outputs "$2")" >"$2/$STAMP_NAME"
+  echo "[$1] built $2 in $(($(date +%s) - WASM_BUILD_START)) s ($(wc -c <"$2/skeg_bg.wasm") bytes)"
 }

@@ -2,11 +2,12 @@
 // Khronos' glTF-Validator (0 errors, 0 warnings) and three.js GLTFLoader + AnimationMixer,
 // which must put every joint where Skeg put it at every sampled frame (within 1 mm).
 import { readFileSync } from 'node:fs';
-import { AnimationMixer, LoopOnce, Vector3 } from 'three';
+import { AnimationMixer, LoopOnce, Vector3, type Object3D, type SkinnedMesh } from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Character } from '../../web/src/character.js';
-import { skinnedGlb, type ExportMesh } from '../../web/src/io/skinned-gltf.js';
+import { skinnedGlb } from '../../web/src/io/skinned-gltf.js';
+import { restBodyMesh } from '../../web/src/io/skinned-body.js';
 import { planNodes } from '../../web/src/io/node-plan.js';
 import { loadSkeg } from '../support/wasm-node.js';
 import { validateGltf } from '../support/gltf-check.js';
@@ -35,26 +36,41 @@ async function playbackError(glb: Uint8Array, rec: Recording, joints: readonly s
   return worst;
 }
 
-/** Test input for the writer only (the product's weights come from the field): each vertex to its nearest bone. */
-function nearestBoneWeights(c: Character): ExportMesh {
-  const { vertices, triangles } = c.polygonize();
-  const positions = c.body.positions().slice(0, 3 * vertices);
-  const rest = c.rig.restPositions();
-  const bones = c.rig.bones();
-  const joints = new Uint16Array((positions.length / 3) * 4);
-  const weights = new Float32Array(joints.length);
-  for (let v = 0; 3 * v < positions.length; v++) {
-    let best = 0;
-    let bestD = Infinity;
-    for (let b = 0; 2 * b < bones.length; b++) {
-      const [a, e] = [bones[2 * b]!, bones[2 * b + 1]!];
-      const d = Math.hypot(positions[3 * v]! - (rest[3 * a]! + rest[3 * e]!) / 2, positions[3 * v + 1]! - (rest[3 * a + 1]! + rest[3 * e + 1]!) / 2, positions[3 * v + 2]! - (rest[3 * a + 2]! + rest[3 * e + 2]!) / 2);
-      if (d < bestD) [best, bestD] = [b, d];
-    }
-    joints[4 * v] = best;
-    weights[4 * v] = 1;
+/** Mean and largest distance from each point of `a` to the nearest vertex of `b` (a grid hash of b, cells of `h`). */
+function nearestDistances(a: ArrayLike<number>, b: ArrayLike<number>, h: number): { mean: number; max: number } {
+  const cells = new Map<string, number[]>();
+  const key = (x: number, y: number, z: number) => `${Math.floor(x / h)},${Math.floor(y / h)},${Math.floor(z / h)}`;
+  for (let i = 0; i < b.length; i += 3) {
+    const k = key(b[i]!, b[i + 1]!, b[i + 2]!);
+    (cells.get(k) ?? cells.set(k, []).get(k)!).push(i);
   }
-  return { positions, normals: c.body.normals().slice(0, 3 * vertices), colors: c.body.colors().slice(0, 3 * vertices), indices: c.body.indices().slice(0, 3 * triangles), joints, weights };
+  let sum = 0;
+  let max = 0;
+  for (let i = 0; i < a.length; i += 3) {
+    let best = Infinity;
+    for (let r = 1; best === Infinity && r < 50; r++) {
+      const [cx, cy, cz] = [Math.floor(a[i]! / h), Math.floor(a[i + 1]! / h), Math.floor(a[i + 2]! / h)];
+      for (let dx = -r; dx <= r; dx++) for (let dy = -r; dy <= r; dy++) for (let dz = -r; dz <= r; dz++) {
+        for (const j of cells.get(`${cx + dx},${cy + dy},${cz + dz}`) ?? []) best = Math.min(best, Math.hypot(a[i]! - b[j]!, a[i + 1]! - b[j + 1]!, a[i + 2]! - b[j + 2]!));
+      }
+    }
+    sum += best;
+    max = Math.max(max, best);
+  }
+  return { mean: sum / (a.length / 3), max };
+}
+
+/** Skinned vertex positions of every SkinnedMesh under `root` (world space, as three.js draws them). */
+function skinnedPositions(root: Object3D): Float32Array {
+  const out: number[] = [];
+  const v = new Vector3();
+  root.updateMatrixWorld(true);
+  root.traverse((o) => {
+    const mesh = o as SkinnedMesh;
+    if (!mesh.isSkinnedMesh) return;
+    for (let i = 0; i < mesh.geometry.getAttribute('position').count; i++) out.push(...mesh.getVertexPosition(i, v).applyMatrix4(mesh.matrixWorld).toArray());
+  });
+  return Float32Array.from(out);
 }
 
 beforeAll(loadSkeg);
@@ -68,14 +84,25 @@ describe.each(['penguin', 'barbapapa', 'noseguy'])('%s as a skinned, animated gl
       if (f === 2) c.walk();
       c.tick(1 / FPS);
     });
-    const mesh = nearestBoneWeights(c);
+    const mesh = restBodyMesh(c.document)!;
     const glb = await skinnedGlb({ name, skeleton: skeletonOf(c), mesh, clips: [rec.clip] });
     const report = await validateGltf(glb);
     expect(report.messages).toEqual([]);
     expect(report.errors + report.warnings).toBe(0);
     const error = await playbackError(glb, rec, c.rig.jointNames);
-    console.log(`${name}: ${rec.positions.length} frames, ${glb.byteLength} bytes, largest joint error in three.js ${(error * 1000).toFixed(4)} mm`);
     expect(error).toBeLessThan(1e-3);
+    // The skinned body at the last frame (three.js, on the GPU's formula) against Skeg's own
+    // body polygonised at that pose: how far each skinned vertex is from Skeg's surface.
+    const gltf = await new GLTFLoader().parseAsync(glb.slice().buffer, '');
+    const mixer = new AnimationMixer(gltf.scene);
+    mixer.clipAction(gltf.animations[0]!).setLoop(LoopOnce, 1).play().clampWhenFinished = true;
+    mixer.setTime((rec.positions.length - 1) / FPS);
+    const skinned = skinnedPositions(gltf.scene);
+    const { vertices } = c.polygonize();
+    const cell = c.body.gridStats().cellSize;
+    const gap = nearestDistances(skinned, c.body.positions().subarray(0, 3 * vertices), cell);
+    console.log(`${name}: ${rec.positions.length} frames, ${glb.byteLength} bytes, joints within ${(error * 1000).toFixed(4)} mm in three.js; skinned body at the last frame: ${mesh.positions.length / 3} vertices, mean ${(gap.mean * 1000).toFixed(2)} mm (${(gap.mean / cell).toFixed(2)} cell), max ${(gap.max * 1000).toFixed(1)} mm from Skeg's body at that pose`);
+    expect(gap.mean).toBeLessThan(cell);
     c.dispose();
   });
 });

@@ -307,6 +307,23 @@ export class Body {
     return this.indicesView.get();
   }
 
+  /**
+   * Skinning weights of the mesh made by the last `polygonize` (for a skinned export, not per
+   * frame): four bone indices per vertex in the rig's bone order, and their weights (summing to
+   * 1), from each source's contribution within the blend set that makes the surface there.
+   * Copies. Only for a body made from a document (`Body.forRig`).
+   * @throws Error for a body not bound to a rig
+   */
+  skinWeights(): { joints: Uint16Array; weights: Float32Array } {
+    const raw = this.live();
+    const n = raw.skinWeights();
+    const memory = wasmExports().memory.buffer;
+    return {
+      joints: new Uint16Array(memory, raw.skinJointsPtr(), 4 * n).slice(),
+      weights: new Float32Array(memory, raw.skinWeightsPtr(), 4 * n).slice(),
+    };
+  }
+
   /** Frees the WASM object; the instance is unusable afterwards. Safe to call twice. */
   dispose(): void {
     this.raw?.free();

@@ -272,6 +272,11 @@ impl Binding {
         self.bones
     }
 
+    /// The bone that moves source `i`, or None for a source fixed in model space (or not bound).
+    pub fn bone_of(&self, i: usize) -> Option<u32> {
+        self.entries.get(i).and_then(|e| e.bone)
+    }
+
     /// Number of bound sources.
     pub fn len(&self) -> usize {
         self.entries.len()

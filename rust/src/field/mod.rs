@@ -21,6 +21,7 @@ mod groups;
 mod kernel;
 pub mod lanes;
 mod sampling;
+pub mod skin;
 mod sources;
 
 pub use body::{BodyDoc, Binding};

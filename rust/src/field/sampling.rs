@@ -32,6 +32,16 @@ impl Field {
         acc.finish(self)
     }
 
+    /// The groups (a mask) of the blend set that makes the surface at `p`: the set whose summed
+    /// value is the largest there, as in [`Field::sample`]; 0 where no source reaches.
+    pub fn winning_set(&self, p: Vec3) -> u32 {
+        let mut acc = GroupSums::new();
+        for (i, s) in self.sources.iter().enumerate() {
+            acc.add(self, i, s, &s.profile(), p);
+        }
+        acc.best_set(self).0
+    }
+
     /// Like [`Field::sample`] over the sources whose indices are listed, with their profiles
     /// precomputed (`profiles[i]` for source i).
     pub fn sample_subset(&self, p: Vec3, list: &[u32], profiles: &[Profile]) -> Sample {
@@ -74,12 +84,10 @@ impl GroupSums {
         }
     }
 
+    /// The blend set (group mask, only groups present) whose summed value is the largest, and
+    /// that value; (0, -∞) when no source is present.
     #[inline]
-    fn finish(&self, field: &Field) -> Sample {
-        let mut best = Sample { value: 0.0, gradient: Vec3::ZERO, color: DEFAULT_COLOR, group: 0 };
-        if self.present == 0 {
-            return best;
-        }
+    fn best_set(&self, field: &Field) -> (u32, f32) {
         let mut best_value = f32::NEG_INFINITY;
         let mut best_mask = 0;
         for &set in &field.cliques {
@@ -99,6 +107,16 @@ impl GroupSums {
                 best_mask = mask;
             }
         }
+        (best_mask, best_value)
+    }
+
+    #[inline]
+    fn finish(&self, field: &Field) -> Sample {
+        let mut best = Sample { value: 0.0, gradient: Vec3::ZERO, color: DEFAULT_COLOR, group: 0 };
+        if self.present == 0 {
+            return best;
+        }
+        let (best_mask, best_value) = self.best_set(field);
         best.group = best_mask.trailing_zeros() as u8;
         let mask = best_mask;
         let (mut grad, mut w, mut c) = (Vec3::ZERO, 0.0, Vec3::ZERO);

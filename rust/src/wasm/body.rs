@@ -18,7 +18,7 @@ use wasm_bindgen::prelude::*;
 #[wasm_bindgen]
 pub struct RawBody {
     pub(super) field: Field,
-    binding: Option<Binding>,
+    pub(super) binding: Option<Binding>,
     pose_positions: Vec<f32>,
     pose_rotations: Vec<f32>,
     pub(super) mesher: Mesher,
@@ -31,6 +31,8 @@ pub struct RawBody {
     /// The jobs of a frame made in parts (see `polygonizeBegin`), taken by `meshPart`.
     pub(super) jobs: Option<Box<[Option<Job<'static>>; MAX_PARTS]>>,
     pub(super) started: bool,
+    /// Skinning weights of the mesh's vertices, made on request (`skinWeights`, for export).
+    pub(super) skin: super::body_skin::SkinBuffers,
 }
 
 impl RawBody {
@@ -53,6 +55,7 @@ impl RawBody {
             stats: MeshStats::default(),
             jobs: None,
             started: false,
+            skin: Default::default(),
         })
     }
 

@@ -41,6 +41,7 @@ macro_rules! buffer_views {
 
 mod body;
 mod body_parts;
+mod body_skin;
 mod error;
 mod gait;
 #[cfg(feature = "test-hooks")]

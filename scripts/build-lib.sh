@@ -6,9 +6,11 @@ cd "$(dirname "$0")/.."
 SKEG_LIB=module npx vite build -c vite.lib.config.ts --logLevel warn
 SKEG_LIB=standalone npx vite build -c vite.lib.config.ts --logLevel warn
 SKEG_LIB=inline npx vite build -c vite.lib.config.ts --logLevel warn
+# The `skeg` command line (bin/skeg.js), for Node.
+npx vite build -c vite.cli.config.ts --logLevel warn
 rm -rf dist-lib/types
 npx tsc -p tsconfig.lib.json
 # The declarations import the wasm-bindgen types by their repository path.
 mkdir -p dist-lib/types/rust/pkg
 cp rust/pkg/skeg.d.ts dist-lib/types/rust/pkg/skeg.d.ts
-echo "[build:lib] dist-lib/: $(cd dist-lib && ls -1 *.js *.wasm standalone/*.js inline/*.js | tr '\n' ' ')"
+echo "[build:lib] dist-lib/: $(cd dist-lib && ls -1 *.js *.wasm standalone/*.js inline/*.js cli/*.js | tr '\n' ' ')"

@@ -59,7 +59,7 @@ export default defineConfig({
     sourcemap: true,
     lib: { entry: entries[target]!, formats: ['es'] },
     rollupOptions: {
-      external: target === 'module' ? (id) => id === 'three' || id.startsWith('three/') : undefined,
+      external: target === 'module' ? (id) => id === 'three' || id.startsWith('three/') || id.startsWith('@gltf-transform/') : undefined,
       output: { chunkFileNames: '[name]-[hash].js' },
     },
   },

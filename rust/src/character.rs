@@ -24,6 +24,10 @@ pub struct CharacterDoc {
     /// The walk; a character without one can be posed but not walked.
     #[serde(default)]
     pub gait: Option<GaitDoc>,
+    /// For a character imported from a rigged glTF: which file, and the node names each joint
+    /// drives (kept for the web front end, not read here).
+    #[serde(default)]
+    pub gltf: Option<serde_json::Value>,
 }
 
 /// A lower module's error held without naming its type (the mesher's errors).

@@ -22,3 +22,16 @@ export { exportBodyGlb, bodyMesh, posedSkeleton, posedCharacter, toJsonText, typ
 export { planImport, applyImport, importFile, readImportFile, checkSkeletonShape, sameSkeleton, ImportError, MAX_IMPORT_BYTES, MAX_IMPORT_JOINTS, type ImportPlan, type ImportTarget } from './io/import.js';
 export { download, exportFileName, fileStamp, slug } from './io/download.js';
 export { PoseTimeline, type TimelineRig, type PlaybackOptions } from './anim/keyframes.js';
+export { parseKeyframesFile, keyframesFileText, type KeyframesFile } from './anim/keyframes-file.js';
+export { walkClip, keyframesClip, stillClip, sampleClip, exportSkeleton, DEFAULT_FPS, MAX_CLIP_FRAMES, type WalkClipOptions } from './anim/clips.js';
+export { planNodes, localRotation, type ExportSkeleton, type ExportClip, type NodePlan, type PlannedNode } from './io/node-plan.js';
+export { skinnedDocument, skinnedGlb, type SkinnedExport, type ExportMesh } from './io/skinned-gltf.js';
+export { restBodyMesh } from './io/skinned-body.js';
+export { bvhText, type BvhOptions } from './io/bvh.js';
+export { riggedGlb, type NodeClip, type RiggedExportReport } from './io/rigged-gltf.js';
+export { loadRiggedGltf, MAX_GLTF_BYTES, type RiggedGltf, type RiggedGltfOptions } from './gltf/load.js';
+export { rigFromSkins, gltfIdentities, SkinRigError, MERGE_FRACTION, type SkinRig, type SkinJoint, type NodeIdentity } from './gltf/skin-rig.js';
+export { SkinPoser } from './gltf/skin-pose.js';
+export { mapHumanoid, humanoidGait, poseRoot, nameParts, roleOf, type HumanoidMap, type NameParts, type Role, type Side } from './gltf/humanoid.js';
+export { importedCharacter, type ImportedCharacter, type GltfBinding } from './gltf/imported-character.js';
+export { GAIT_STATE, GAIT_JOINTS, SOLVER_SETTINGS, GRID_STATS, PART_RANGE, LIMITS } from './generated/layout.js';

@@ -1,30 +1,11 @@
 // Rigged glTF files made by others (../shared/assets: Fox.glb, RobotExpressive.glb) read by
 // three.js GLTFLoader in Node and turned into Skeg rigs that the real WASM solver accepts; bad
 // files give a message naming the file and the fault.
-import { readFileSync } from 'node:fs';
 import { Vector3 } from 'three';
-import { beforeAll, describe, expect, it, vi } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { Rig } from '../../web/src/rig.js';
-import { loadRiggedGltf, type RiggedGltf } from '../../web/src/gltf/load.js';
 import { loadSkeg } from '../support/wasm-node.js';
-
-const ASSETS = new URL('../../../shared/assets/', import.meta.url);
-
-function bytes(name: string): ArrayBuffer {
-  const b = readFileSync(new URL(name, ASSETS));
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
-}
-
-/** GLTFLoader in Node: it reads `self.URL` for embedded images; their decoding fails without a DOM (logged, not thrown). */
-async function load(data: ArrayBuffer, name: string): Promise<RiggedGltf> {
-  (globalThis as { self?: unknown }).self ??= globalThis;
-  const quiet = vi.spyOn(console, 'error').mockImplementation(() => {});
-  try {
-    return await loadRiggedGltf(data, name);
-  } finally {
-    quiet.mockRestore();
-  }
-}
+import { loadGltfBytes, assetBytes } from '../support/gltf-assets.js';
 
 const TRIANGLE = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
 
@@ -66,7 +47,7 @@ beforeAll(loadSkeg);
 
 describe('rigged glTF files made by others', () => {
   it('Fox.glb: 24 joint nodes become 23 joints (the zero-length root merged), named as in the file', async () => {
-    const { rig, gltf } = await load(bytes('Fox.glb'), 'Fox.glb');
+    const { rig, gltf } = await loadGltfBytes(assetBytes('Fox.glb'), 'Fox.glb');
     expect(rig.skins).toBe(1);
     expect(rig.joints).toHaveLength(23);
     expect(rig.skeleton.bones).toHaveLength(22);
@@ -79,7 +60,7 @@ describe('rigged glTF files made by others', () => {
   });
 
   it('RobotExpressive.glb: two skins over 14 meshes give one rig in scene metres, file names kept, chain ends and control bones joined', async () => {
-    const { rig, gltf } = await load(bytes('RobotExpressive.glb'), 'RobotExpressive.glb');
+    const { rig, gltf } = await loadGltfBytes(assetBytes('RobotExpressive.glb'), 'RobotExpressive.glb');
     expect(rig.skins).toBe(2);
     // 43 skin joints, less 4 merged (three palms at one wrist on each side), plus 13 chain ends
     // (…_end nodes) that become joints; the legs' two ends merge with the feet's IK control bones.
@@ -106,7 +87,7 @@ describe('rigged glTF files made by others', () => {
   });
 
   it.each(['Fox.glb', 'RobotExpressive.glb'])('%s: the rig is accepted by the WASM solver and a joint reaches a goal with bone lengths kept', async (file) => {
-    const { rig: imported } = await load(bytes(file), file);
+    const { rig: imported } = await loadGltfBytes(assetBytes(file), file);
     const rig = Rig.fromJSON(imported.skeleton);
     try {
       expect(rig.jointCount).toBe(imported.joints.length);
@@ -134,31 +115,31 @@ describe('rigged glTF files made by others', () => {
 
 describe('bad glTF files: a message naming the file and the fault', () => {
   it('a mesh without a skin', async () => {
-    await expect(load(glb(triangleDoc()), 'triangle.glb')).rejects.toThrow(/^triangle\.glb: it has no skinned mesh/);
+    await expect(loadGltfBytes(glb(triangleDoc()), 'triangle.glb')).rejects.toThrow(/^triangle\.glb: it has no skinned mesh/);
   });
 
   it('a Draco-compressed file', async () => {
-    await expect(load(glb(triangleDoc({ extensionsUsed: ['KHR_draco_mesh_compression'], extensionsRequired: ['KHR_draco_mesh_compression'] })), 'draco.gltf'))
+    await expect(loadGltfBytes(glb(triangleDoc({ extensionsUsed: ['KHR_draco_mesh_compression'], extensionsRequired: ['KHR_draco_mesh_compression'] })), 'draco.gltf'))
       .rejects.toThrow(/^draco\.gltf: it is Draco-compressed .* no decoder/);
   });
 
   it('a buffer in another file', async () => {
-    await expect(load(text(triangleDoc({ buffers: [{ byteLength: 36, uri: 'triangle.bin' }] })), 'external.gltf')).rejects.toThrow(/^external\.gltf: buffer 0 is in another file \('triangle\.bin'\)/);
+    await expect(loadGltfBytes(text(triangleDoc({ buffers: [{ byteLength: 36, uri: 'triangle.bin' }] })), 'external.gltf')).rejects.toThrow(/^external\.gltf: buffer 0 is in another file \('triangle\.bin'\)/);
   });
 
   it('a truncated .glb, a cut binary chunk, a buffer view outside its buffer', async () => {
-    const fox = bytes('Fox.glb');
-    await expect(load(fox.slice(0, fox.byteLength - 1000), 'cut.glb')).rejects.toThrow(/^cut\.glb: the \.glb file is cut short: its header says \d+ bytes, the file has \d+/);
+    const fox = assetBytes('Fox.glb');
+    await expect(loadGltfBytes(fox.slice(0, fox.byteLength - 1000), 'cut.glb')).rejects.toThrow(/^cut\.glb: the \.glb file is cut short: its header says \d+ bytes, the file has \d+/);
     // The header's length patched to the cut size: now the binary chunk runs past the end.
     const cut = fox.slice(0, fox.byteLength - 1000);
     new DataView(cut).setUint32(8, cut.byteLength, true);
-    await expect(load(cut, 'broken.glb')).rejects.toThrow(/^broken\.glb: the \.glb file is cut short: a chunk of \d+ bytes at byte \d+ runs past its end/);
-    await expect(load(glb(triangleDoc({ bufferViews: [{ buffer: 0, byteOffset: 24, byteLength: 36 }] })), 'view.glb')).rejects.toThrow(/^view\.glb: bufferView 0 lies outside its buffer/);
-    await expect(load(glb(triangleDoc({ buffers: [{ byteLength: 4096 }] })), 'short.glb')).rejects.toThrow(/^short\.glb: buffer 0 says 4096 bytes but the binary chunk holds 36/);
+    await expect(loadGltfBytes(cut, 'broken.glb')).rejects.toThrow(/^broken\.glb: the \.glb file is cut short: a chunk of \d+ bytes at byte \d+ runs past its end/);
+    await expect(loadGltfBytes(glb(triangleDoc({ bufferViews: [{ buffer: 0, byteOffset: 24, byteLength: 36 }] })), 'view.glb')).rejects.toThrow(/^view\.glb: bufferView 0 lies outside its buffer/);
+    await expect(loadGltfBytes(glb(triangleDoc({ buffers: [{ byteLength: 4096 }] })), 'short.glb')).rejects.toThrow(/^short\.glb: buffer 0 says 4096 bytes but the binary chunk holds 36/);
   });
 
   it('text that is not glTF, and glTF 1.0', async () => {
-    await expect(load(new TextEncoder().encode('{"joints": [').buffer as ArrayBuffer, 'notes.gltf')).rejects.toThrow(/^notes\.gltf: it is not a glTF file/);
-    await expect(load(new TextEncoder().encode('{"asset": {"version": "1.0"}}').buffer as ArrayBuffer, 'old.gltf')).rejects.toThrow(/^old\.gltf: it is glTF 1\.0; only glTF 2\.0 is read/);
+    await expect(loadGltfBytes(new TextEncoder().encode('{"joints": [').buffer as ArrayBuffer, 'notes.gltf')).rejects.toThrow(/^notes\.gltf: it is not a glTF file/);
+    await expect(loadGltfBytes(new TextEncoder().encode('{"asset": {"version": "1.0"}}').buffer as ArrayBuffer, 'old.gltf')).rejects.toThrow(/^old\.gltf: it is glTF 1\.0; only glTF 2\.0 is read/);
   });
 });

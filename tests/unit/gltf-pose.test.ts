@@ -1,25 +1,15 @@
 // Skeg's solved pose written into the joint nodes of a glTF made by others
 // (RobotExpressive.glb, Fox.glb): the nodes land exactly on Skeg's joints, the rest pose
 // reproduces the file's own transforms, and the skinned meshes follow a dragged hand.
-import { readFileSync } from 'node:fs';
 import { AnimationMixer, Vector3, type Object3D, type SkinnedMesh } from 'three';
-import { beforeAll, describe, expect, it, vi } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { Rig } from '../../web/src/rig.js';
-import { loadRiggedGltf, type RiggedGltf } from '../../web/src/gltf/load.js';
+import type { RiggedGltf } from '../../web/src/gltf/load.js';
 import { SkinPoser } from '../../web/src/gltf/skin-pose.js';
 import { mapHumanoid, poseRoot } from '../../web/src/gltf/humanoid.js';
 import { loadSkeg } from '../support/wasm-node.js';
+import { loadAsset } from '../support/gltf-assets.js';
 
-async function load(name: string): Promise<RiggedGltf> {
-  const b = readFileSync(new URL(`../../../shared/assets/${name}`, import.meta.url));
-  (globalThis as { self?: unknown }).self ??= globalThis;
-  const quiet = vi.spyOn(console, 'error').mockImplementation(() => {});
-  try {
-    return await loadRiggedGltf(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer, name);
-  } finally {
-    quiet.mockRestore();
-  }
-}
 
 const w = new Vector3();
 
@@ -38,7 +28,7 @@ beforeAll(loadSkeg);
 
 describe.each(['RobotExpressive.glb', 'Fox.glb'])('%s posed by Skeg', (file) => {
   it('at rest, every joint node keeps the file\'s own local transform', async () => {
-    const imported = await load(file);
+    const imported = await loadAsset(file);
     const before = imported.rig.joints.flatMap((j) => j.nodes.map((n) => [n.position.clone(), n.quaternion.clone()] as const));
     const rig = Rig.fromJSON(imported.rig.skeleton);
     new SkinPoser(imported.rig).apply(rig.boneRotations(), rig.positions());
@@ -51,7 +41,7 @@ describe.each(['RobotExpressive.glb', 'Fox.glb'])('%s posed by Skeg', (file) => 
   });
 
   it('after a drag, every joint node sits on its Skeg joint', async () => {
-    const imported = await load(file);
+    const imported = await loadAsset(file);
     const rig = Rig.fromJSON(imported.rig.skeleton);
     const poser = new SkinPoser(imported.rig);
     const size = Math.max(...imported.rig.skeleton.joints.map((j) => j.position[1]));
@@ -68,7 +58,7 @@ describe.each(['RobotExpressive.glb', 'Fox.glb'])('%s posed by Skeg', (file) => 
 
 describe('the skin follows', () => {
   it('RobotExpressive.glb: dragging the left palm 0.2 m moves the vertices around it about as far', async () => {
-    const imported = await load('RobotExpressive.glb');
+    const imported = await loadAsset('RobotExpressive.glb');
     const rig = Rig.fromJSON(imported.rig.skeleton);
     const poser = new SkinPoser(imported.rig);
     const palm = rig.jointPosition('Palm2.L');
@@ -104,7 +94,7 @@ describe('the skin follows', () => {
 
 describe('the file\'s own clips, read back as Skeg poses', () => {
   it.each([['RobotExpressive.glb', 'Walking'], ['RobotExpressive.glb', 'Dance'], ['Fox.glb', 'Run']])('%s %s: at every sampled time, Skeg\'s joints below the pose root land on the animated nodes', async (file, clipName) => {
-    const imported = await load(file);
+    const imported = await loadAsset(file);
     const root = poseRoot(imported.rig.skeleton, mapHumanoid(imported.rig.skeleton));
     expect(root).toBe(file === 'Fox.glb' ? 'b_Hip_01' : 'Hips');
     const rig = Rig.fromJSON({ ...imported.rig.skeleton, root });

@@ -4,7 +4,7 @@
 import { readFileSync } from 'node:fs';
 import { AnimationMixer, LoopOnce, Vector3, type Object3D, type SkinnedMesh } from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
-import { beforeAll, describe, expect, it, vi } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { Rig } from '../../web/src/rig.js';
 import { loadRiggedGltf } from '../../web/src/gltf/load.js';
 import { SkinPoser } from '../../web/src/gltf/skin-pose.js';
@@ -12,15 +12,11 @@ import { mapHumanoid, poseRoot } from '../../web/src/gltf/humanoid.js';
 import { riggedGlb, type RiggedExportReport } from '../../web/src/io/rigged-gltf.js';
 import { validateGltf } from '../support/gltf-check.js';
 import { loadSkeg } from '../support/wasm-node.js';
+import { quietly } from '../support/gltf-assets.js';
 
 const FPS = 30;
 const FRAMES = 12;
 
-function quietly<T>(f: () => Promise<T>): Promise<T> {
-  (globalThis as { self?: unknown }).self ??= globalThis;
-  const quiet = vi.spyOn(console, 'error').mockImplementation(() => {});
-  return f().finally(() => quiet.mockRestore());
-}
 
 function skinnedWorld(root: Object3D): Vector3[] {
   const out: Vector3[] = [];

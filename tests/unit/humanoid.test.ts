@@ -1,22 +1,11 @@
 // Joint roles from names in the schemes rigging tools use, and an imported humanoid made by
 // others (RobotExpressive.glb) walking with Skeg's gait through the real WASM build.
-import { readFileSync } from 'node:fs';
-import { beforeAll, describe, expect, it, vi } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { Character } from '../../web/src/character.js';
 import { humanoidGait, mapHumanoid, nameParts, roleOf } from '../../web/src/gltf/humanoid.js';
-import { loadRiggedGltf, type RiggedGltf } from '../../web/src/gltf/load.js';
 import { loadSkeg } from '../support/wasm-node.js';
+import { loadAsset } from '../support/gltf-assets.js';
 
-async function load(name: string): Promise<RiggedGltf> {
-  const b = readFileSync(new URL(`../../../shared/assets/${name}`, import.meta.url));
-  (globalThis as { self?: unknown }).self ??= globalThis;
-  const quiet = vi.spyOn(console, 'error').mockImplementation(() => {});
-  try {
-    return await loadRiggedGltf(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer, name);
-  } finally {
-    quiet.mockRestore();
-  }
-}
 
 beforeAll(loadSkeg);
 
@@ -55,14 +44,14 @@ describe('names in every common scheme', () => {
 
 describe('RobotExpressive.glb, a humanoid made with FBX2glTF', () => {
   it('maps its feet, head, hips, knees and elbows', async () => {
-    const { rig } = await load('RobotExpressive.glb');
+    const { rig } = await loadAsset('RobotExpressive.glb');
     const map = mapHumanoid(rig.skeleton);
     expect(map).toMatchObject({ leftFoot: 'Foot.L', rightFoot: 'Foot.R', head: 'Head', hips: 'Hips', problem: null });
     expect(map.hinges.map((h) => `${h.role} ${h.side} ${h.joint}`).sort()).toEqual(['elbow left LowerArm.L', 'elbow right LowerArm.R', 'knee left LowerLeg.L', 'knee right LowerLeg.R']);
   });
 
   it('walks 6 steps with Skeg\'s gait: the head advances half a stride per step, the feet stay on their rails, bones keep their lengths', async () => {
-    const { rig } = await load('RobotExpressive.glb');
+    const { rig } = await loadAsset('RobotExpressive.glb');
     const gait = humanoidGait(rig.skeleton, mapHumanoid(rig.skeleton));
     expect(gait.stride).toBeGreaterThan(0.3);
     const c = Character.fromJSON({ name: 'robot', skeleton: rig.skeleton, body: { sources: [] }, gait });

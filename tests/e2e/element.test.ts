@@ -6,6 +6,7 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
 import { serveStatic, type StaticServer } from '../support/static-server.js';
+import { validateGltf } from '../support/gltf-check.js';
 
 const REPO = fileURLToPath(new URL('../..', import.meta.url));
 const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'";
@@ -154,6 +155,29 @@ describe('<skeg-viewer>', () => {
     const unexpected = browser.errors.filter((e) => !e.includes('404'));
     browser.errors.length = 0;
     expect(unexpected).toEqual([]);
+    await page.close();
+  });
+
+  it('loads a character by its src attribute and exports it as an animated .glb Blob that validates', async () => {
+    const page = await openExample(plain);
+    const name = await page.evaluate(
+      () =>
+        new Promise<string>((resolve) => {
+          const el = document.getElementById('right')!;
+          el.addEventListener('skeg-ready', (e) => resolve((e as CustomEvent).detail.character), { once: true });
+          el.setAttribute('src', '../public/characters/barbapapa.json');
+        }),
+    );
+    expect(name).toBe('barbapapa');
+    const bytes = await page.evaluate(async () => {
+      const blob: Blob = await (document.getElementById('right') as any).exportAnimation({ steps: 2 });
+      return { type: blob.type, data: Array.from(new Uint8Array(await blob.arrayBuffer())) };
+    });
+    expect(bytes.type).toBe('model/gltf-binary');
+    const report = await validateGltf(Uint8Array.from(bytes.data));
+    expect(report.messages).toEqual([]);
+    expect(report.errors + report.warnings).toBe(0);
+    expect(browser.errors).toEqual([]);
     await page.close();
   });
 

@@ -4,7 +4,9 @@
 // file without a skin is refused with a message naming it while the scene stays.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import type { Page } from 'playwright-core';
+import type { Download, Page } from 'playwright-core';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { validateGltf } from '../support/gltf-check.js';
 import { describe, expect, it } from 'vitest';
 import { OUTPUT_DIR } from '../support/browser.js';
 import { useApp, waitFrames as frames } from '../support/app-page.js';
@@ -30,6 +32,51 @@ function nodeError(page: Page): Promise<number> {
     return worst;
   });
 }
+
+async function downloaded(page: Page, action: () => Promise<unknown>): Promise<{ name: string; bytes: Buffer }> {
+  const [download] = await Promise.all([page.waitForEvent('download', { timeout: 60_000 }), action()]) as [Download, unknown];
+  return { name: download.suggestedFilename(), bytes: readFileSync((await download.path())!) };
+}
+
+/** Clip names and skinned meshes of a .glb as three.js GLTFLoader reads it (in Node, no textures). */
+async function readBack(bytes: Buffer): Promise<{ clips: string[]; skinned: number }> {
+  (globalThis as { self?: unknown }).self ??= globalThis;
+  const gltf = await new GLTFLoader().parseAsync(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer, '');
+  let skinned = 0;
+  gltf.scene.traverse((o) => { if ((o as { isSkinnedMesh?: boolean }).isSkinnedMesh) skinned++; });
+  return { clips: gltf.animations.map((a) => a.name), skinned };
+}
+
+describe('animated export from the app (G)', () => {
+  it('the penguin walks into a skinned, animated .glb; a posed RobotExpressive.glb goes back out with its pose as a clip; both validate', async () => {
+    const page = await app.open('?mode=walk');
+    await page.locator('canvas').focus();
+    const penguin = await downloaded(page, () => page.keyboard.press('KeyG'));
+    expect(penguin.name).toMatch(/^skeg-penguin-animated-\d{4}-\d{2}-\d{2}-\d{6}\.glb$/);
+    expect((await validateGltf(new Uint8Array(penguin.bytes))).messages).toEqual([]);
+    expect(await readBack(penguin.bytes)).toEqual({ clips: ['walk 8 steps'], skinned: 1 });
+    expect(await page.locator('#status').textContent()).toMatch(/saved skeg-penguin-animated-.*: penguin: a walk of 8 steps, \d+ frames, a skinned body of \d+ vertices/);
+
+    await page.evaluate(() => window.skeg!.viewer.applySettings({ mode: 'interactive' }));
+    await importGlb(page, 'RobotExpressive.glb', asset('RobotExpressive.glb'));
+    await page.waitForFunction(() => window.skeg!.viewer.importedGltf !== null, null, { timeout: 30_000 });
+    await page.evaluate(() => {
+      const rig = window.skeg!.viewer.character!.rig;
+      const p = rig.jointPosition('Palm2.L');
+      rig.setGoal('Palm2.L', [p[0], p[1] + 0.1, p[2]]);
+      rig.solve({ maxSteps: 50 });
+    });
+    await frames(page, 2);
+    const robot = await downloaded(page, () => page.keyboard.press('KeyG'));
+    const check = await validateGltf(new Uint8Array(robot.bytes));
+    expect(check.messages).toEqual([]);
+    const back = await readBack(robot.bytes);
+    expect(back.clips.at(-1)).toBe('Skeg pose');
+    expect(back.clips).toHaveLength(15);
+    expect(back.skinned).toBe(4);
+    expect(app.browser.errors).toEqual([]);
+  });
+});
 
 describe('rigged glTF import', () => {
   it('RobotExpressive.glb by the picker: drawn with its own meshes, a dragged palm carries the file\'s nodes, then it walks', async () => {

@@ -22,7 +22,7 @@ export interface IoActionsOptions {
 
 export type IoActions = ReturnType<typeof createIoActions>;
 
-const OWN_ACTIONS: ReadonlySet<KeyAction> = new Set(['record', 'saveKeyframe', 'playKeyframes']);
+const OWN_ACTIONS: ReadonlySet<KeyAction> = new Set(['record', 'saveKeyframe', 'playKeyframes', 'exportAnimation']);
 
 export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
   const recorder = new CanvasRecorder(viewer.canvas);
@@ -85,6 +85,17 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     const name = exportFileName(c.name, 'glb');
     download(new Blob([bytes], { type: 'model/gltf-binary' }), name);
     options.showNote(`saved ${name} (${c.body.triangleCount.toLocaleString('en')} triangles)`);
+    return bytes;
+  }
+
+  /** An animated, skinned .glb of the character (keyframes, else the walk, else the pose); downloaded. */
+  async function exportAnimation(): Promise<Uint8Array> {
+    const c = character();
+    options.showNote('exporting…');
+    const { bytes, note } = await viewer.exportAnimation({ keyframes: Array.from({ length: timeline.count }, (_, i) => timeline.keyframe(i)) });
+    const name = exportFileName(c.name, 'glb', 'animated');
+    download(new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' }), name);
+    options.showNote(`saved ${name}: ${note}`);
     return bytes;
   }
 
@@ -205,7 +216,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
   };
   requestAnimationFrame(tick);
 
-  /** Keys of this module (V, J, P); returns true when the key was used. */
+  /** Keys of this module (V, J, P, G); returns true when the key was used. */
   function handleKey(e: KeyboardEvent, down: boolean): boolean {
     if (e.ctrlKey || e.metaKey || e.altKey) return false;
     const binding = KEY_BINDINGS.find((b) => OWN_ACTIONS.has(b.action) && b.codes.includes(e.code));
@@ -214,6 +225,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     if (!down || e.repeat) return true;
     if (binding.action === 'record') guard(record)();
     else if (binding.action === 'saveKeyframe') guard(saveKeyframe)();
+    else if (binding.action === 'exportAnimation') guard(exportAnimation)();
     else guard(playKeyframes)();
     return true;
   }
@@ -230,6 +242,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     },
     record,
     exportGlb,
+    exportAnimation,
     exportSkeleton,
     exportCharacter,
     importFile: importOne,
@@ -240,7 +253,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     handleKey,
     /** The panel's File and Keyframes folders. */
     panel: {
-      file: { record: guard(record), exportGlb: guard(exportGlb), exportSkeleton: guard(exportSkeleton), exportCharacter: guard(exportCharacter), importFile: () => options.picker.click() },
+      file: { record: guard(record), exportAnimation: guard(exportAnimation), exportGlb: guard(exportGlb), exportSkeleton: guard(exportSkeleton), exportCharacter: guard(exportCharacter), importFile: () => options.picker.click() },
       keyframes: { save: guard(saveKeyframe), play: guard(() => playKeyframes()), clear: guard(clearKeyframes), count: () => timeline.count },
     },
   };

@@ -181,6 +181,16 @@ export class SkegViewerElement extends ElementBase {
     this.requireViewer().setPose(rotations, rootPosition);
   }
 
+  /**
+   * The character as an animated, skinned glTF (.glb) Blob: an imported file with the current
+   * pose as a clip; else the walk (`steps`, default 8), or the current pose for a character
+   * that cannot walk. Rejects with the message when the character cannot be exported.
+   */
+  async exportAnimation(options: { steps?: number; fps?: number; keyframes?: readonly Float32Array[] } = {}): Promise<Blob> {
+    const { bytes } = await this.requireViewer().exportAnimation(options);
+    return new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' });
+  }
+
   /** Pins (or unpins) a joint where it is. */
   pinJoint(name: string, on = true): void {
     this.requireViewer().pinJoint(name, on);

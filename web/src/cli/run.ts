@@ -3,12 +3,8 @@
 // Every failure is a message naming the file or option and a non-zero exit code.
 
 import { parseCharacter, type CharacterDocument } from '../character.js';
-import { keyframesClip, stillClip, walkClip } from '../anim/clips.js';
 import { parseKeyframesFile } from '../anim/keyframes-file.js';
-import { bvhText } from '../io/bvh.js';
-import { restBodyMesh } from '../io/skinned-body.js';
-import { skinnedGlb } from '../io/skinned-gltf.js';
-import type { ExportClip, ExportSkeleton } from '../io/node-plan.js';
+import { exportCharacter, type CharacterExport, type ExportMotion } from '../io/character-export.js';
 import { HELP, parseExportArgs, UsageError, type ExportRequest } from './args.js';
 
 /** What the command reads and writes (the file system and the terminal in `main.ts`; memory in tests). */
@@ -37,25 +33,22 @@ export async function runCli(argv: readonly string[], io: CliIo, version = ''): 
   }
   try {
     const doc = readCharacter(request.character, io);
-    const { skeleton, clip } = makeClip(doc, request, io);
-    const seconds = clip.roots.length / 3 / clip.fps;
-    let data: Uint8Array | string;
-    let detail: string;
-    if (request.format === 'bvh') {
-      data = bvhText(skeleton, clip);
-      detail = `${skeleton.joints.length} joints`;
-    } else {
-      const mesh = restBodyMesh(doc) ?? undefined;
-      data = await skinnedGlb({ name: doc.name, skeleton, mesh, clips: [clip], generator: `Skeg ${version}`.trim() });
-      detail = `${skeleton.joints.length} joints, ${mesh ? `a skinned body of ${mesh.positions.length / 3} vertices` : 'no body'}`;
+    const motion = readMotion(doc, request, io);
+    let result: CharacterExport;
+    try {
+      result = await exportCharacter(doc, motion, { format: request.format, fps: request.fps, generator: `Skeg ${version}`.trim() });
+    } catch (e) {
+      throw new Error(`${request.character}: ${e instanceof Error ? e.message : String(e)}`);
     }
+    const { data, skeleton, clip, vertices } = result;
     try {
       io.writeFile(request.output, data);
     } catch (e) {
       throw new Error(`${request.output}: cannot write it: ${e instanceof Error ? e.message : String(e)}`);
     }
     const size = typeof data === 'string' ? data.length : data.byteLength;
-    io.out(`wrote ${request.output}: ${(size / 1024).toFixed(1)} KiB, '${clip.name}' ${clip.roots.length / 3} frames at ${clip.fps} fps (${seconds.toFixed(2)} s), ${detail}`);
+    const body = request.format === 'bvh' ? '' : vertices > 0 ? `, a skinned body of ${vertices} vertices` : ', no body';
+    io.out(`wrote ${request.output}: ${(size / 1024).toFixed(1)} KiB, '${clip.name}' ${clip.roots.length / 3} frames at ${clip.fps} fps (${(clip.roots.length / 3 / clip.fps).toFixed(2)} s), ${skeleton.joints.length} joints${body}`);
     return EXIT.ok;
   } catch (e) {
     io.err(`skeg: ${e instanceof Error ? e.message : String(e)}`);
@@ -77,26 +70,21 @@ function readCharacter(path: string, io: CliIo): CharacterDocument {
   }
 }
 
-function makeClip(doc: CharacterDocument, request: ExportRequest, io: CliIo): { skeleton: ExportSkeleton; clip: ExportClip } {
+/** The motion asked for; a keyframes file's faults name that file. */
+function readMotion(doc: CharacterDocument, request: ExportRequest, io: CliIo): ExportMotion {
   const m = request.motion;
-  // A fault in the keyframes file names that file; one in making the clip names the character.
-  const named = <T>(file: string, f: () => T): T => {
+  if (m.kind === 'still') return { kind: 'pose' };
+  if (m.kind === 'walk') return { kind: 'walk', steps: m.steps, turnPerStep: (m.turnDegrees * Math.PI) / 180, inPlace: m.inPlace };
+  try {
+    let text: string;
     try {
-      return f();
-    } catch (e) {
-      throw new Error(`${file}: ${e instanceof Error ? e.message : String(e)}`);
-    }
-  };
-  if (m.kind === 'still') return named(request.character, () => stillClip(doc));
-  if (m.kind === 'walk') return named(request.character, () => walkClip(doc, m.steps, { fps: request.fps, turnPerStep: (m.turnDegrees * Math.PI) / 180, inPlace: m.inPlace }));
-  const text = named(m.file, () => {
-    try {
-      return io.readText(m.file);
+      text = io.readText(m.file);
     } catch (e) {
       throw new Error(`cannot read it: ${e instanceof Error ? e.message : String(e)}`);
     }
-  });
-  const file = named(m.file, () => parseKeyframesFile(text, doc.skeleton.joints.map((j) => j.name)));
-  const options = { fps: request.fps, ...(file.secondsPerKeyframe === undefined ? {} : { secondsPerKeyframe: file.secondsPerKeyframe }) };
-  return named(request.character, () => keyframesClip(doc, file.keyframes, options));
+    const file = parseKeyframesFile(text, doc.skeleton.joints.map((j) => j.name));
+    return { kind: 'keyframes', keyframes: file.keyframes, ...(file.secondsPerKeyframe === undefined ? {} : { secondsPerKeyframe: file.secondsPerKeyframe }) };
+  } catch (e) {
+    throw new Error(`${m.file}: ${e instanceof Error ? e.message : String(e)}`);
+  }
 }

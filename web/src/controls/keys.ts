@@ -4,7 +4,7 @@
 export type KeyAction =
   | 'step' | 'walk' | 'turnLeft' | 'turnRight' | 'follow' | 'cameraFront' | 'cameraSide' | 'cameraTop'
   | 'zoomIn' | 'zoomOut' | 'mode' | 'nextCharacter' | 'body' | 'skeleton' | 'wireframe' | 'reset' | 'help'
-  | 'record' | 'saveKeyframe' | 'playKeyframes';
+  | 'record' | 'saveKeyframe' | 'playKeyframes' | 'exportAnimation';
 
 export interface KeyBinding {
   action: KeyAction;
@@ -41,6 +41,7 @@ export const KEY_BINDINGS: KeyBinding[] = [
   { action: 'record', codes: ['KeyV'], label: 'V', description: 'record a WebM video of the canvas (again: stop and download)' },
   { action: 'saveKeyframe', codes: ['KeyJ'], label: 'J', description: 'save the pose as a keyframe' },
   { action: 'playKeyframes', codes: ['KeyP'], label: 'P', description: 'play the keyframes (interpolated by IK)' },
+  { action: 'exportAnimation', codes: ['KeyG'], label: 'G', description: 'export an animated, skinned .glb (the keyframes, else the walk, else the pose; an imported file with its pose)' },
   { action: 'help', codes: ['Slash', 'KeyH'], label: '? / H', description: 'show or hide this help' },
 ];
 

@@ -15,6 +15,8 @@ export const MAX_GLTF_BYTES = 256 << 20;
 /** A rigged glTF read and converted: the loader's result and its Skeg rig. */
 export interface RiggedGltf {
   fileName: string;
+  /** The file's bytes, as read (an export writes the file back with the pose added). */
+  source: Uint8Array;
   gltf: GLTF;
   /** What to add to a scene: `gltf.scene` under a group scaled by `displayScale`. */
   object: Group;
@@ -88,7 +90,7 @@ export async function loadRiggedGltf(data: ArrayBuffer, fileName: string, option
       rig = rigFromSkins(object, gltfIdentities(gltf.parser));
       rig.notes.push(`shown at ${displayScale.toPrecision(3)} × its size (${height.toPrecision(3)} m tall in the file)`);
     }
-    return { fileName, gltf, object, rig, displayScale };
+    return { fileName, source: new Uint8Array(data), gltf, object, rig, displayScale };
   } catch (e) {
     if (e instanceof SkinRigError) throw new ImportError(fileName, e.message);
     throw e;

@@ -23,6 +23,8 @@ export interface PanelFileActions {
   /** Starts or stops recording the canvas. */
   record(): void;
   exportGlb(): void;
+  /** An animated, skinned .glb (keyframes, walk or pose). */
+  exportAnimation(): void;
   exportSkeleton(): void;
   exportCharacter(): void;
   /** Opens the file picker. */
@@ -65,6 +67,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     const f = options.file;
     const file = gui.addFolder('File');
     file.add(f, 'record').name('record / stop video (V)');
+    file.add(f, 'exportAnimation').name('export animated .glb (G)');
     file.add(f, 'exportGlb').name('export body .glb');
     file.add(f, 'exportSkeleton').name('export skeleton + pose .json');
     file.add(f, 'exportCharacter').name('export posed character .json');

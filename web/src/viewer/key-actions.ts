@@ -49,6 +49,7 @@ const ACTIONS: Readonly<Record<KeyAction, Action | null>> = {
   record: null,
   saveKeyframe: null,
   playKeyframes: null,
+  exportAnimation: null,
 };
 
 export class KeyActions {

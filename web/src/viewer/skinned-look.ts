@@ -5,6 +5,7 @@
 import type { Character } from '../character.js';
 import type { RiggedGltf } from '../gltf/load.js';
 import { SkinPoser } from '../gltf/skin-pose.js';
+import type { NodeClip } from '../io/rigged-gltf.js';
 import { errorMessage, FrameErrors, type ViewerCallbacks } from './callbacks.js';
 import type { CharacterLook } from './character-look.js';
 import type { ViewerSettings } from './settings.js';
@@ -66,6 +67,15 @@ export class SkinnedLook implements CharacterLook {
       this.errors.fail(`${errorMessage(e)}; the viewer keeps the last good pose`);
       return 0;
     }
+  }
+
+  /** The pose drawn now as a one-frame clip of the file's joint nodes (for `riggedGlb`). */
+  poseClip(name: string): NodeClip {
+    const nodes = this.poser.fileNodes;
+    const translations = new Float32Array(3 * nodes.length);
+    const rotations = new Float32Array(4 * nodes.length);
+    this.poser.capture(translations, rotations, 0);
+    return { name, fps: 30, nodes, translations, rotations };
   }
 
   /** Puts the file's nodes back at rest; the meshes and textures stay the file's (the owner may show it again). */

@@ -21,6 +21,7 @@ import { headJoint, jointPosition } from './joints.js';
 import { KeyActions } from './key-actions.js';
 import { MetaballLook } from './metaball-look.js';
 import { SkinnedLook } from './skinned-look.js';
+import { animationGlb, type AnimationExportOptions } from './animation-export.js';
 import { loadRiggedGltf, type RiggedGltf } from '../gltf/load.js';
 import { importedCharacter } from '../gltf/imported-character.js';
 import { PointerPosing } from './pointer-posing.js';
@@ -168,6 +169,14 @@ export class Viewer {
     this.imported = imported;
     this.statusLine.set(summary);
     return character;
+  }
+
+  /**
+   * The character as an animated, skinned .glb (see animation-export.ts): an imported file with
+   * the current pose as a clip; else the keyframes given, the walk, or the current pose.
+   */
+  exportAnimation(options?: AnimationExportOptions): Promise<{ bytes: Uint8Array; note: string }> {
+    return animationGlb(this.requireCharacter(), this.look, options);
   }
 
   /** The rigged glTF the current character was imported from, or null. */

@@ -168,7 +168,7 @@ fn check_rig(rig: &mut Rig) -> Result<(), TestCaseError> {
     if let Some(j) = (0..n).rev().find(|&j| j != root) {
         // Goals must lie within the skeleton's distance limit from the origin, like its joints.
         let target = (rig.joint_positions()[j] + DVec3::new(0.1, 0.2, -0.1) * scale.min(10.0)).clamp_length_max(0.999 * Skeleton::MAX_COORDINATE);
-        rig.set_goal(Goal { joint: j, target, axes: Axes::XYZ, weight: 1.0, kind: GoalKind::Equality })
+        rig.set_goal(Goal { joint: j, target, axes: Axes::XYZ, weight: 1.0, kind: GoalKind::Equality, chain: 0 })
             .map_err(|e| TestCaseError::fail(format!("goal on a valid joint refused: {e}")))?;
         let report = rig
             .solve(SolveOptions { max_steps: Some(20), ..SolveOptions::default() })

@@ -81,7 +81,7 @@ fn set_goals(rig: &mut Rig, specs: &[GoalSpec]) {
         let joint = ((g.joint * n as f64) as usize).min(n - 1);
         let target = rig.joint_positions()[joint] + DVec3::from_array(g.offset);
         let kind = [GoalKind::Equality, GoalKind::AtLeast, GoalKind::AtMost][g.kind as usize];
-        let goal = Goal { joint, target, axes: Axes::from_bits(g.axes).unwrap(), weight: g.weight, kind };
+        let goal = Goal { joint, target, axes: Axes::from_bits(g.axes).unwrap(), weight: g.weight, kind, chain: 0 };
         rig.set_goal(goal).unwrap();
     }
 }

@@ -44,6 +44,28 @@ async function dragJoint(page: Page, name: string, dx: number, dy: number): Prom
 }
 
 describe('the viewer', () => {
+  it('natural posing (the default) moves the body less than uniform mobility for the same drag; a chain length of 2 keeps it still', async () => {
+    const page = await app.open('?mode=interactive');
+    const [hip, head] = [await jointIndex(page, 'hip'), await jointIndex(page, 'head')];
+    const moved = async (patch: Record<string, unknown>) => {
+      await page.evaluate((p) => window.skeg!.viewer.applySettings(p), patch);
+      await page.keyboard.press('KeyR');
+      await frames(page, 2);
+      const before = await positions(page);
+      await dragJoint(page, 'flipperL', 50, -60);
+      const after = await positions(page);
+      return { hip: distance(before, after, hip), head: distance(before, after, head) };
+    };
+    await page.locator('canvas').focus();
+    const uniform = await moved({ naturalPosing: false, plantFeet: false, chainLength: 0 });
+    const natural = await moved({ naturalPosing: true, plantFeet: true, chainLength: 0 });
+    const chained = await moved({ naturalPosing: true, plantFeet: true, chainLength: 2 });
+    console.log(`flipper drag: hip ${(uniform.hip * 1000).toFixed(1)} / ${(natural.hip * 1000).toFixed(1)} / ${(chained.hip * 1000).toFixed(1)} mm, head ${(uniform.head * 1000).toFixed(1)} / ${(natural.head * 1000).toFixed(1)} / ${(chained.head * 1000).toFixed(1)} mm (uniform / natural / natural + chain 2)`);
+    expect(natural.hip).toBeLessThan(0.7 * uniform.hip);
+    expect(chained.hip).toBeLessThan(1e-4);
+    expect(chained.head).toBeLessThan(1e-4);
+  });
+
   it('pins a joint with Shift+click: it stays put while another joint is dragged', async () => {
     const page = await app.open('?mode=interactive');
     const head = await jointIndex(page, 'head');

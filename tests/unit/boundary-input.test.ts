@@ -122,13 +122,15 @@ describe('Rig and RawRig reject bad numbers and indices, and change nothing', ()
       // NaN would have become goal 0 (and 1.5 goal 1) through a u32 parameter: removed silently.
       no(() => raw.removeGoal(v), /goal id must be a whole number|goal/, `removeGoal(${v})`);
       no(() => raw.setGoalTarget(v, 0, 0.5, 0), /goal/, `setGoalTarget(${v})`);
-      no(() => raw.setGoal('head', 0, 0.8, 0, v, 1, 0), /axes/, `setGoal axes ${v}`);
-      no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, v), /kind/, `setGoal kind ${v}`);
+      no(() => raw.setGoal('head', 0, 0.8, 0, v, 1, 0, 0), /axes/, `setGoal axes ${v}`);
+      no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, v, 0), /kind/, `setGoal kind ${v}`);
+      no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, 0, v), /chain/, `setGoal chain ${v}`);
     }
-    for (const v of [0, 8, 255]) no(() => raw.setGoal('head', 0, 0.8, 0, v, 1, 0), /axes/, `setGoal axes ${v}`);
-    no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, 3), /kind/, 'setGoal kind 3');
+    for (const v of [0, 8, 255]) no(() => raw.setGoal('head', 0, 0.8, 0, v, 1, 0, 0), /axes/, `setGoal axes ${v}`);
+    no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, 3, 0), /kind/, 'setGoal kind 3');
+    no(() => raw.setMobility(new Float64Array(3)), /mobility needs one value per bone/, 'setMobility count');
     for (const v of NON_FINITE) {
-      no(() => raw.setGoal('head', v, 0.8, 0, 7, 1, 0), /./, `raw setGoal x ${v}`);
+      no(() => raw.setGoal('head', v, 0.8, 0, 7, 1, 0, 0), /./, `raw setGoal x ${v}`);
       no(() => raw.setGoalTarget(goal, 0, 0, v), /./, `raw setGoalTarget z ${v}`);
       no(() => raw.solve(10, v, 0.5), /tolerance/i, `raw solve tolerance ${v}`);
       no(() => raw.solve(v === Infinity ? NaN : v, 1e-3, 0.5), /maxSteps/, `raw solve maxSteps ${v}`);

@@ -41,6 +41,8 @@ export interface GoalOptions {
   weight?: number;
   /** Default `'equality'`. */
   kind?: GoalKind;
+  /** How many bones up from the joint the goal may turn, like Blender's IK chain length (0 or absent: all to the root). */
+  chain?: number;
 }
 
 export type SolveStatus = 'converged' | 'stalled' | 'unreachable' | 'maxSteps';
@@ -221,7 +223,7 @@ export class Rig {
     const [x, y, z] = xyz(target, 'target');
     const kind = KIND[options.kind ?? 'equality'];
     if (kind === undefined) throw new Error(`goal kind must be 'equality', 'atLeast' or 'atMost', got '${String(options.kind)}'`);
-    return this.live().setGoal(name, x, y, z, axisBits(options.axes), options.weight ?? 1, kind);
+    return this.live().setGoal(name, x, y, z, axisBits(options.axes), options.weight ?? 1, kind, options.chain ?? 0);
   }
 
   /** Moves an existing goal's target (per-frame dragging). */
@@ -279,6 +281,24 @@ export class Rig {
   translate(delta: Vec3Like): void {
     const [x, y, z] = xyz(delta, 'delta');
     this.live().translate(x, y, z);
+  }
+
+  /**
+   * Every bone's mobility (document bone order): the weights of the damped least squares, how
+   * readily each bone turns (1 by default; stiffness is the inverse).
+   */
+  get mobility(): Float64Array {
+    return this.live().mobility();
+  }
+
+  /** Sets every bone's mobility (one per bone, in [1e-6, 1e6]). @throws Error naming the fault; nothing changes */
+  setMobility(mobility: ArrayLike<number>): void {
+    this.live().setMobility(Float64Array.from(mobility));
+  }
+
+  /** Mobilities that make a drag move the nearest joints first (each bone's: 1 / the joints it carries from the current root). */
+  naturalMobility(): Float64Array {
+    return this.live().naturalMobility();
   }
 
   /** Back to the rest pose; the root stays where it is. */

@@ -31,6 +31,9 @@ pub enum IkError {
     /// A setting or option out of its range (inclusive bounds).
     #[error("{name} must be a finite number in [{}, {}], got {}", number(.range.0), number(.range.1), number(*.value))]
     Setting { name: &'static str, value: f64, range: (f64, f64) },
+    /// A mobility list of the wrong length (one value per bone).
+    #[error("mobility needs one value per bone ({expected}), got {got}")]
+    MobilityCount { expected: usize, got: usize },
     /// A pose buffer of the wrong length or with unusable numbers.
     #[error("invalid pose: {0}")]
     BadPose(String),

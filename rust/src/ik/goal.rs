@@ -82,6 +82,9 @@ pub struct Goal {
     pub weight: f64,
     /// Equality or inequality.
     pub kind: GoalKind,
+    /// How many bones up from the joint (towards the root) the goal may turn, like Blender's
+    /// IK chain length; 0 = every bone to the root.
+    pub chain: usize,
 }
 
 impl Goal {
@@ -90,7 +93,7 @@ impl Goal {
 
     /// "Joint `joint` goes to `target`": all axes, weight 1, equality.
     pub fn reach(joint: usize, target: impl Into<DVec3>) -> Goal {
-        Goal { joint, target: target.into(), axes: Axes::XYZ, weight: 1.0, kind: GoalKind::Equality }
+        Goal { joint, target: target.into(), axes: Axes::XYZ, weight: 1.0, kind: GoalKind::Equality, chain: 0 }
     }
 
     /// "Coordinate `axis` of joint `joint` stays ≥ `value`" (axis: 0 = x, 1 = y, 2 = z).
@@ -113,12 +116,17 @@ impl Goal {
         assert!(axis < 3, "axis must be 0, 1 or 2");
         let mut target = DVec3::ZERO;
         target[axis] = value;
-        Goal { joint, target, axes: Axes(1 << axis), weight: 1.0, kind }
+        Goal { joint, target, axes: Axes(1 << axis), weight: 1.0, kind, chain: 0 }
     }
 
     /// The same goal on only these axes.
     pub fn with_axes(self, axes: Axes) -> Goal {
         Goal { axes, ..self }
+    }
+
+    /// The same goal turning at most `chain` bones up from its joint (0: all).
+    pub fn with_chain(self, chain: usize) -> Goal {
+        Goal { chain, ..self }
     }
 
     /// The same goal with another weight.

@@ -57,6 +57,18 @@ fn common_ancestor(s: &Skeleton, mut a: usize, mut b: usize) -> usize {
     a
 }
 
+/// How many bones up from a joint at `depth` a goal with chain length `chain` reaches (all of
+/// them when 0).
+fn chain_reach(chain: usize, depth: usize) -> usize {
+    if chain == 0 { depth } else { chain.min(depth) }
+}
+
+/// The depth of the highest pivot a goal may turn: bones are walked up while the joint below
+/// them is deeper than this.
+fn chain_limit(chain: usize, depth: usize) -> usize {
+    depth - chain_reach(chain, depth)
+}
+
 impl Workspace {
     /// Sizes the buffers for this skeleton and goal set (allocates only when they grow).
     fn prepare(&mut self, skeleton: &Skeleton, goals: &[Goal]) -> usize {
@@ -93,6 +105,7 @@ impl Workspace {
         target_step: f64,
         rest_gain: f64,
         step_angle: f64,
+        mobility: &[f64],
     ) -> f64 {
         let rows = self.prepare(skeleton, goals);
         let parents = skeleton.parents();
@@ -143,12 +156,21 @@ impl Workspace {
                 let mut dot = 0.0;
                 let mut outer = DMat3::ZERO;
                 let mut k = common_ancestor(skeleton, tg, th);
+                // Each shared bone counts with its mobility, while within both goals' chains.
+                let (dg, dh) = (skeleton.depth(tg), skeleton.depth(th));
+                let (reach_g, reach_h) = (chain_reach(goals[g].chain, dg), chain_reach(goals[h].chain, dh));
                 while parents[k] != Skeleton::NONE {
+                    let b = parent_bones[k] as usize;
                     k = parents[k] as usize;
+                    let dk = skeleton.depth(k);
+                    if dg - dk > reach_g || dh - dk > reach_h {
+                        break;
+                    }
+                    let w = mobility[b];
                     let rg = pg - positions[k];
                     let rh = ph - positions[k];
-                    dot += rg.dot(rh);
-                    outer += DMat3::from_cols(rh * rg.x, rh * rg.y, rh * rg.z);
+                    dot += w * rg.dot(rh);
+                    outer += DMat3::from_cols(rh * (w * rg.x), rh * (w * rg.y), rh * (w * rg.z));
                 }
                 let s = self.scale[g] * self.scale[h];
                 let (mut ri, ag, ah) = (self.row_start[g], goals[g].axes, goals[h].axes);
@@ -200,7 +222,8 @@ impl Workspace {
                 let pg = positions[goal.joint];
                 let mut v = DVec3::ZERO;
                 let mut k = goal.joint;
-                while parents[k] != Skeleton::NONE {
+                let limit = chain_limit(goal.chain, skeleton.depth(goal.joint));
+                while parents[k] != Skeleton::NONE && skeleton.depth(k) > limit {
                     let b = parent_bones[k] as usize;
                     k = parents[k] as usize;
                     v += self.pull[b].cross(pg - positions[k]);
@@ -250,10 +273,11 @@ impl Workspace {
             }
             let pg = positions[goal.joint];
             let mut k = goal.joint;
-            while parents[k] != Skeleton::NONE {
+            let limit = chain_limit(goal.chain, skeleton.depth(goal.joint));
+            while parents[k] != Skeleton::NONE && skeleton.depth(k) > limit {
                 let b = parent_bones[k] as usize;
                 k = parents[k] as usize;
-                self.dtheta[b] += (pg - positions[k]).cross(y);
+                self.dtheta[b] += (pg - positions[k]).cross(y) * mobility[b];
             }
         }
 

@@ -94,9 +94,10 @@ impl RawRig {
     /// Unknown joint, bad axes or kind, non-finite target, bad weight, too many goals.
     #[wasm_bindgen(js_name = setGoal)]
     #[allow(clippy::too_many_arguments)]
-    pub fn set_goal(&mut self, name: &str, x: f64, y: f64, z: f64, axes: f64, weight: f64, kind: f64) -> Result<u32, JsError> {
+    pub fn set_goal(&mut self, name: &str, x: f64, y: f64, z: f64, axes: f64, weight: f64, kind: f64, chain: f64) -> Result<u32, JsError> {
         let joint = self.joint(name)?;
         let (axes, kind) = (whole("axes", axes, u32::MAX)?, whole("goal kind", kind, u32::MAX)?);
+        let chain = whole("chain", chain, 10_000)? as usize;
         let axes = u8::try_from(axes)
             .ok()
             .and_then(Axes::from_bits)
@@ -107,8 +108,29 @@ impl RawRig {
             goal_kind::AT_MOST => GoalKind::AtMost,
             k => return Err(to_js(InputError::GoalKind(k))),
         };
-        let goal = Goal { joint, target: DVec3::new(x, y, z), axes, weight, kind };
+        let goal = Goal { joint, target: DVec3::new(x, y, z), axes, weight, kind, chain };
         self.inner.set_goal(goal).map(|id| id.0).map_err(to_js)
+    }
+
+    /// Sets every bone's mobility (document bone order; see `skeg::ik::Rig::mobility`).
+    ///
+    /// # Errors
+    /// A wrong count, or a value outside [1e-6, 1e6]; nothing changes.
+    #[wasm_bindgen(js_name = setMobility)]
+    pub fn set_mobility(&mut self, mobility: &[f64]) -> Result<(), JsError> {
+        self.inner.set_mobility(mobility).map_err(to_js)
+    }
+
+    /// Every bone's mobility (a copy).
+    pub fn mobility(&self) -> Vec<f64> {
+        self.inner.mobility().to_vec()
+    }
+
+    /// Mobilities that move the nearest joints first: each bone's the inverse of the joints it
+    /// carries from the current root.
+    #[wasm_bindgen(js_name = naturalMobility)]
+    pub fn natural_mobility(&self) -> Vec<f64> {
+        self.inner.natural_mobility()
     }
 
     /// Moves an existing goal's target.

@@ -8,7 +8,7 @@ import { JointDrag } from '../controls/joint-drag.js';
 import type { SkeletonView } from '../render/skeleton-view.js';
 import { report, type ViewerCallbacks } from './callbacks.js';
 import { jointPosition } from './joints.js';
-import type { ViewerMode } from './settings.js';
+import type { ViewerSettings } from './settings.js';
 import type { StatusLine } from './status-line.js';
 
 const EMPTY = new Float32Array(0);
@@ -17,7 +17,7 @@ const _p = new Vector3();
 /** What posing reads from its viewer. */
 export interface PosingHost {
   readonly character: Character | null;
-  readonly settings: { readonly mode: ViewerMode };
+  readonly settings: Readonly<Pick<ViewerSettings, 'mode' | 'naturalPosing' | 'plantFeet' | 'chainLength'>>;
 }
 
 export class PointerPosing {
@@ -26,6 +26,8 @@ export class PointerPosing {
   private readonly drag: JointDrag;
   /** The goal of the joint being dragged (-1: none, or the root, which moves by translation). */
   private dragGoal = -1;
+  /** Goals holding the feet where they were while another joint is dragged. */
+  private readonly plantGoals: number[] = [];
 
   constructor(
     canvas: HTMLElement,
@@ -53,8 +55,26 @@ export class PointerPosing {
   attach(): void {
     this.pins.clear();
     this.dragGoal = -1;
+    this.plantGoals.length = 0;
     this.skeleton.clearStates();
+    this.applyMobility();
     this.refresh(-1);
+  }
+
+  /**
+   * Natural posing in interactive mode: each bone's mobility the inverse of the joints it
+   * carries from the root (so a drag moves the nearest joints first); uniform otherwise (the
+   * walk's moves are made with uniform mobility).
+   */
+  applyMobility(): void {
+    const c = this.host.character;
+    if (!c) return;
+    try {
+      const natural = this.host.settings.naturalPosing && this.host.settings.mode === 'interactive';
+      c.rig.setMobility(natural ? c.rig.naturalMobility() : new Float64Array(c.rig.boneCount).fill(1));
+    } catch (e) {
+      report(this.callbacks, e);
+    }
   }
 
   /** Pins (or unpins) a joint where it is now. */
@@ -82,6 +102,7 @@ export class PointerPosing {
   /** Makes `name` the root: the fixed point of every IK motion. */
   setRoot(name: string): void {
     this.require().rig.setRoot(name);
+    this.applyMobility(); // what each bone carries depends on the root
     this.refresh();
     this.status.set(`root: ${name}`);
   }
@@ -96,6 +117,7 @@ export class PointerPosing {
       }
     }
     this.dragGoal = -1;
+    this.releaseFeet();
     this.refresh();
   }
 
@@ -139,10 +161,34 @@ export class PointerPosing {
     }
     if (c.rig.root !== name) {
       const p = jointPosition(c, j, _p);
-      this.dragGoal = c.rig.setGoal(name, [p.x, p.y, p.z]);
+      this.plantFeet(c, name);
+      this.dragGoal = c.rig.setGoal(name, [p.x, p.y, p.z], { chain: this.host.settings.chainLength });
     }
     this.refresh(j);
     return true;
+  }
+
+  /** Holds the gait's feet (not the dragged one, the root or a pinned one) where they are. */
+  private plantFeet(c: Character, dragged: string): void {
+    const gait = c.document.gait;
+    if (!this.host.settings.plantFeet || !gait) return;
+    for (const foot of [gait.leftFoot, gait.rightFoot]) {
+      const j = c.rig.jointIndex(foot);
+      if (foot === dragged || foot === c.rig.root || this.pins.has(j)) continue;
+      const p = jointPosition(c, j, _p);
+      this.plantGoals.push(c.rig.setGoal(foot, [p.x, p.y, p.z], { weight: 4 }));
+    }
+  }
+
+  private releaseFeet(): void {
+    for (const id of this.plantGoals) {
+      try {
+        this.host.character?.rig.removeGoal(id);
+      } catch {
+        /* the goal went with a rebuilt character */
+      }
+    }
+    this.plantGoals.length = 0;
   }
 
   private move(j: number, target: Vector3): void {

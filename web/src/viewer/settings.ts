@@ -27,6 +27,12 @@ export interface ViewerSettings {
   follow: boolean;
   /** Walk continuously (walk mode) without a key held. */
   autoWalk: boolean;
+  /** Interactive mode: bones that carry more of the body are stiffer, so a drag moves the nearest joints first. */
+  naturalPosing: boolean;
+  /** Interactive mode: the feet stay where they are while another joint is dragged. */
+  plantFeet: boolean;
+  /** How many bones up from a dragged joint may turn (0: all, to the root). */
+  chainLength: number;
 }
 
 export const DEFAULT_SETTINGS: ViewerSettings = {
@@ -42,4 +48,7 @@ export const DEFAULT_SETTINGS: ViewerSettings = {
   damping: 0.3,
   follow: true,
   autoWalk: false,
+  naturalPosing: true,
+  plantFeet: true,
+  chainLength: 0,
 };

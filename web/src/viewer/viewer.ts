@@ -239,6 +239,7 @@ export class Viewer {
       }
     }
     this.applySolverSettings();
+    if (patch.naturalPosing !== undefined || patch.mode !== undefined) this.posing.applyMobility();
     this.posing.refresh();
     this.callbacks.onSettings?.(this.settings);
   }

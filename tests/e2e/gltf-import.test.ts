@@ -57,6 +57,14 @@ describe('animated export from the app (G)', () => {
     expect(await readBack(penguin.bytes)).toEqual({ clips: ['walk 8 steps'], skinned: 1 });
     expect(await page.locator('#status').textContent()).toMatch(/saved skeg-penguin-animated-.*: penguin: a walk of 8 steps, \d+ frames, a skinned body of \d+ vertices/);
 
+    // The last seconds of what the penguin did (it stood, then walked a step), from the File menu's action.
+    await page.keyboard.press('Space');
+    await frames(page, 20);
+    const recording = await downloaded(page, () => page.evaluate(() => window.skeg!.io.exportRecording()));
+    expect(recording.name).toMatch(/^skeg-penguin-recording-.*\.glb$/);
+    expect((await validateGltf(new Uint8Array(recording.bytes))).messages).toEqual([]);
+    expect((await readBack(recording.bytes)).clips).toEqual(['last 10 s']);
+
     await page.evaluate(() => window.skeg!.viewer.applySettings({ mode: 'interactive' }));
     await importGlb(page, 'RobotExpressive.glb', asset('RobotExpressive.glb'));
     await page.waitForFunction(() => window.skeg!.viewer.importedGltf !== null, null, { timeout: 30_000 });

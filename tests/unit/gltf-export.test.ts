@@ -5,7 +5,9 @@ import { readFileSync } from 'node:fs';
 import { AnimationMixer, LoopOnce, Vector3, type Object3D, type SkinnedMesh } from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { Character } from '../../web/src/character.js';
+import { Character, parseCharacter } from '../../web/src/character.js';
+import { exportCharacter } from '../../web/src/io/character-export.js';
+import { PoseRecorder } from '../../web/src/anim/pose-recorder.js';
 import { skinnedGlb } from '../../web/src/io/skinned-gltf.js';
 import { restBodyMesh } from '../../web/src/io/skinned-body.js';
 import { planNodes } from '../../web/src/io/node-plan.js';
@@ -104,6 +106,46 @@ describe.each(['penguin', 'barbapapa', 'noseguy'])('%s as a skinned, animated gl
     console.log(`${name}: ${rec.positions.length} frames, ${glb.byteLength} bytes, joints within ${(error * 1000).toFixed(4)} mm in three.js; skinned body at the last frame: ${mesh.positions.length / 3} vertices, mean ${(gap.mean * 1000).toFixed(2)} mm (${(gap.mean / cell).toFixed(2)} cell), max ${(gap.max * 1000).toFixed(1)} mm from Skeg's body at that pose`);
     expect(gap.mean).toBeLessThan(cell);
     c.dispose();
+  });
+});
+
+describe.each(['penguin', 'barbapapa', 'noseguy'])('%s: every kind of clip validates', (name) => {
+  it('still, walk on the spot, keyframes and a recording of the last seconds of a drag: 0 errors, 0 warnings; the recording plays back within 1 mm', async () => {
+    const doc = parseCharacter(read(name));
+    const c = Character.fromJSON(doc);
+    const first = Float32Array.from(c.rig.positions());
+    const joint = doc.gait!.head;
+    const start = c.rig.jointPosition(joint);
+    // 12 s of dragging the head around at 60 Hz, one elementary move per frame; the recorder keeps the last 10 s at 30 fps.
+    const recorder = new PoseRecorder(10, 30);
+    recorder.reset(c.rig.jointIndex(doc.skeleton.root ?? c.rig.jointNames[0]!));
+    const positions: Float32Array[] = [];
+    const id = c.rig.setGoal(joint, start);
+    for (let f = 0; f < 720; f++) {
+      const t = f / 60;
+      c.rig.setGoalTarget(id, [start[0] + 0.05 * Math.sin(t), start[1] - 0.03 * (1 - Math.cos(t)), start[2] + 0.04 * Math.sin(2 * t)]);
+      c.rig.step();
+      const before = recorder.taken;
+      recorder.record(c.rig, 1 / 60);
+      if (recorder.taken > before) positions.push(Float32Array.from(c.rig.positions()));
+    }
+    const last = Float32Array.from(c.rig.positions());
+    c.dispose();
+    const recording = recorder.clip();
+    expect(recording.roots.length / 3).toBe(300);
+    // 12 s at 30 fps, plus the frame sampled at once when recording starts.
+    expect(recorder.taken).toBe(361);
+    const kept = positions.slice(-300);
+    for (const motion of [{ kind: 'pose' as const }, { kind: 'walk' as const, steps: 2, inPlace: true }, { kind: 'keyframes' as const, keyframes: [first, last] }, { kind: 'clip' as const, clip: recording }]) {
+      const { data } = await exportCharacter(doc, motion);
+      const report = await validateGltf(data as Uint8Array);
+      expect(report.messages, `${name} ${motion.kind}`).toEqual([]);
+      expect(report.errors + report.warnings).toBe(0);
+      if (motion.kind === 'clip') {
+        const error = await playbackError(data as Uint8Array, { clip: recording, positions: kept }, doc.skeleton.joints.map((j) => j.name));
+        expect(error).toBeLessThan(1e-3);
+      }
+    }
   });
 });
 

@@ -99,6 +99,17 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     return bytes;
   }
 
+  /** The last 10 s of what the character did (dragged, walked) as an animated .glb; downloaded. */
+  async function exportRecording(): Promise<Uint8Array> {
+    const c = character();
+    if (viewer.importedGltf) throw new Error('the recording of an imported glTF is not exported yet: use export animated .glb (its current pose)');
+    const { bytes, note } = await viewer.exportAnimation({ recording: viewer.recording.clip() });
+    const name = exportFileName(c.name, 'glb', 'recording');
+    download(new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' }), name);
+    options.showNote(`saved ${name}: ${note}`);
+    return bytes;
+  }
+
   function exportSkeleton(): string {
     const c = character();
     const text = toJsonText(posedSkeleton(c.rig, c.document.skeleton));
@@ -243,6 +254,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     record,
     exportGlb,
     exportAnimation,
+    exportRecording,
     exportSkeleton,
     exportCharacter,
     importFile: importOne,
@@ -253,7 +265,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     handleKey,
     /** The panel's File and Keyframes folders. */
     panel: {
-      file: { record: guard(record), exportAnimation: guard(exportAnimation), exportGlb: guard(exportGlb), exportSkeleton: guard(exportSkeleton), exportCharacter: guard(exportCharacter), importFile: () => options.picker.click() },
+      file: { record: guard(record), exportAnimation: guard(exportAnimation), exportRecording: guard(exportRecording), exportGlb: guard(exportGlb), exportSkeleton: guard(exportSkeleton), exportCharacter: guard(exportCharacter), importFile: () => options.picker.click() },
       keyframes: { save: guard(saveKeyframe), play: guard(() => playKeyframes()), clear: guard(clearKeyframes), count: () => timeline.count },
     },
   };

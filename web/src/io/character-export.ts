@@ -15,7 +15,9 @@ export type ExportMotion =
   | { kind: 'walk'; steps: number; turnPerStep?: number; inPlace?: boolean }
   | { kind: 'keyframes'; keyframes: readonly Float32Array[]; secondsPerKeyframe?: number }
   /** One frame: the rest pose, or the pose given as bone rotations and the document root's position. */
-  | { kind: 'pose'; pose?: { rotations: ArrayLike<number>; root: readonly [number, number, number] } };
+  | { kind: 'pose'; pose?: { rotations: ArrayLike<number>; root: readonly [number, number, number] } }
+  /** A clip already sampled on this character (a recording), its root the document's. */
+  | { kind: 'clip'; clip: ExportClip };
 
 /** An export's result, with what the caller may report. */
 export interface CharacterExport {
@@ -29,6 +31,10 @@ export interface CharacterExport {
 /** The clip of `motion` on a fresh character from `doc`. @throws Error with the clip maker's message */
 export function exportClip(doc: CharacterDocument, motion: ExportMotion, fps = DEFAULT_FPS): { skeleton: ExportSkeleton; clip: ExportClip } {
   if (motion.kind === 'walk') return walkClip(doc, motion.steps, { fps, turnPerStep: motion.turnPerStep, inPlace: motion.inPlace });
+  if (motion.kind === 'clip') {
+    const { skeleton } = stillClip(doc);
+    return { skeleton, clip: motion.clip };
+  }
   if (motion.kind === 'keyframes') return keyframesClip(doc, motion.keyframes, { fps, ...(motion.secondsPerKeyframe === undefined ? {} : { secondsPerKeyframe: motion.secondsPerKeyframe }) });
   return stillClip(doc, motion.pose);
 }

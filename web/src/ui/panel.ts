@@ -25,6 +25,8 @@ export interface PanelFileActions {
   exportGlb(): void;
   /** An animated, skinned .glb (keyframes, walk or pose). */
   exportAnimation(): void;
+  /** The last 10 s of motion as an animated .glb. */
+  exportRecording(): void;
   exportSkeleton(): void;
   exportCharacter(): void;
   /** Opens the file picker. */
@@ -71,6 +73,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     const file = gui.addFolder('File');
     file.add(f, 'record').name('record / stop video (V)');
     file.add(f, 'exportAnimation').name('export animated .glb (G)');
+    file.add(f, 'exportRecording').name('export the last 10 s as .glb');
     file.add(f, 'exportGlb').name('export body .glb');
     file.add(f, 'exportSkeleton').name('export skeleton + pose .json');
     file.add(f, 'exportCharacter').name('export posed character .json');

@@ -6,6 +6,7 @@ import type { Character } from '../character.js';
 import { exportCharacter, type ExportMotion } from '../io/character-export.js';
 import { riggedGlb } from '../io/rigged-gltf.js';
 import type { CharacterLook } from './character-look.js';
+import type { ExportClip } from '../io/node-plan.js';
 import { SkinnedLook } from './skinned-look.js';
 
 /** Options of an animated export. */
@@ -13,6 +14,8 @@ export interface AnimationExportOptions {
   /** Keyframes (joint positions) to play; two or more make the clip. */
   keyframes?: readonly Float32Array[];
   secondsPerKeyframe?: number;
+  /** The last seconds of what the character did (the viewer's recording) instead of keyframes or a walk. */
+  recording?: ExportClip;
   /** Walk steps when there are no keyframes (default 8). */
   steps?: number;
   fps?: number;
@@ -26,7 +29,9 @@ export async function animationGlb(character: Character, look: CharacterLook, op
   }
   const doc = character.document;
   let motion: ExportMotion;
-  if ((options.keyframes?.length ?? 0) >= 2) {
+  if (options.recording) {
+    motion = { kind: 'clip', clip: options.recording };
+  } else if ((options.keyframes?.length ?? 0) >= 2) {
     motion = { kind: 'keyframes', keyframes: options.keyframes!, ...(options.secondsPerKeyframe === undefined ? {} : { secondsPerKeyframe: options.secondsPerKeyframe }) };
   } else if (character.gait) {
     motion = { kind: 'walk', steps: options.steps ?? 8 };
@@ -37,6 +42,6 @@ export async function animationGlb(character: Character, look: CharacterLook, op
     motion = { kind: 'pose', pose: { rotations: Float32Array.from(rig.boneRotations()), root: [p[3 * root]!, p[3 * root + 1]!, p[3 * root + 2]!] } };
   }
   const result = await exportCharacter(doc, motion, { fps: options.fps });
-  const what = motion.kind === 'keyframes' ? `${options.keyframes!.length} keyframes` : motion.kind === 'walk' ? `a walk of ${motion.steps} steps` : 'the current pose';
+  const what = motion.kind === 'clip' ? `the last ${(options.recording!.roots.length / 3 / options.recording!.fps).toFixed(1)} s` : motion.kind === 'keyframes' ? `${options.keyframes!.length} keyframes` : motion.kind === 'walk' ? `a walk of ${motion.steps} steps` : 'the current pose';
   return { bytes: result.data as Uint8Array, note: `${character.name}: ${what}, ${result.clip.roots.length / 3} frames, a skinned body of ${result.vertices} vertices` };
 }

@@ -12,6 +12,7 @@ import type { GaitState } from '../gait.js';
 import type { SolveOptions, SolveResult } from '../rig.js';
 import type { KeyAction } from '../controls/keys.js';
 import { SkeletonView } from '../render/skeleton-view.js';
+import { PoseRecorder } from '../anim/pose-recorder.js';
 import { errorMessage, FrameErrors, report, type ViewerCallbacks } from './callbacks.js';
 import { CameraRig } from './camera-rig.js';
 import { CharacterLoader } from './character-loader.js';
@@ -92,6 +93,8 @@ export class Viewer {
   private readonly skeleton = new SkeletonView(MAX_JOINTS, 0.022);
   private readonly rails = new WalkRails();
   private readonly timer = new FrameTimer();
+  /** The last 10 s of the character's motion, for "export the last seconds". */
+  readonly recording = new PoseRecorder(10, 30);
   private readonly ikErrors: FrameErrors;
   /** Reused every frame (no allocation in the frame loop). */
   private readonly walkState = gaitStateScratch();
@@ -202,6 +205,7 @@ export class Viewer {
     }
     this.character?.dispose();
     this.character = character;
+    this.recording.reset(character.rig.jointIndex(character.document.skeleton.root ?? character.rig.jointNames[0]!));
     this.headJoint = headJoint(character);
     this.lastSteps = 0;
     this.lastSolve = null;
@@ -344,6 +348,7 @@ export class Viewer {
     }
     const t0 = performance.now();
     this.move(c, dt);
+    this.recording.record(c.rig, dt);
     const t1 = performance.now();
     const triangles = this.look.update(c, this.settings);
     const t2 = performance.now();

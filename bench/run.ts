@@ -36,7 +36,10 @@ const LIBRARIES = `
 | JSON documents | serde + serde_json | precise error positions (line, column) for the messages |
 | marching cubes | hand-written sparse bricks (rust/src/mesh/) | three.js MarchingCubes is the anchor above (about 8× to 55× slower than one WASM thread by grid and ball count, dense grid, triangle soup); no crate does sparse bricks with blend groups, shared vertices and analytic normals |
 | threads | the threaded build's own pool over \`worker_threads\` and \`Atomics\` (tests/support/threads-node.ts) | wasm-bindgen-rayon targets browsers (Web Workers) and a work-stealing pool; a frame here is 2–4 fixed slabs, woken and joined with a few \`Atomics\` words |
-| camera, export, import tests | three.js OrbitControls, GLTFExporter, GLTFLoader | |
+| camera, static body export, import | three.js OrbitControls, GLTFExporter, GLTFLoader (rigged glTF import, in the app and in Node tests) | |
+| skinned, animated glTF export (app, element, command line) | glTF-Transform (\`@gltf-transform/core\`): one writer for the browser and Node | GLTFExporter needs a DOM (FileReader) and three.js objects; glTF-Transform writes from our arrays in both, and keeps an imported file's meshes, materials and clips as they are when the pose is added (export of a 10-second penguin walk: 28 ms, table above) |
+| checking every file we write | Khronos' glTF-Validator (npm \`gltf-validator\`) in the tests; three.js GLTFLoader + AnimationMixer and BVHLoader play the files back | |
+| BVH export | hand-written (web/src/io/bvh.ts, 80 lines over the shared node plan) | no maintained BVH writer on npm; three.js has only the loader, used to check ours |
 | settings panel | lil-gui | |
 | video | the browser's MediaRecorder over canvas.captureStream() | |
 `;

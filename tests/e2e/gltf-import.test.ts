@@ -86,6 +86,57 @@ describe('animated export from the app (G)', () => {
   });
 });
 
+describe('an imported file\'s own clips', () => {
+  it('Fox.glb: the panel lists Survey, Walk, Run; Run plays with Skeg\'s rig on the animated nodes; paused, the fox is posed from that frame', async () => {
+    const page = await app.open('?mode=interactive');
+    await importGlb(page, 'Fox.glb', asset('Fox.glb'));
+    await page.waitForFunction(() => window.skeg!.viewer.importedGltf !== null, null, { timeout: 30_000 });
+    await frames(page, 2);
+    const options = await page.locator('.lil-gui select').evaluateAll((selects) => selects.map((s) => Array.from((s as HTMLSelectElement).options).map((o) => o.textContent)).find((o) => o.includes('Run')));
+    expect(options).toEqual(['(none)', 'Survey', 'Walk', 'Run']);
+    await page.evaluate(() => window.skeg!.viewer.playClip('Run'));
+    await frames(page, 10);
+    // Joints the clip only rotates (below the hips) sit on their animated nodes.
+    const onNodes = () => page.evaluate(() => {
+      const v = window.skeg!.viewer;
+      const imported = v.importedGltf!;
+      const rig = v.character!.rig;
+      let worst = 0;
+      for (const name of ['b_Head_05', 'b_LeftFoot02_018', 'b_RightHand_08', 'b_Tail03_014']) {
+        const j = rig.jointIndex(name);
+        const w = imported.rig.joints[j]!.nodes[0]!.getWorldPosition(imported.rig.joints[j]!.nodes[0]!.position.clone());
+        const p = rig.jointPosition(name);
+        worst = Math.max(worst, Math.hypot(w.x - p[0], w.y - p[1], w.z - p[2]));
+      }
+      return { worst, head: rig.jointPosition('b_Head_05'), clip: v.clip, root: rig.root };
+    });
+    const a = await onNodes();
+    await frames(page, 10);
+    const b = await onNodes();
+    expect(a.clip?.name).toBe('Run');
+    expect(a.root).toBe('b_Hip_01');
+    expect(a.worst).toBeLessThan(1e-4);
+    expect(b.worst).toBeLessThan(1e-4);
+    expect(Math.hypot(a.head[0] - b.head[0], a.head[1] - b.head[1], a.head[2] - b.head[2])).toBeGreaterThan(1e-3);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'gltf-fox-run.png') });
+    // Paused: the frame holds; dragging the head poses the fox from there, the skin following.
+    await page.evaluate(() => window.skeg!.viewer.playClip('Run', true));
+    const held = await onNodes();
+    await frames(page, 10);
+    expect((await onNodes()).head).toEqual(held.head);
+    await page.evaluate(() => {
+      const rig = window.skeg!.viewer.character!.rig;
+      const p = rig.jointPosition('b_Head_05');
+      rig.setGoal('b_Head_05', [p[0] + 0.05, p[1] + 0.05, p[2]]);
+    });
+    await frames(page, 20);
+    const posed = await onNodes();
+    expect(Math.hypot(posed.head[0] - held.head[0], posed.head[1] - held.head[1], posed.head[2] - held.head[2])).toBeGreaterThan(0.03);
+    expect(await nodeError(page)).toBeLessThan(1e-4);
+    expect(app.browser.errors).toEqual([]);
+  });
+});
+
 describe('rigged glTF import', () => {
   it('RobotExpressive.glb by the picker: drawn with its own meshes, a dragged palm carries the file\'s nodes, then it walks', async () => {
     const page = await app.open('?mode=interactive');

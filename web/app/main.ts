@@ -61,7 +61,11 @@ async function main(): Promise<void> {
       syncUrl(settings);
       panel?.refresh();
     },
-    onCharacter: (c) => (nameEl.textContent = `· ${c.name}`),
+    onCharacter: (c) => {
+      nameEl.textContent = `· ${c.name}`;
+      // The viewer has made the character's look by now: an imported glTF lists its clips.
+      queueMicrotask(() => panel?.setClips(viewer.clips));
+    },
   });
 
   const loadCharacter = async (name: string) => {

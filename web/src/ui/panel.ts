@@ -42,7 +42,7 @@ export interface PanelKeyframeActions {
 }
 
 /** A lil-gui panel bound to `viewer.settings`; call `refresh()` after outside changes. */
-export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; refresh(): void; setCharacter(name: string): void } {
+export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; refresh(): void; setCharacter(name: string): void; setClips(names: readonly string[]): void } {
   const gui = new GUI({ title: 'Skeg', container: options.container, width: 250 });
   const model = { ...viewer.settings, character: options.character, cellMm: viewer.settings.cellSize * 1000, step: () => viewer.act('step'), reset: () => viewer.act('reset'), help: () => options.onHelp?.() };
   const push = (patch: Partial<ViewerSettings>) => {
@@ -90,6 +90,26 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     frames.add(k, 'clear').name('clear');
     frames.close();
   }
+  // An imported glTF's own clips: play one, pause on a frame and pose from there.
+  const clips = gui.addFolder('Clips');
+  const clipModel = { clip: '(none)', paused: false };
+  let clipList: ReturnType<GUI['add']> | null = null;
+  const playClip = () => {
+    try {
+      viewer.playClip(clipModel.clip === '(none)' ? null : clipModel.clip, clipModel.paused);
+    } catch (e) {
+      viewer.callbacks.onError?.(e instanceof Error ? e.message : String(e));
+    }
+  };
+  const setClips = (names: readonly string[]) => {
+    clipList?.destroy();
+    clipModel.clip = '(none)';
+    clipModel.paused = false;
+    clipList = clips.add(clipModel, 'clip', ['(none)', ...names]).name('play clip').onChange(playClip);
+    clips.show(names.length > 0);
+  };
+  clips.add(clipModel, 'paused').name('paused (pose from here)').onChange(playClip);
+  setClips([]);
   gui.add(model, 'reset').name('reset pose (R)');
   gui.add(model, 'help').name('help (?)');
   // Small screens: the panel starts folded so the character stays visible.
@@ -104,5 +124,6 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
       model.character = name;
       gui.controllersRecursive().forEach((c) => c.updateDisplay());
     },
+    setClips,
   };
 }

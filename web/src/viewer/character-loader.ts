@@ -7,6 +7,11 @@ import { BUILT_IN_CHARACTERS, isBuiltIn } from '../characters.js';
 import { errorMessage, report, type ViewerCallbacks } from './callbacks.js';
 import type { ViewerSettings } from './settings.js';
 
+/** True for a URL (or name) of a rigged glTF: `.glb` or `.gltf`, before any query or fragment. */
+export function isGltfUrl(nameOrUrl: string): boolean {
+  return /\.(glb|gltf)([?#].*)?$/i.test(nameOrUrl);
+}
+
 /** Resolves a character URL against the page. */
 export function characterUrl(url: string, base: string | URL = document.baseURI): string {
   return new URL(url, base).href;

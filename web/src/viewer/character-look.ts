@@ -16,6 +16,16 @@ export interface CharacterLook {
    * resolution); returns the triangles drawn. Failures are reported, not thrown: the frame goes on.
    */
   update(character: Character, settings: Readonly<ViewerSettings>): number;
+  /**
+   * Moves the pose itself this frame instead of the IK (an imported file's clip playing):
+   * returns true when it did. Absent: the pose is the IK's.
+   */
+  advance?(character: Character, dt: number): boolean;
+  /**
+   * Moves the pose itself this frame instead of the IK (an imported file's clip playing):
+   * returns true when it did. Absent: the pose is the IK's.
+   */
+  advance?(character: Character, dt: number): boolean;
   /** Releases its GPU resources. */
   dispose(): void;
 }

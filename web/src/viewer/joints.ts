@@ -14,3 +14,18 @@ export function jointPosition(character: Character, j: number, out: Vector3): Ve
   const p = character.rig.positions();
   return out.set(p[3 * j]!, p[3 * j + 1]!, p[3 * j + 2]!);
 }
+
+/** The largest side of the joints' bounding box (metres). */
+export function jointExtent(p: Float32Array): number {
+  let size = 0;
+  for (let k = 0; k < 3; k++) {
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (let i = k; i < p.length; i += 3) {
+      lo = Math.min(lo, p[i]!);
+      hi = Math.max(hi, p[i]!);
+    }
+    size = Math.max(size, hi - lo);
+  }
+  return size;
+}

@@ -1,10 +1,14 @@
 // The look of an imported rigged glTF: its own skinned meshes, materials and textures, posed
 // each frame from Skeg's solved pose (bone rotations and joint positions written into the file's
-// joint nodes by SkinPoser; three.js skins the meshes on the GPU).
+// joint nodes by SkinPoser; three.js skins the meshes on the GPU). It also plays the file's own
+// clips (three.js AnimationMixer): while one plays, the clip poses the nodes and Skeg's rig is
+// read back from them, so pausing leaves the rig on that frame, ready to be posed from there.
 
+import { AnimationMixer } from 'three';
 import type { Character } from '../character.js';
 import type { RiggedGltf } from '../gltf/load.js';
 import { SkinPoser } from '../gltf/skin-pose.js';
+import { mapHumanoid, poseRoot } from '../gltf/humanoid.js';
 import type { NodeClip } from '../io/rigged-gltf.js';
 import { errorMessage, FrameErrors, type ViewerCallbacks } from './callbacks.js';
 import type { CharacterLook } from './character-look.js';
@@ -21,17 +25,29 @@ interface Drawable {
 
 export class SkinnedLook implements CharacterLook {
   readonly object;
+  /** The file's clip names, in file order. */
+  readonly clipNames: readonly string[];
+  /** The joint clips are read from (the hips): clips translate it, not the joints below. */
+  readonly clipRootName: string;
   /** Made before anything poses the file, so it holds the file's own rest pose. */
   private readonly poser: SkinPoser;
   private readonly errors: FrameErrors;
   private readonly meshes: Drawable[] = [];
   private readonly triangles: number;
   private wireframe = false;
+  private mixer: AnimationMixer | null = null;
+  private clip: string | null = null;
+  private paused = false;
+  private readonly rotations: Float32Array;
+  private readonly root = new Float32Array(3);
 
   constructor(readonly imported: RiggedGltf, callbacks: ViewerCallbacks) {
     this.object = imported.object;
     this.poser = new SkinPoser(imported.rig);
     this.errors = new FrameErrors(callbacks);
+    this.clipNames = imported.gltf.animations.map((a) => a.name);
+    this.clipRootName = poseRoot(imported.rig.skeleton, mapHumanoid(imported.rig.skeleton));
+    this.rotations = new Float32Array(4 * imported.rig.skeleton.bones.length);
     let triangles = 0;
     this.object.traverse((o) => {
       const d = o as unknown as Drawable;
@@ -47,8 +63,54 @@ export class SkinnedLook implements CharacterLook {
     this.triangles = triangles;
   }
 
+  /** The clip playing or paused, or null. */
+  get playing(): { name: string; paused: boolean; time: number } | null {
+    const action = this.clip && this.mixer ? this.mixer.existingAction(this.imported.gltf.animations.find((a) => a.name === this.clip)!) : null;
+    return this.clip ? { name: this.clip, paused: this.paused, time: action?.time ?? 0 } : null;
+  }
+
+  /**
+   * Plays clip `name` from its start on `character` (built on this file's rig), which is rooted
+   * at the hips while it plays.
+   * @throws Error naming the clips the file has
+   */
+  play(name: string, character: Character): void {
+    const clip = this.imported.gltf.animations.find((a) => a.name === name);
+    if (!clip) throw new Error(`${this.imported.fileName} has no clip '${name}' (it has ${this.clipNames.length === 0 ? 'none' : this.clipNames.join(', ')})`);
+    this.stop();
+    this.mixer = new AnimationMixer(this.imported.gltf.scene);
+    this.mixer.clipAction(clip).play();
+    this.clip = name;
+    this.paused = false;
+    character.rig.clearGoals();
+    character.rig.setRoot(this.clipRootName);
+  }
+
+  /** Pauses (or resumes) the clip: paused, the rig stays on the frame and can be posed from there. */
+  pause(on = true): void {
+    if (this.clip) this.paused = on;
+  }
+
+  /** Stops the clip; the pose stays where it was. */
+  stop(): void {
+    this.mixer?.stopAllAction();
+    this.mixer = null;
+    this.clip = null;
+    this.paused = false;
+  }
+
+  /** While a clip plays: advances it and reads Skeg's pose back from the file's nodes. */
+  advance(character: Character, dt: number): boolean {
+    if (!this.mixer || this.paused) return false;
+    this.mixer.update(dt);
+    this.poser.read(this.rotations, character.rig.jointIndex(this.clipRootName), this.root);
+    character.rig.setPose(this.rotations, [this.root[0]!, this.root[1]!, this.root[2]!]);
+    return true;
+  }
+
   /** A character built on this file's rig: back to the file's rest pose. */
   attach(_character: Character): void {
+    this.stop();
     this.poser.reset();
   }
 
@@ -59,6 +121,8 @@ export class SkinnedLook implements CharacterLook {
       for (const m of this.meshes) for (const material of [m.material ?? []].flat()) material.wireframe = settings.wireframe;
     }
     if (!settings.showBody) return 0;
+    // A playing clip has posed the nodes itself (advance read Skeg's rig from them).
+    if (this.mixer && !this.paused) return this.triangles;
     try {
       this.poser.apply(character.rig.boneRotations(), character.rig.positions());
       this.errors.ok();
@@ -80,6 +144,7 @@ export class SkinnedLook implements CharacterLook {
 
   /** Puts the file's nodes back at rest; the meshes and textures stay the file's (the owner may show it again). */
   dispose(): void {
+    this.stop();
     this.poser.reset();
   }
 }

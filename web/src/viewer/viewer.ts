@@ -15,10 +15,10 @@ import { SkeletonView } from '../render/skeleton-view.js';
 import { PoseRecorder } from '../anim/pose-recorder.js';
 import { errorMessage, FrameErrors, report, type ViewerCallbacks } from './callbacks.js';
 import { CameraRig } from './camera-rig.js';
-import { CharacterLoader } from './character-loader.js';
+import { CharacterLoader, isGltfUrl } from './character-loader.js';
 import type { CharacterLook } from './character-look.js';
 import { FrameTimer, type FrameTimes } from './frame-times.js';
-import { headJoint, jointPosition } from './joints.js';
+import { headJoint, jointExtent, jointPosition } from './joints.js';
 import { KeyActions } from './key-actions.js';
 import { MetaballLook } from './metaball-look.js';
 import { SkinnedLook } from './skinned-look.js';
@@ -42,24 +42,6 @@ const MAX_JOINTS = 512;
 /** Imported characters far from a person's size are shown at this height (metres). */
 const FIT_HEIGHT = 1.2;
 
-/** The largest side of the joints' bounding box (metres). */
-function jointExtent(p: Float32Array): number {
-  let size = 0;
-  for (let k = 0; k < 3; k++) {
-    let lo = Infinity;
-    let hi = -Infinity;
-    for (let i = k; i < p.length; i += 3) {
-      lo = Math.min(lo, p[i]!);
-      hi = Math.max(hi, p[i]!);
-    }
-    size = Math.max(size, hi - lo);
-  }
-  return size;
-}
-
-function isGltfUrl(nameOrUrl: string): boolean {
-  return /\.(glb|gltf)([?#].*)?$/i.test(nameOrUrl);
-}
 const _head = new Vector3();
 const _v = new Vector3();
 
@@ -180,6 +162,33 @@ export class Viewer {
    */
   exportAnimation(options?: AnimationExportOptions): Promise<{ bytes: Uint8Array; note: string }> {
     return animationGlb(this.requireCharacter(), this.look, options);
+  }
+
+  /** The clips of an imported glTF ([] for other characters), and the one playing or paused (or null). */
+  get clips(): readonly string[] {
+    return this.look instanceof SkinnedLook ? this.look.clipNames : [];
+  }
+  get clip(): { name: string; paused: boolean; time: number } | null {
+    return this.look instanceof SkinnedLook ? this.look.playing : null;
+  }
+
+  /** Plays an imported file's clip (null stops it); `pause` holds its frame, to pose from. @throws Error for no such clip */
+  playClip(name: string | null, pause = false): void {
+    const look = this.look;
+    if (!(look instanceof SkinnedLook)) throw new Error(`${this.requireCharacter().name} has no clips: only an imported glTF brings its own`);
+    if (name === null) {
+      look.stop();
+      return;
+    }
+    if (this.settings.mode !== 'interactive') this.applySettings({ mode: 'interactive' });
+    if (look.playing?.name !== name) {
+      this.posing.end();
+      this.posing.pins.clear();
+      look.play(name, this.requireCharacter());
+      this.posing.applyMobility();
+    }
+    look.pause(pause);
+    this.statusLine.set(`clip ${name}${pause ? ' (paused: drag a joint to pose from here)' : ''}`);
   }
 
   /** The rigged glTF the current character was imported from, or null. */
@@ -365,6 +374,10 @@ export class Viewer {
   /** The IK step: the walk's tick, or in interactive mode a solve towards the goals. */
   private move(c: Character, dt: number): void {
     try {
+      if (this.look.advance?.(c, dt)) {
+        this.ikErrors.ok();
+        return;
+      }
       if (this.settings.mode === 'walk') {
         if (c.gait) c.tick(dt);
       } else if (c.rig.goalCount > 0) {

@@ -18,19 +18,29 @@ async function importGlb(page: Page, name: string, buffer: Buffer): Promise<void
   await page.setInputFiles('#import-file', { name, mimeType: 'model/gltf-binary', buffer });
 }
 
-/** Largest distance (display metres) between each Skeg joint and its first node in the file. */
-function nodeError(page: Page): Promise<number> {
-  return page.evaluate(() => {
+/** Largest distance (display metres) between Skeg's joints (`names`, or all) and their first nodes in the file. */
+function nodeError(page: Page, names?: string[]): Promise<number> {
+  return page.evaluate((only) => {
     const v = window.skeg!.viewer;
     const imported = v.importedGltf!;
-    const p = v.character!.rig.positions();
+    const rig = v.character!.rig;
+    const p = rig.positions();
     let worst = 0;
     imported.rig.joints.forEach((j, k) => {
+      if (only && !only.includes(rig.jointNames[k]!)) return;
       const w = j.nodes[0]!.getWorldPosition(j.nodes[0]!.position.clone());
       worst = Math.max(worst, Math.hypot(w.x - p[3 * k]!, w.y - p[3 * k + 1]!, w.z - p[3 * k + 2]!));
     });
     return worst;
-  });
+  }, names);
+}
+
+/** The app in interactive mode with asset `name` imported by the picker. */
+async function openImported(name: string): Promise<Page> {
+  const page = await app.open('?mode=interactive');
+  await importGlb(page, name, asset(name));
+  await page.waitForFunction(() => window.skeg!.viewer.importedGltf !== null, null, { timeout: 30_000 });
+  return page;
 }
 
 async function downloaded(page: Page, action: () => Promise<unknown>): Promise<{ name: string; bytes: Buffer }> {
@@ -88,27 +98,16 @@ describe('animated export from the app (G)', () => {
 
 describe('an imported file\'s own clips', () => {
   it('Fox.glb: the panel lists Survey, Walk, Run; Run plays with Skeg\'s rig on the animated nodes; paused, the fox is posed from that frame', async () => {
-    const page = await app.open('?mode=interactive');
-    await importGlb(page, 'Fox.glb', asset('Fox.glb'));
-    await page.waitForFunction(() => window.skeg!.viewer.importedGltf !== null, null, { timeout: 30_000 });
+    const page = await openImported('Fox.glb');
     await frames(page, 2);
     const options = await page.locator('.lil-gui select').evaluateAll((selects) => selects.map((s) => Array.from((s as HTMLSelectElement).options).map((o) => o.textContent)).find((o) => o.includes('Run')));
     expect(options).toEqual(['(none)', 'Survey', 'Walk', 'Run']);
     await page.evaluate(() => window.skeg!.viewer.playClip('Run'));
     await frames(page, 10);
     // Joints the clip only rotates (below the hips) sit on their animated nodes.
-    const onNodes = () => page.evaluate(() => {
-      const v = window.skeg!.viewer;
-      const imported = v.importedGltf!;
-      const rig = v.character!.rig;
-      let worst = 0;
-      for (const name of ['b_Head_05', 'b_LeftFoot02_018', 'b_RightHand_08', 'b_Tail03_014']) {
-        const j = rig.jointIndex(name);
-        const w = imported.rig.joints[j]!.nodes[0]!.getWorldPosition(imported.rig.joints[j]!.nodes[0]!.position.clone());
-        const p = rig.jointPosition(name);
-        worst = Math.max(worst, Math.hypot(w.x - p[0], w.y - p[1], w.z - p[2]));
-      }
-      return { worst, head: rig.jointPosition('b_Head_05'), clip: v.clip, root: rig.root };
+    const onNodes = async () => ({
+      worst: await nodeError(page, ['b_Head_05', 'b_LeftFoot02_018', 'b_RightHand_08', 'b_Tail03_014']),
+      ...(await page.evaluate(() => ({ head: window.skeg!.viewer.character!.rig.jointPosition('b_Head_05'), clip: window.skeg!.viewer.clip, root: window.skeg!.viewer.character!.rig.root }))),
     });
     const a = await onNodes();
     await frames(page, 10);
@@ -139,9 +138,7 @@ describe('an imported file\'s own clips', () => {
 
 describe('rigged glTF import', () => {
   it('RobotExpressive.glb by the picker: drawn with its own meshes, a dragged palm carries the file\'s nodes, then it walks', async () => {
-    const page = await app.open('?mode=interactive');
-    await importGlb(page, 'RobotExpressive.glb', asset('RobotExpressive.glb'));
-    await page.waitForFunction(() => window.skeg!.viewer.importedGltf !== null, null, { timeout: 30_000 });
+    const page = await openImported('RobotExpressive.glb');
     await frames(page, 3);
     const info = await page.evaluate(() => {
       const v = window.skeg!.viewer;
@@ -186,9 +183,7 @@ describe('rigged glTF import', () => {
   });
 
   it('Fox.glb (a quadruped modelled ~60 units tall) is shown fitted to the stage; a glTF without a skin is refused', async () => {
-    const page = await app.open('?mode=interactive');
-    await importGlb(page, 'Fox.glb', asset('Fox.glb'));
-    await page.waitForFunction(() => window.skeg!.viewer.importedGltf !== null, null, { timeout: 30_000 });
+    const page = await openImported('Fox.glb');
     await frames(page, 3);
     const fox = await page.evaluate(() => ({ name: window.skeg!.viewer.character!.name, scale: window.skeg!.viewer.importedGltf!.displayScale, joints: window.skeg!.viewer.character!.rig.jointCount }));
     expect(fox).toMatchObject({ name: 'Fox', joints: 23 });

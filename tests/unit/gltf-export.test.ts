@@ -8,6 +8,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { Character, parseCharacter } from '../../web/src/character.js';
 import { exportCharacter } from '../../web/src/io/character-export.js';
 import { PoseRecorder } from '../../web/src/anim/pose-recorder.js';
+import { documentRoot } from '../../web/src/anim/clips.js';
 import { skinnedGlb } from '../../web/src/io/skinned-gltf.js';
 import { restBodyMesh } from '../../web/src/io/skinned-body.js';
 import { planNodes } from '../../web/src/io/node-plan.js';
@@ -118,7 +119,7 @@ describe.each(['penguin', 'barbapapa', 'noseguy'])('%s: every kind of clip valid
     const start = c.rig.jointPosition(joint);
     // 12 s of dragging the head around at 60 Hz, one elementary move per frame; the recorder keeps the last 10 s at 30 fps.
     const recorder = new PoseRecorder(10, 30);
-    recorder.reset(c.rig.jointIndex(doc.skeleton.root ?? c.rig.jointNames[0]!));
+    recorder.reset(documentRoot(c.rig, doc.skeleton));
     const positions: Float32Array[] = [];
     const id = c.rig.setGoal(joint, start);
     for (let f = 0; f < 720; f++) {

@@ -23,7 +23,7 @@ export { planImport, applyImport, importFile, readImportFile, checkSkeletonShape
 export { download, exportFileName, fileStamp, slug } from './io/download.js';
 export { PoseTimeline, type TimelineRig, type PlaybackOptions } from './anim/keyframes.js';
 export { parseKeyframesFile, keyframesFileText, type KeyframesFile } from './anim/keyframes-file.js';
-export { walkClip, keyframesClip, stillClip, sampleClip, exportSkeleton, DEFAULT_FPS, MAX_CLIP_FRAMES, type WalkClipOptions } from './anim/clips.js';
+export { walkClip, keyframesClip, stillClip, sampleClip, exportSkeleton, documentRoot, DEFAULT_FPS, MAX_CLIP_FRAMES, type WalkClipOptions } from './anim/clips.js';
 export { planNodes, localRotation, type ExportSkeleton, type ExportClip, type NodePlan, type PlannedNode } from './io/node-plan.js';
 export { skinnedDocument, skinnedGlb, type SkinnedExport, type ExportMesh } from './io/skinned-gltf.js';
 export { restBodyMesh } from './io/skinned-body.js';

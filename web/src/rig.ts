@@ -309,7 +309,8 @@ export class Rig {
   /** Sets the pose from bone rotations (x, y, z, w per bone) and the root's position. */
   setPose(rotations: ArrayLike<number>, rootPosition: Vec3Like): void {
     const [x, y, z] = xyz(rootPosition, 'rootPosition');
-    this.live().setPose(Float32Array.from(rotations), x, y, z);
+    // Per frame while a clip plays: a Float32Array crosses as it is, without a copy here.
+    this.live().setPose(rotations instanceof Float32Array ? rotations : Float32Array.from(rotations), x, y, z);
   }
 
   /** Joint positions, x, y, z per joint (metres): a view into WASM memory, valid until the next call into WASM. */

@@ -5,6 +5,7 @@
 
 import { Quaternion } from 'three';
 import { Character, type CharacterDocument } from '../character.js';
+import type { Rig, SkeletonDocument } from '../rig.js';
 import type { ExportClip, ExportSkeleton } from '../io/node-plan.js';
 import { PoseTimeline, type PlaybackOptions } from './keyframes.js';
 
@@ -13,17 +14,21 @@ export const DEFAULT_FPS = 30;
 /** More frames than this in one clip are refused (10 minutes at 60 fps). */
 export const MAX_CLIP_FRAMES = 36_000;
 
-/** The skeleton the clips of `character` are sampled on (its document's root starts the hierarchy). */
-export function exportSkeleton(character: Character): ExportSkeleton {
-  const root = character.document.skeleton.root ?? character.rig.jointNames[0]!;
-  return { joints: character.rig.jointNames, rest: character.rig.restPositions(), bones: Uint32Array.from(character.rig.bones()), root: character.rig.jointIndex(root) };
+/** The index in `rig` of the skeleton document's root (its first joint when it names none): where an exported hierarchy starts. */
+export function documentRoot(rig: Rig, skeleton: SkeletonDocument): number {
+  return rig.jointIndex(skeleton.root ?? rig.jointNames[0]!);
+}
+
+/** The skeleton clips of `rig` are sampled on (`skeleton`, its document, names the hierarchy's root). */
+export function exportSkeleton(rig: Rig, skeleton: SkeletonDocument): ExportSkeleton {
+  return { joints: rig.jointNames, rest: rig.restPositions(), bones: Uint32Array.from(rig.bones()), root: documentRoot(rig, skeleton) };
 }
 
 /** Samples `character` for `frames` frames: `advance(f)` moves it to frame f. */
 export function sampleClip(character: Character, name: string, fps: number, frames: number, advance: (frame: number) => void): ExportClip {
   checkRate(fps, frames);
   const bones = character.rig.boneCount;
-  const root = exportSkeleton(character).root;
+  const root = documentRoot(character.rig, character.document.skeleton);
   const rotations = new Float32Array(frames * bones * 4);
   const roots = new Float32Array(frames * 3);
   for (let f = 0; f < frames; f++) {
@@ -69,7 +74,7 @@ export function walkClip(doc: CharacterDocument, steps: number, options: WalkCli
     const dt = 1 / fps;
     let pressed = 0;
     let done = -1;
-    const skeleton = exportSkeleton(c);
+    const skeleton = exportSkeleton(c.rig, c.document.skeleton);
     const clip = sampleClip(c, `walk ${steps} steps`, fps, frames, (f) => {
       if (f === 0) return;
       const s = c.state()!;
@@ -130,7 +135,7 @@ export function keyframesClip(doc: CharacterDocument, keyframes: readonly Float3
     const frames = Math.round(spk * (keyframes.length - 1) * fps) + 3;
     checkRate(fps, frames);
     let end = keyframes.length === 1 ? 1 : -1;
-    const skeleton = exportSkeleton(c);
+    const skeleton = exportSkeleton(c.rig, c.document.skeleton);
     const clip = sampleClip(c, 'keyframes', fps, frames, (f) => {
       if (end >= 0) return;
       if (f === 0) timeline.play(c.rig, options);
@@ -147,7 +152,7 @@ export function keyframesClip(doc: CharacterDocument, keyframes: readonly Float3
 export function stillClip(doc: CharacterDocument, pose?: { rotations: ArrayLike<number>; root: readonly [number, number, number] }): { skeleton: ExportSkeleton; clip: ExportClip } {
   const c = Character.fromJSON(doc);
   try {
-    const skeleton = exportSkeleton(c);
+    const skeleton = exportSkeleton(c.rig, c.document.skeleton);
     if (pose) {
       c.rig.setRoot(skeleton.joints[skeleton.root]!);
       c.rig.setPose(pose.rotations, pose.root);

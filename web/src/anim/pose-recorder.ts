@@ -61,8 +61,10 @@ export class PoseRecorder {
     if (this.clock < 1 / this.fps) return;
     this.clock %= 1 / this.fps;
     const capacity = this.roots.length / 3;
-    this.rotations.set(rig.boneRotations().subarray(0, 4 * this.bones), this.next * 4 * this.bones);
-    this.roots.set(rig.positions().subarray(3 * this.root, 3 * this.root + 3), 3 * this.next);
+    // No subarray views: nothing allocated per frame.
+    this.rotations.set(rig.boneRotations(), this.next * 4 * this.bones);
+    const p = rig.positions();
+    for (let c = 0; c < 3; c++) this.roots[3 * this.next + c] = p[3 * this.root + c]!;
     this.next = (this.next + 1) % capacity;
     this.frames = Math.min(capacity, this.frames + 1);
     this.samples++;

@@ -79,15 +79,18 @@ export async function loadRiggedGltf(data: ArrayBuffer, fileName: string, option
     const object = new Group();
     object.name = `${fileName} (display)`;
     object.add(gltf.scene);
-    let rig = rigFromSkins(object, gltfIdentities(gltf.parser));
+    const rig = rigFromSkins(object, gltfIdentities(gltf.parser));
     const height = jointHeight(rig);
     const fit = options.fitHeight ?? 0;
     let displayScale = 1;
     if (fit > 0 && (height < fit / 4 || height > 2 * fit)) {
+      // The group scales about the origin, so the rig's world positions scale with it (and its
+      // grouping, relative to its size, stays the same).
       displayScale = fit / height;
       object.scale.setScalar(displayScale);
       object.updateMatrixWorld(true);
-      rig = rigFromSkins(object, gltfIdentities(gltf.parser));
+      const s = displayScale;
+      rig.skeleton = { ...rig.skeleton, joints: rig.skeleton.joints.map((j) => ({ ...j, position: [j.position[0] * s, j.position[1] * s, j.position[2] * s] as const })) };
       rig.notes.push(`shown at ${displayScale.toPrecision(3)} × its size (${height.toPrecision(3)} m tall in the file)`);
     }
     return { fileName, source: new Uint8Array(data), gltf, object, rig, displayScale };

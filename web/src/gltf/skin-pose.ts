@@ -91,7 +91,7 @@ export class SkinPoser {
   /**
    * Sets every joint node's local position and quaternion from the pose: `rotations` is
    * `rig.boneRotations()` (x, y, z, w per bone), `positions` is `rig.positions()` (x, y, z per
-   * joint, model space = the glTF scene's world space). Updates the nodes' world matrices.
+   * joint, model space = the glTF scene's world space). Updates the joint nodes' world matrices (the renderer updates the rest).
    */
   apply(rotations: ArrayLike<number>, positions: ArrayLike<number>): void {
     for (const n of this.nodes) {
@@ -118,8 +118,8 @@ export class SkinPoser {
       if (parent) node.matrixWorld.multiplyMatrices(parent.matrixWorld, node.matrix);
       else node.matrixWorld.copy(node.matrix);
     }
-    // The meshes and non-joint nodes below: one pass from the top.
-    this.top.updateMatrixWorld(true);
+    // The joint nodes' world matrices are current (what skinning reads); the meshes and other
+    // nodes below them are brought up to date by the renderer's own pass before drawing.
   }
 
   /**

@@ -4,7 +4,8 @@
 // as BVH.
 
 import type { CharacterDocument } from '../character.js';
-import { keyframesClip, stillClip, walkClip, DEFAULT_FPS } from '../anim/clips.js';
+import { exportSkeleton, keyframesClip, stillClip, walkClip, DEFAULT_FPS } from '../anim/clips.js';
+import { Rig } from '../rig.js';
 import { bvhText } from './bvh.js';
 import type { ExportClip, ExportSkeleton } from './node-plan.js';
 import { restBodyMesh } from './skinned-body.js';
@@ -32,8 +33,13 @@ export interface CharacterExport {
 export function exportClip(doc: CharacterDocument, motion: ExportMotion, fps = DEFAULT_FPS): { skeleton: ExportSkeleton; clip: ExportClip } {
   if (motion.kind === 'walk') return walkClip(doc, motion.steps, { fps, turnPerStep: motion.turnPerStep, inPlace: motion.inPlace });
   if (motion.kind === 'clip') {
-    const { skeleton } = stillClip(doc);
-    return { skeleton, clip: motion.clip };
+    // The recording's skeleton: the rig alone (no body to build).
+    const rig = Rig.fromJSON(doc.skeleton);
+    try {
+      return { skeleton: exportSkeleton(rig, doc.skeleton), clip: motion.clip };
+    } finally {
+      rig.dispose();
+    }
   }
   if (motion.kind === 'keyframes') return keyframesClip(doc, motion.keyframes, { fps, ...(motion.secondsPerKeyframe === undefined ? {} : { secondsPerKeyframe: motion.secondsPerKeyframe }) });
   return stillClip(doc, motion.pose);

@@ -4,6 +4,7 @@
 
 import type { Character } from '../character.js';
 import { exportCharacter, type ExportMotion } from '../io/character-export.js';
+import { documentRoot } from '../anim/clips.js';
 import { riggedGlb } from '../io/rigged-gltf.js';
 import type { CharacterLook } from './character-look.js';
 import type { ExportClip } from '../io/node-plan.js';
@@ -37,7 +38,7 @@ export async function animationGlb(character: Character, look: CharacterLook, op
     motion = { kind: 'walk', steps: options.steps ?? 8 };
   } else {
     const rig = character.rig;
-    const root = rig.jointIndex(doc.skeleton.root ?? rig.jointNames[0]!);
+    const root = documentRoot(rig, doc.skeleton);
     const p = rig.positions();
     motion = { kind: 'pose', pose: { rotations: Float32Array.from(rig.boneRotations()), root: [p[3 * root]!, p[3 * root + 1]!, p[3 * root + 2]!] } };
   }

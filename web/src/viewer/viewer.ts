@@ -13,6 +13,7 @@ import type { SolveOptions, SolveResult } from '../rig.js';
 import type { KeyAction } from '../controls/keys.js';
 import { SkeletonView } from '../render/skeleton-view.js';
 import { PoseRecorder } from '../anim/pose-recorder.js';
+import { documentRoot } from '../anim/clips.js';
 import { errorMessage, FrameErrors, report, type ViewerCallbacks } from './callbacks.js';
 import { CameraRig } from './camera-rig.js';
 import { CharacterLoader, isGltfUrl } from './character-loader.js';
@@ -81,7 +82,6 @@ export class Viewer {
   /** Reused every frame (no allocation in the frame loop). */
   private readonly walkState = gaitStateScratch();
   private readonly solveOptions: SolveOptions = { maxSteps: DEFAULT_SETTINGS.solverSteps, tolerance: 1e-4, stepAngle: 0.1 };
-  private imported: RiggedGltf | null = null;
   private headJoint = 0;
   private lastSteps = 0;
   private disposed = false;
@@ -151,7 +151,6 @@ export class Viewer {
     const { document, summary } = importedCharacter(imported);
     const look = new SkinnedLook(imported, this.callbacks);
     const character = this.setCharacter(document, look);
-    this.imported = imported;
     this.statusLine.set(summary);
     return character;
   }
@@ -193,7 +192,7 @@ export class Viewer {
 
   /** The rigged glTF the current character was imported from, or null. */
   get importedGltf(): RiggedGltf | null {
-    return this.look === this.metaballLook ? null : this.imported;
+    return this.look instanceof SkinnedLook ? this.look.imported : null;
   }
 
   /**
@@ -214,7 +213,7 @@ export class Viewer {
     }
     this.character?.dispose();
     this.character = character;
-    this.recording.reset(character.rig.jointIndex(character.document.skeleton.root ?? character.rig.jointNames[0]!));
+    this.recording.reset(documentRoot(character.rig, character.document.skeleton));
     this.headJoint = headJoint(character);
     this.lastSteps = 0;
     this.lastSolve = null;

@@ -9,6 +9,10 @@ export interface ViewerCallbacks {
   onStep?(steps: number): void;
   /** A joint was dragged to `target` (model space, metres). */
   onDrag?(joint: string, target: [number, number, number]): void;
+  /** A drag of `joint` began (pointer down on it, posing). */
+  onDragStart?(joint: string): void;
+  /** The drag of `joint` ended (one drag: one undo step). */
+  onDragEnd?(joint: string): void;
   /** Something went wrong; the viewer keeps the last good state. */
   onError?(message: string): void;
   /** The status line changed. */

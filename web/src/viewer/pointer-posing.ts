@@ -26,6 +26,8 @@ export class PointerPosing {
   private readonly drag: JointDrag;
   /** The goal of the joint being dragged (-1: none, or the root, which moves by translation). */
   private dragGoal = -1;
+  /** The joint being dragged (its name), or null. */
+  private dragged: string | null = null;
   /** Goals holding the feet where they were while another joint is dragged. */
   private readonly plantGoals: number[] = [];
 
@@ -55,6 +57,7 @@ export class PointerPosing {
   attach(): void {
     this.pins.clear();
     this.dragGoal = -1;
+    this.dragged = null;
     this.plantGoals.length = 0;
     this.skeleton.clearStates();
     this.applyMobility();
@@ -119,6 +122,9 @@ export class PointerPosing {
     this.dragGoal = -1;
     this.releaseFeet();
     this.refresh();
+    const dragged = this.dragged;
+    this.dragged = null;
+    if (dragged !== null) this.callbacks.onDragEnd?.(dragged);
   }
 
   /** Colours each joint: dragged, pinned, root, hovered or plain. */
@@ -165,6 +171,8 @@ export class PointerPosing {
       this.dragGoal = c.rig.setGoal(name, [p.x, p.y, p.z], { chain: this.host.settings.chainLength });
     }
     this.refresh(j);
+    this.dragged = name;
+    this.callbacks.onDragStart?.(name);
     return true;
   }
 

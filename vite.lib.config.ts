@@ -41,6 +41,11 @@ function wasmBeside(emit: boolean): Plugin {
   };
 }
 
+/** Packages the module build leaves to the consumer's bundler (peer or ordinary dependencies). */
+function isDependency(id: string): boolean {
+  return ['three', '@gltf-transform/core', 'lil-gui'].some((name) => id === name || id.startsWith(name + '/'));
+}
+
 const target = process.env.SKEG_LIB ?? 'module';
 const entries: Record<string, Record<string, string>> = {
   module: { skeg: 'web/src/index.ts', 'skeg-viewer': 'web/src/skeg-viewer.ts' },
@@ -59,7 +64,9 @@ export default defineConfig({
     sourcemap: true,
     lib: { entry: entries[target]!, formats: ['es'] },
     rollupOptions: {
-      external: target === 'module' ? (id) => id === 'three' || id.startsWith('three/') || id.startsWith('@gltf-transform/') : undefined,
+      // The module build imports its dependencies (three, glTF-Transform, lil-gui for createPanel)
+      // so that the app bundling it holds one copy of each; the element itself needs no lil-gui.
+      external: target === 'module' ? isDependency : undefined,
       output: { chunkFileNames: '[name]-[hash].js' },
     },
   },

@@ -7,15 +7,21 @@ import { init, isReady, wasmMemory } from './wasm.js';
 import { Viewer } from './viewer/viewer.js';
 import type { ViewerMode, ViewerSettings } from './viewer/settings.js';
 import type { Character } from './character.js';
+import { boolAttr, installAttributeProperties, upgradeProperties, type ReflectedProperties } from './element/attributes.js';
+import { skegEvent, type SkegViewerEventMap, type SkegEventDetail } from './element/events.js';
+import { backgroundOf, themed } from './element/theme.js';
+
+export type { SkegReadyDetail, SkegStepDetail, SkegDragDetail, SkegDragEdgeDetail, SkegErrorDetail, SkegViewerEventMap } from './element/events.js';
+export type { ReflectedProperties } from './element/attributes.js';
 
 const STYLE = `
 :host { display: block; position: relative; width: 400px; height: 320px; contain: content; outline: none; overflow: hidden; border-radius: inherit; }
 :host([hidden]) { display: none; }
-:host(:focus-visible) { box-shadow: 0 0 0 2px #6cc4ff; }
+:host(:focus-visible) { box-shadow: 0 0 0 2px ${themed('--skeg-focus-ring')}; }
 .stage { position: absolute; inset: 0; }
 .stage canvas { outline: none; }
-.status { position: absolute; left: 8px; bottom: 6px; font: 12px/1.3 system-ui, sans-serif; color: #e8ecf3; text-shadow: 0 1px 2px #000b; pointer-events: none; opacity: 0.85; }
-.error { position: absolute; left: 8px; right: 8px; top: 8px; padding: 6px 9px; border-radius: 6px; background: #5a1d24e6; color: #ffe3e3; font: 12px/1.35 system-ui, sans-serif; }
+.status { position: absolute; left: 8px; bottom: 6px; font: ${themed('--skeg-status-font')}; color: ${themed('--skeg-status-color')}; text-shadow: 0 1px 2px #000b; pointer-events: none; opacity: 0.85; }
+.error { position: absolute; left: 8px; right: 8px; top: 8px; padding: 6px 9px; border-radius: 6px; background: ${themed('--skeg-error-background')}; color: ${themed('--skeg-error-color')}; font: 12px/1.35 system-ui, sans-serif; }
 .error[hidden], .status[hidden] { display: none; }
 `;
 
@@ -26,25 +32,6 @@ function styleSheet(): CSSStyleSheet {
     sheet.replaceSync(STYLE);
   }
   return sheet;
-}
-
-/** Detail of the `skeg-step` event. */
-export interface SkegStepDetail {
-  steps: number;
-}
-/** Detail of the `skeg-drag` event. */
-export interface SkegDragDetail {
-  joint: string;
-  target: [number, number, number];
-}
-/** Detail of the `skeg-error` event. */
-export interface SkegErrorDetail {
-  message: string;
-}
-
-const BOOLEAN_FALSE = new Set(['false', 'off', '0', 'no']);
-function boolAttr(value: string | null, absent: boolean): boolean {
-  return value === null ? absent : !BOOLEAN_FALSE.has(value.trim().toLowerCase());
 }
 
 /** HTMLElement, or a stand-in where there is no DOM (Node imports the library for tests). */
@@ -75,8 +62,10 @@ export class SkegViewerElement extends ElementBase {
     this.stageEl.className = 'stage';
     this.statusEl = document.createElement('div');
     this.statusEl.className = 'status';
+    this.statusEl.part.add('status');
     this.errorEl = document.createElement('div');
     this.errorEl.className = 'error';
+    this.errorEl.part.add('error');
     this.errorEl.setAttribute('role', 'alert');
     this.errorEl.hidden = true;
     this.root.append(this.stageEl, this.statusEl, this.errorEl);
@@ -104,6 +93,7 @@ export class SkegViewerElement extends ElementBase {
 
   connectedCallback(): void {
     if (this.viewer) return;
+    upgradeProperties(this);
     if (!this.hasAttribute('tabindex')) this.tabIndex = 0;
     const generation = ++this.generation;
     this.addEventListener('keydown', this.onKeyDown);
@@ -119,11 +109,13 @@ export class SkegViewerElement extends ElementBase {
       .then(() => {
         if (generation !== this.generation || !this.isConnected) return;
         this.viewer = new Viewer(this.stageEl, this.settingsFromAttributes(), {
-          onStep: (steps) => this.emit<SkegStepDetail>('skeg-step', { steps }),
-          onDrag: (joint, target) => this.emit<SkegDragDetail>('skeg-drag', { joint, target }),
+          onStep: (steps) => this.emit('skeg-step', { steps }),
+          onDrag: (joint, target) => this.emit('skeg-drag', { joint, target }),
+          onDragStart: (joint) => this.emit('skeg-drag-start', { joint }),
+          onDragEnd: (joint) => this.emit('skeg-drag-end', { joint }),
           onError: (message) => this.showError(message),
           onStatus: (text) => (this.statusEl.textContent = text),
-        }, this.getAttribute('background') ?? undefined);
+        }, backgroundOf(this));
         this.applyControls();
         this.viewer.paused = !this.visible;
         this.viewer.start();
@@ -158,13 +150,13 @@ export class SkegViewerElement extends ElementBase {
         break;
       case 'autoplay':
       case 'auto-walk':
-        v.applySettings({ autoWalk: this.autoWalk() });
+        v.applySettings({ autoWalk: this.autoWalking() });
         break;
       case 'controls':
         this.applyControls();
         break;
       case 'background':
-        v.stage.setBackground(value ?? '#1d2330');
+        v.stage.setBackground(backgroundOf(this));
         break;
     }
   }
@@ -203,14 +195,14 @@ export class SkegViewerElement extends ElementBase {
 
   // ---- internals ----
 
-  private autoWalk(): boolean {
-    return this.hasAttribute('auto-walk') || boolAttr(this.getAttribute('autoplay'), false);
+  private autoWalking(): boolean {
+    return boolAttr(this.getAttribute('auto-walk'), false) || boolAttr(this.getAttribute('autoplay'), false);
   }
 
   private settingsFromAttributes(): Partial<ViewerSettings> {
     const mode = this.getAttribute('mode');
     const resolution = Number(this.getAttribute('resolution'));
-    const patch: Partial<ViewerSettings> = { autoWalk: this.autoWalk() };
+    const patch: Partial<ViewerSettings> = { autoWalk: this.autoWalking() };
     if (mode === 'walk' || mode === 'interactive') patch.mode = mode as ViewerMode;
     else if (mode !== null) this.showError(`mode must be "walk" or "interactive", got "${mode}"`);
     if (this.hasAttribute('resolution')) {
@@ -247,11 +239,11 @@ export class SkegViewerElement extends ElementBase {
   private showError(message: string): void {
     this.errorEl.textContent = message;
     this.errorEl.hidden = false;
-    this.emit<SkegErrorDetail>('skeg-error', { message });
+    this.emit('skeg-error', { message });
   }
 
-  private emit<T>(type: string, detail: T): void {
-    this.dispatchEvent(new CustomEvent<T>(type, { detail, bubbles: true, composed: true }));
+  private emit<K extends keyof SkegViewerEventMap>(type: K, detail: SkegEventDetail<K>): void {
+    this.dispatchEvent(skegEvent(type, detail));
   }
 
   private readonly onKeyDown = (e: KeyboardEvent): void => {
@@ -271,8 +263,13 @@ export class SkegViewerElement extends ElementBase {
   };
 }
 
-/** Defines `<skeg-viewer>` (or `tag`) once; later calls are no-ops. */
+// `el.mode`, `el.characterName`, … (element/attributes.ts).
+export interface SkegViewerElement extends ReflectedProperties {}
+installAttributeProperties(SkegViewerElement.prototype);
+
+/** Defines `<skeg-viewer>` (or `tag`) once; later calls are no-ops, and so is any call where there is no DOM. */
 export function defineSkegViewer(tag = 'skeg-viewer'): void {
+  if (typeof customElements === 'undefined') return;
   if (!customElements.get(tag)) customElements.define(tag, tag === 'skeg-viewer' ? SkegViewerElement : class extends SkegViewerElement {});
 }
 

@@ -15,7 +15,7 @@ export { KEY_BINDINGS, POINTER_HELP, type KeyAction, type KeyBinding } from './c
 export { createHelp } from './ui/help.js';
 export { createPanel, type PanelOptions } from './ui/panel.js';
 export { parseUrlState, formatUrlState, type UrlState } from './ui/url-state.js';
-export { SkegViewerElement, defineSkegViewer, type SkegStepDetail, type SkegDragDetail, type SkegErrorDetail } from './element.js';
+export { SkegViewerElement, defineSkegViewer, type SkegReadyDetail, type SkegStepDetail, type SkegDragDetail, type SkegDragEdgeDetail, type SkegErrorDetail, type SkegViewerEventMap, type ReflectedProperties } from './element.js';
 export { BUILT_IN_CHARACTERS, isBuiltIn, type BuiltInCharacter } from './characters.js';
 export { CanvasRecorder, recordingMimeType, formatElapsed, RECORDING_TYPES, type RecorderOptions } from './io/recorder.js';
 export { exportBodyGlb, bodyMesh, posedSkeleton, posedCharacter, toJsonText, type MeshSource, type PoseSource, type PoseRecord, type PosedSkeletonDocument } from './io/export.js';

@@ -15,4 +15,4 @@ function bytesOf(base64: string): Uint8Array {
 initFromBytes(bytesOf(wasmBase64));
 defineSkegViewer();
 
-export { SkegViewerElement, defineSkegViewer } from './element.js';
+export { SkegViewerElement, defineSkegViewer, type SkegReadyDetail, type SkegStepDetail, type SkegDragDetail, type SkegDragEdgeDetail, type SkegErrorDetail, type SkegViewerEventMap, type ReflectedProperties } from './element.js';

@@ -5,4 +5,4 @@ import { defineSkegViewer } from './element.js';
 
 defineSkegViewer();
 
-export { SkegViewerElement, defineSkegViewer, type SkegStepDetail, type SkegDragDetail, type SkegErrorDetail } from './element.js';
+export { SkegViewerElement, defineSkegViewer, type SkegReadyDetail, type SkegStepDetail, type SkegDragDetail, type SkegDragEdgeDetail, type SkegErrorDetail, type SkegViewerEventMap, type ReflectedProperties } from './element.js';

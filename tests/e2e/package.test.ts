@@ -1,0 +1,194 @@
+// The package as a user gets it: `npm pack` of the repository (after `bash scripts/build-lib.sh`),
+// installed into a fresh Vite + TypeScript app written in a temp folder outside the repository,
+// type-checked there (`tsc --noEmit`, skipLibCheck off: the shipped .d.ts must hold, the typed
+// event must type-check), built with `vite build`, served on 127.0.0.1 and opened in Chromium,
+// where a <skeg-viewer> must draw and walk. Run against the oldest and the newest three.js of
+// the peer range (as the registry lists them). Needs the npm registry (or its cache).
+import { execFileSync } from 'node:child_process';
+import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
+import { serveStatic } from '../support/static-server.js';
+import { ASSETS } from '../support/gltf-assets.js';
+
+const REPO = fileURLToPath(new URL('../..', import.meta.url));
+const pkg = JSON.parse(readFileSync(join(REPO, 'package.json'), 'utf8'));
+const devVersion = (name: string) => (pkg.devDependencies[name] as string).replace(/^[~^]/, '');
+const WORK = mkdtempSync(join(tmpdir(), 'skeg-consumer-'));
+let tarball = '';
+let browser: Browser;
+
+function run(command: string, args: string[], cwd: string): string {
+  try {
+    return execFileSync(command, args, { cwd, encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'], timeout: 180_000, env: { ...process.env, npm_config_update_notifier: 'false' } });
+  } catch (e) {
+    const err = e as { stdout?: string; stderr?: string; message: string };
+    throw new Error(`${command} ${args.join(' ')} failed in ${cwd}:\n${err.stdout ?? ''}\n${err.stderr ?? err.message}`);
+  }
+}
+
+/** The three.js versions the registry has in the peer range, oldest first. */
+function threeVersionsInRange(): string[] {
+  const out = JSON.parse(run('npm', ['view', `three@${pkg.peerDependencies.three}`, 'version', '--json'], WORK)) as string | string[];
+  return (Array.isArray(out) ? out : [out]).filter((v) => /^\d+\.\d+\.\d+$/.test(v));
+}
+
+const MAIN_TS = `
+import 'skeg/element';
+import type { SkegViewerElement } from 'skeg/element';
+import { REVISION } from 'three';
+
+const el = document.querySelector('skeg-viewer') as SkegViewerElement;
+const steps: number[] = [];
+el.addEventListener('skeg-step', (e) => steps.push(e.detail.steps));
+// @ts-expect-error a step's detail has no joint
+el.addEventListener('skeg-step', (e) => e.detail.joint);
+el.mode = 'walk';
+Object.assign(window, { steps, threeRevision: REVISION });
+`;
+
+const INDEX_HTML = `<!doctype html>
+<html lang="en">
+  <head><meta charset="utf-8" /><title>A consumer of skeg</title><link rel="icon" href="data:," /></head>
+  <body>
+    <skeg-viewer character="penguin" resolution="32" style="width: 480px; height: 360px"></skeg-viewer>
+    <script type="module" src="./main.ts"></script>
+  </body>
+</html>
+`;
+
+const TSCONFIG = {
+  compilerOptions: {
+    target: 'ES2022', module: 'ESNext', moduleResolution: 'Bundler', lib: ['ES2023', 'DOM', 'DOM.Iterable'],
+    strict: true, noEmit: true, skipLibCheck: false, types: [],
+  },
+  include: ['main.ts'],
+};
+
+/** Writes a fresh Vite + TypeScript app using the tarball and `three@three`, and installs it. */
+function createApp(name: string, three: string, withTypes: boolean): string {
+  const dir = join(WORK, name);
+  mkdirSync(dir);
+  const devDependencies: Record<string, string> = { vite: devVersion('vite') };
+  if (withTypes) Object.assign(devDependencies, { typescript: devVersion('typescript'), '@types/three': devVersion('@types/three') });
+  writeFileSync(join(dir, 'package.json'), JSON.stringify({ name: `skeg-consumer-${name}`, private: true, type: 'module', dependencies: { skeg: `file:${tarball}`, three }, devDependencies }, null, 2));
+  writeFileSync(join(dir, 'index.html'), INDEX_HTML);
+  writeFileSync(join(dir, 'main.ts'), MAIN_TS);
+  writeFileSync(join(dir, 'tsconfig.json'), JSON.stringify(TSCONFIG, null, 2));
+  // A rigged glTF made by others, served by the app: GLTFLoader and skinning with this three.
+  mkdirSync(join(dir, 'public'));
+  copyFileSync(fileURLToPath(new URL('Fox.glb', ASSETS)), join(dir, 'public/Fox.glb'));
+  run('npm', ['install', '--no-audit', '--no-fund', '--prefer-offline', '--loglevel', 'error'], dir);
+  return dir;
+}
+
+/** Pixels of the viewer's canvas that differ from its corner (background), as a fraction. */
+function drawnFraction(): number {
+  const canvas = document.querySelector('skeg-viewer')!.shadowRoot!.querySelector('canvas')!;
+  const off = new OffscreenCanvas(canvas.width, canvas.height);
+  const ctx = off.getContext('2d')!;
+  ctx.drawImage(canvas, 0, 0);
+  const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
+  let n = 0;
+  for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i]! - d[0]!) + Math.abs(d[i + 1]! - d[1]!) + Math.abs(d[i + 2]! - d[2]!) > 40) n++;
+  return n / (d.length / 4);
+}
+
+/** Serves the app's build and checks a viewer draws, walks and shows a glTF; returns what the page saw. */
+async function showInChromium(dir: string, shot: string) {
+  const server = await serveStatic(join(dir, 'dist'), '/');
+  const page = await browser.newPage(640, 480);
+  try {
+    await page.goto(server.url, { waitUntil: 'load' });
+    await page.waitForFunction(() => (document.querySelector('skeg-viewer') as any)?.viewerInstance?.frames > 3, null, { timeout: 60_000 });
+    const drawn = await page.evaluate(drawnFraction);
+    await page.evaluate(() => (document.querySelector('skeg-viewer') as any).step());
+    await page.waitForFunction(() => (window as any).steps.length > 0, null, { timeout: 60_000 });
+    await page.screenshot({ path: join(OUTPUT_DIR, shot) });
+    const seen = await page.evaluate(() => ({
+      frames: (document.querySelector('skeg-viewer') as any).viewerInstance.frames as number,
+      steps: (window as any).steps as number[],
+      revision: (window as any).threeRevision as string,
+      character: (document.querySelector('skeg-viewer') as any).character.name as string,
+    }));
+    // The Fox, loaded by the src attribute: the file's own skinned meshes, posed by Skeg.
+    const fox = await page.evaluate(
+      () =>
+        new Promise<string>((resolve) => {
+          const el = document.querySelector('skeg-viewer') as any;
+          el.addEventListener('skeg-ready', (e: CustomEvent) => resolve(e.detail.character), { once: true });
+          el.addEventListener('skeg-error', (e: CustomEvent) => resolve(`error: ${e.detail.message}`), { once: true });
+          el.src = 'Fox.glb';
+        }),
+    );
+    await page.waitForFunction((f) => (document.querySelector('skeg-viewer') as any).viewerInstance.frames > f + 3, seen.frames, { timeout: 60_000 });
+    const foxDrawn = await page.evaluate(drawnFraction);
+    await page.screenshot({ path: join(OUTPUT_DIR, shot.replace('.png', '-fox.png')) });
+    return { ...seen, drawn, fox, foxDrawn };
+  } finally {
+    await page.close();
+    await server.close();
+  }
+}
+
+beforeAll(() => {
+  tarball = join(WORK, run('npm', ['pack', '--pack-destination', WORK, '--loglevel', 'error'], REPO).trim().split('\n').pop()!);
+  return launch().then((b) => void (browser = b));
+});
+
+afterAll(async () => {
+  await browser?.close();
+  rmSync(WORK, { recursive: true, force: true });
+});
+
+describe('the npm package in a fresh Vite + TypeScript app', () => {
+  it('packs what an app needs: the entries, their types, the WASM, LICENSE and CHANGELOG', () => {
+    const files = run('tar', ['-tzf', tarball], WORK).split('\n');
+    for (const [entry, target] of Object.entries(pkg.exports as Record<string, string | { types: string; import: string }>)) {
+      if (typeof target === 'string') {
+        if (!target.includes('*')) expect(files, entry).toContain(`package/${target.slice(2)}`);
+        continue;
+      }
+      expect(files, `${entry} import`).toContain(`package/${target.import.slice(2)}`);
+      expect(files, `${entry} types`).toContain(`package/${target.types.slice(2)}`);
+    }
+    expect(files).toEqual(expect.arrayContaining(['package/LICENSE', 'package/CHANGELOG.md', 'package/README.md', 'package/dist-lib/skeg_bg.wasm', 'package/public/characters/penguin.json']));
+    expect(files.filter((f) => f.startsWith('package/tests/') || f.startsWith('package/rust/src/'))).toEqual([]);
+  });
+
+  it('type-checks, builds and shows a walking viewer and a rigged glTF with the newest three of the range', async () => {
+    const versions = threeVersionsInRange();
+    const newest = versions.at(-1)!;
+    const dir = createApp('newest', newest, true);
+    run(process.execPath, [join(dir, 'node_modules/typescript/bin/tsc'), '--noEmit', '-p', dir], dir);
+    run(process.execPath, [join(dir, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'error'], dir);
+    // The WASM file is found and emitted by the app's bundler (new URL('skeg_bg.wasm', import.meta.url)).
+    expect(readdirSync(join(dir, 'dist/assets')).filter((f) => f.endsWith('.wasm'))).toHaveLength(1);
+    const seen = await showInChromium(dir, 'package-consumer-newest-three.png');
+    expect(seen.revision).toBe(newest.split('.')[1]);
+    expect(seen.character).toBe('penguin');
+    expect(seen.frames).toBeGreaterThan(3);
+    expect(seen.drawn).toBeGreaterThan(0.05);
+    expect(seen.steps).toContain(1);
+    expect(seen.fox).not.toMatch(/^error/);
+    expect(seen.foxDrawn).toBeGreaterThan(0.01);
+    expect(browser.errors).toEqual([]);
+  });
+
+  it('builds and shows a walking viewer and a rigged glTF with the oldest three of the range', async () => {
+    const oldest = threeVersionsInRange()[0]!;
+    const dir = createApp('oldest', oldest, false);
+    run(process.execPath, [join(dir, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'error'], dir);
+    const seen = await showInChromium(dir, 'package-consumer-oldest-three.png');
+    expect(seen.revision).toBe(oldest.split('.')[1]);
+    expect(seen.frames).toBeGreaterThan(3);
+    expect(seen.drawn).toBeGreaterThan(0.05);
+    expect(seen.steps).toContain(1);
+    expect(seen.fox).not.toMatch(/^error/);
+    expect(seen.foxDrawn).toBeGreaterThan(0.01);
+    expect(browser.errors).toEqual([]);
+  });
+});

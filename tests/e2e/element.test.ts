@@ -7,6 +7,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
 import { serveStatic, type StaticServer } from '../support/static-server.js';
 import { validateGltf } from '../support/gltf-check.js';
+import { viewerDrawnFraction } from '../support/viewer-pixels.js';
 
 const REPO = fileURLToPath(new URL('../..', import.meta.url));
 const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'";
@@ -38,18 +39,7 @@ async function openExample(server: StaticServer): Promise<Page> {
 }
 
 /** Pixels of a viewer's canvas that differ from its corner (background) colour. */
-function drawnFraction(page: Page, id: string): Promise<number> {
-  return page.evaluate((id) => {
-    const canvas = (document.getElementById(id) as HTMLElement).shadowRoot!.querySelector('canvas')!;
-    const off = new OffscreenCanvas(canvas.width, canvas.height);
-    const ctx = off.getContext('2d')!;
-    ctx.drawImage(canvas, 0, 0);
-    const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i]! - d[0]!) + Math.abs(d[i + 1]! - d[1]!) + Math.abs(d[i + 2]! - d[2]!) > 40) n++;
-    return n / (d.length / 4);
-  }, id);
-}
+const drawnFraction = (page: Page, id: string) => viewerDrawnFraction(page, `#${id}`);
 
 const positionsOf = (page: Page, id: string) => page.evaluate((id) => Array.from((document.getElementById(id) as any).character.rig.positions() as Float32Array), id);
 const stepsOf = (page: Page, id: string) => page.evaluate((id) => (document.getElementById(id) as any).character.state().steps as number, id);

@@ -5,7 +5,7 @@
 // where a <skeg-viewer> must draw and walk. Run against the oldest and the newest three.js of
 // the peer range (as the registry lists them). Needs the npm registry (or its cache).
 import { execFileSync } from 'node:child_process';
-import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -13,6 +13,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
 import { serveStatic } from '../support/static-server.js';
 import { ASSETS } from '../support/gltf-assets.js';
+import { viewerDrawnFraction } from '../support/viewer-pixels.js';
 
 const REPO = fileURLToPath(new URL('../..', import.meta.url));
 const pkg = JSON.parse(readFileSync(join(REPO, 'package.json'), 'utf8'));
@@ -32,7 +33,7 @@ function run(command: string, args: string[], cwd: string): string {
 
 /** The three.js versions the registry has in the peer range, oldest first. */
 function threeVersionsInRange(): string[] {
-  const out = JSON.parse(run('npm', ['view', `three@${pkg.peerDependencies.three}`, 'version', '--json'], WORK)) as string | string[];
+  const out = JSON.parse(run('npm', ['view', `three@${pkg.peerDependencies.three}`, 'version', '--json', '--prefer-offline'], WORK)) as string | string[];
   return (Array.isArray(out) ? out : [out]).filter((v) => /^\d+\.\d+\.\d+$/.test(v));
 }
 
@@ -85,18 +86,6 @@ function createApp(name: string, three: string, withTypes: boolean): string {
   return dir;
 }
 
-/** Pixels of the viewer's canvas that differ from its corner (background), as a fraction. */
-function drawnFraction(): number {
-  const canvas = document.querySelector('skeg-viewer')!.shadowRoot!.querySelector('canvas')!;
-  const off = new OffscreenCanvas(canvas.width, canvas.height);
-  const ctx = off.getContext('2d')!;
-  ctx.drawImage(canvas, 0, 0);
-  const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
-  let n = 0;
-  for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i]! - d[0]!) + Math.abs(d[i + 1]! - d[1]!) + Math.abs(d[i + 2]! - d[2]!) > 40) n++;
-  return n / (d.length / 4);
-}
-
 /** Serves the app's build and checks a viewer draws, walks and shows a glTF; returns what the page saw. */
 async function showInChromium(dir: string, shot: string) {
   const server = await serveStatic(join(dir, 'dist'), '/');
@@ -104,7 +93,7 @@ async function showInChromium(dir: string, shot: string) {
   try {
     await page.goto(server.url, { waitUntil: 'load' });
     await page.waitForFunction(() => (document.querySelector('skeg-viewer') as any)?.viewerInstance?.frames > 3, null, { timeout: 60_000 });
-    const drawn = await page.evaluate(drawnFraction);
+    const drawn = await viewerDrawnFraction(page);
     await page.evaluate(() => (document.querySelector('skeg-viewer') as any).step());
     await page.waitForFunction(() => (window as any).steps.length > 0, null, { timeout: 60_000 });
     await page.screenshot({ path: join(OUTPUT_DIR, shot) });
@@ -125,7 +114,7 @@ async function showInChromium(dir: string, shot: string) {
         }),
     );
     await page.waitForFunction((f) => (document.querySelector('skeg-viewer') as any).viewerInstance.frames > f + 3, seen.frames, { timeout: 60_000 });
-    const foxDrawn = await page.evaluate(drawnFraction);
+    const foxDrawn = await viewerDrawnFraction(page);
     await page.screenshot({ path: join(OUTPUT_DIR, shot.replace('.png', '-fox.png')) });
     return { ...seen, drawn, fox, foxDrawn };
   } finally {
@@ -134,7 +123,20 @@ async function showInChromium(dir: string, shot: string) {
   }
 }
 
+/** The page ran `three` and showed the penguin drawn and walking, then the Fox, with no error. */
+function expectShown(seen: Awaited<ReturnType<typeof showInChromium>>, three: string): void {
+  expect(seen.revision).toBe(three.split('.')[1]);
+  expect(seen.character).toBe('penguin');
+  expect(seen.frames).toBeGreaterThan(3);
+  expect(seen.drawn).toBeGreaterThan(0.05);
+  expect(seen.steps).toContain(1);
+  expect(seen.fox).not.toMatch(/^error/);
+  expect(seen.foxDrawn).toBeGreaterThan(0.01);
+  expect(browser.errors).toEqual([]);
+}
+
 beforeAll(() => {
+  if (!existsSync(join(REPO, 'dist-lib/skeg-viewer.js'))) throw new Error('dist-lib/ is not built: run bash scripts/build-lib.sh first');
   tarball = join(WORK, run('npm', ['pack', '--pack-destination', WORK, '--loglevel', 'error'], REPO).trim().split('\n').pop()!);
   return launch().then((b) => void (browser = b));
 });
@@ -167,28 +169,13 @@ describe('the npm package in a fresh Vite + TypeScript app', () => {
     run(process.execPath, [join(dir, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'error'], dir);
     // The WASM file is found and emitted by the app's bundler (new URL('skeg_bg.wasm', import.meta.url)).
     expect(readdirSync(join(dir, 'dist/assets')).filter((f) => f.endsWith('.wasm'))).toHaveLength(1);
-    const seen = await showInChromium(dir, 'package-consumer-newest-three.png');
-    expect(seen.revision).toBe(newest.split('.')[1]);
-    expect(seen.character).toBe('penguin');
-    expect(seen.frames).toBeGreaterThan(3);
-    expect(seen.drawn).toBeGreaterThan(0.05);
-    expect(seen.steps).toContain(1);
-    expect(seen.fox).not.toMatch(/^error/);
-    expect(seen.foxDrawn).toBeGreaterThan(0.01);
-    expect(browser.errors).toEqual([]);
+    expectShown(await showInChromium(dir, 'package-consumer-newest-three.png'), newest);
   });
 
   it('builds and shows a walking viewer and a rigged glTF with the oldest three of the range', async () => {
     const oldest = threeVersionsInRange()[0]!;
     const dir = createApp('oldest', oldest, false);
     run(process.execPath, [join(dir, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'error'], dir);
-    const seen = await showInChromium(dir, 'package-consumer-oldest-three.png');
-    expect(seen.revision).toBe(oldest.split('.')[1]);
-    expect(seen.frames).toBeGreaterThan(3);
-    expect(seen.drawn).toBeGreaterThan(0.05);
-    expect(seen.steps).toContain(1);
-    expect(seen.fox).not.toMatch(/^error/);
-    expect(seen.foxDrawn).toBeGreaterThan(0.01);
-    expect(browser.errors).toEqual([]);
+    expectShown(await showInChromium(dir, 'package-consumer-oldest-three.png'), oldest);
   });
 });

@@ -4,7 +4,8 @@
 export type KeyAction =
   | 'step' | 'walk' | 'turnLeft' | 'turnRight' | 'follow' | 'cameraFront' | 'cameraSide' | 'cameraTop'
   | 'zoomIn' | 'zoomOut' | 'mode' | 'nextCharacter' | 'body' | 'skeleton' | 'wireframe' | 'reset' | 'help'
-  | 'record' | 'saveKeyframe' | 'playKeyframes' | 'exportAnimation';
+  | 'record' | 'saveKeyframe' | 'playKeyframes' | 'exportAnimation'
+  | 'deleteJoint' | 'mirror' | 'capsules' | 'ballSmaller' | 'ballBigger' | 'markFeet' | 'markHead' | 'markFront';
 
 export interface KeyBinding {
   action: KeyAction;
@@ -13,8 +14,8 @@ export interface KeyBinding {
   /** How the help shows it. */
   label: string;
   description: string;
-  /** Only in this mode (both when absent). */
-  mode?: 'walk' | 'interactive';
+  /** Only in this mode (all when absent). */
+  mode?: 'walk' | 'interactive' | 'build';
   /** Held: the action starts on keydown and stops on keyup. */
   hold?: boolean;
   /** Acts again on the keyboard's auto-repeat while held (others act once per press). */
@@ -32,7 +33,7 @@ export const KEY_BINDINGS: KeyBinding[] = [
   { action: 'cameraTop', codes: ['Digit3'], label: '3', description: 'camera: above' },
   { action: 'zoomIn', codes: ['Equal', 'NumpadAdd'], label: '+', description: 'zoom in', repeat: true },
   { action: 'zoomOut', codes: ['Minus', 'NumpadSubtract'], label: '−', description: 'zoom out', repeat: true },
-  { action: 'mode', codes: ['KeyM'], label: 'M', description: 'switch mode (interactive / walk)' },
+  { action: 'mode', codes: ['KeyM'], label: 'M', description: 'switch mode (walk → interactive → build → walk)' },
   { action: 'nextCharacter', codes: ['KeyN'], label: 'N', description: 'next character' },
   { action: 'body', codes: ['KeyB'], label: 'B', description: 'show the metaball body' },
   { action: 'skeleton', codes: ['KeyK'], label: 'K', description: 'show the skeleton' },
@@ -42,14 +43,26 @@ export const KEY_BINDINGS: KeyBinding[] = [
   { action: 'saveKeyframe', codes: ['KeyJ'], label: 'J', description: 'save the pose as a keyframe' },
   { action: 'playKeyframes', codes: ['KeyP'], label: 'P', description: 'play the keyframes (interpolated by IK)' },
   { action: 'exportAnimation', codes: ['KeyG'], label: 'G', description: 'export an animated, skinned .glb (the keyframes, else the walk, else the pose; an imported file with its pose)' },
+  { action: 'deleteJoint', codes: ['Delete', 'Backspace'], label: 'Del / ⌫', description: 'delete the selected joint and everything below it', mode: 'build' },
+  { action: 'ballSmaller', codes: ['BracketLeft'], label: '[', description: 'selected ball smaller', mode: 'build', repeat: true },
+  { action: 'ballBigger', codes: ['BracketRight'], label: ']', description: 'selected ball bigger', mode: 'build', repeat: true },
+  { action: 'mirror', codes: ['KeyL'], label: 'L', description: 'X-mirror on/off (edits on one side build the other, .L/.R)', mode: 'build' },
+  { action: 'capsules', codes: ['KeyC'], label: 'C', description: 'capsules along the bones on/off', mode: 'build' },
+  { action: 'markFeet', codes: ['KeyT'], label: 'T', description: 'mark the selected joint and its twin as the feet (for the walk)', mode: 'build' },
+  { action: 'markHead', codes: ['KeyY'], label: 'Y', description: 'mark the selected joint as the head', mode: 'build' },
+  { action: 'markFront', codes: ['KeyU'], label: 'U', description: 'mark the selected joint as the front (nose, beak)', mode: 'build' },
   { action: 'help', codes: ['Slash', 'KeyH'], label: '? / H', description: 'show or hide this help' },
 ];
 
 /** Mouse actions (for the help; handled by JointDrag and OrbitControls). */
-export const POINTER_HELP: { label: string; description: string; mode?: 'walk' | 'interactive' }[] = [
+export const POINTER_HELP: { label: string; description: string; mode?: KeyBinding['mode'] }[] = [
   { label: 'drag a joint', description: 'move it; the skeleton follows by IK', mode: 'interactive' },
   { label: 'Shift + click a joint', description: 'pin / unpin it (pinned joints stay put)', mode: 'interactive' },
   { label: 'Alt (or Ctrl) + click a joint', description: 'make it the root (fixed point)', mode: 'interactive' },
+  { label: 'drag out from a ball', description: 'grow a new joint (a bone); with mirror, two', mode: 'build' },
+  { label: 'click a ball', description: 'select it (the panel\'s Build folder edits it)', mode: 'build' },
+  { label: 'Shift + drag a ball', description: 'move it in the rest pose', mode: 'build' },
+  { label: 'wheel over a ball', description: 'size it', mode: 'build' },
   { label: 'drag elsewhere', description: 'orbit the camera' },
   { label: 'right drag / wheel', description: 'pan / zoom' },
 ];

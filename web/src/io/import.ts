@@ -265,7 +265,7 @@ export async function readImportFile(file: Blob & { name?: string }): Promise<st
 
 /** What applying an import needs from the viewer (the library's `Viewer` fits). */
 export interface ImportTarget {
-  readonly settings: { mode: 'interactive' | 'walk' };
+  readonly settings: { mode: 'interactive' | 'walk' | 'build' };
   applySettings(patch: { mode: 'interactive' }): void;
   setCharacter(doc: CharacterDocument): Character;
   setRoot(name: string): void;
@@ -281,7 +281,7 @@ export function applyImport(viewer: ImportTarget, plan: ImportPlan): void {
     viewer.setCharacter(plan.document);
     return;
   }
-  if (viewer.settings.mode === 'walk') viewer.applySettings({ mode: 'interactive' });
+  if (viewer.settings.mode !== 'interactive') viewer.applySettings({ mode: 'interactive' });
   viewer.setCharacter(plan.document);
   viewer.setRoot(plan.pose.root);
   viewer.setPose(plan.pose.rotations, plan.pose.rootPosition);

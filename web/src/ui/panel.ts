@@ -6,6 +6,7 @@ import GUI from 'lil-gui';
 import { CHARACTER_NAMES } from '../characters.js';
 import type { ViewerSettings } from '../viewer/settings.js';
 import type { Viewer } from '../viewer/viewer.js';
+import { addBuildFolder } from './build-panel.js';
 
 export interface PanelOptions {
   container?: HTMLElement;
@@ -50,7 +51,8 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     options.onChange(viewer.settings);
   };
   gui.add(model, 'character', [...CHARACTER_NAMES]).name('character').onChange((v: string) => options.onCharacter(v));
-  gui.add(model, 'mode', { walk: 'walk', interactive: 'interactive' }).name('mode').onChange((v: ViewerSettings['mode']) => push({ mode: v }));
+  gui.add(model, 'mode', { walk: 'walk', interactive: 'interactive', build: 'build' }).name('mode').onChange((v: ViewerSettings['mode']) => push({ mode: v }));
+  const build = addBuildFolder(gui, viewer);
   const body = gui.addFolder('Body');
   body.add(model, 'showBody').name('show body').onChange((v: boolean) => push({ showBody: v }));
   body.add(model, 'wireframe').onChange((v: boolean) => push({ wireframe: v }));
@@ -119,6 +121,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     refresh() {
       Object.assign(model, viewer.settings, { cellMm: viewer.settings.cellSize * 1000 });
       gui.controllersRecursive().forEach((c) => c.updateDisplay());
+      build.show(viewer.settings.mode === 'build');
     },
     setCharacter(name: string) {
       model.character = name;

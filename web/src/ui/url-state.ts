@@ -42,7 +42,7 @@ export function parseUrlState(search: string): UrlState {
   take('character', (v) => ((CHARACTER_NAMES as readonly string[]).includes(v) ? v : undefined), (v) => (character = v));
   let src: string | undefined;
   take('src', (v) => (v.length <= 2048 && /\.(json|glb|gltf)([?#].*)?$/i.test(v) ? v : undefined), (v) => (src = v));
-  take('mode', (v) => (v === 'walk' || v === 'interactive' ? v : undefined), (v) => (settings.mode = v));
+  take('mode', (v) => (v === 'walk' || v === 'interactive' || v === 'build' ? v : undefined), (v) => (settings.mode = v));
   take('cell', (v) => number(v, 0, 0.2), (v) => (settings.cellSize = v));
   take('iso', (v) => number(v, 0.05, 0.95), (v) => (settings.iso = v));
   take('kernel', (v) => ((KERNELS as readonly string[]).includes(v) ? (v as ViewerSettings['kernel']) : undefined), (v) => (settings.kernel = v));

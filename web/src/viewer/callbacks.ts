@@ -15,6 +15,8 @@ export interface ViewerCallbacks {
   onDragEnd?(joint: string): void;
   /** Something went wrong; the viewer keeps the last good state. */
   onError?(message: string): void;
+  /** A completed build-mode edit (one drag, wheel turn, key or button), named by what it did. */
+  onBuildEdit?(label: string): void;
   /** The status line changed. */
   onStatus?(text: string): void;
   /** Settings changed from inside (keys). */

@@ -5,6 +5,7 @@
 import type { Character } from '../character.js';
 import { bindingFor, type KeyAction } from '../controls/keys.js';
 import { report, type ViewerCallbacks } from './callbacks.js';
+import type { BuildMode } from './build-mode.js';
 import type { CameraRig } from './camera-rig.js';
 import type { ViewerSettings } from './settings.js';
 
@@ -17,6 +18,7 @@ export interface ActionHost {
   readonly settings: ViewerSettings;
   readonly character: Character | null;
   readonly callbacks: ViewerCallbacks;
+  readonly build: BuildMode;
   step(): void;
   reset(): void;
   applySettings(patch: Partial<ViewerSettings>): void;
@@ -26,6 +28,9 @@ type Action = (host: ActionHost, camera: CameraRig) => void;
 type Toggle = 'follow' | 'showBody' | 'showSkeleton' | 'wireframe';
 
 const toggle = (key: Toggle): Action => (host) => host.applySettings({ [key]: !host.settings[key] });
+const NEXT_MODE = { walk: 'interactive', interactive: 'build', build: 'walk' } as const;
+/** The ball factor of one [ or ] press. */
+const BALL_STEP = 1.12;
 
 /** Every action; null for those the owner handles (it has the character list, help, recorder, timeline). */
 const ACTIONS: Readonly<Record<KeyAction, Action | null>> = {
@@ -39,7 +44,7 @@ const ACTIONS: Readonly<Record<KeyAction, Action | null>> = {
   cameraTop: (_, camera) => camera.view(0.01, 3, 0.01),
   zoomIn: (_, camera) => camera.zoom(ZOOM),
   zoomOut: (_, camera) => camera.zoom(1 / ZOOM),
-  mode: (host) => host.applySettings({ mode: host.settings.mode === 'walk' ? 'interactive' : 'walk' }),
+  mode: (host) => host.applySettings({ mode: NEXT_MODE[host.settings.mode] }),
   body: toggle('showBody'),
   skeleton: toggle('showSkeleton'),
   wireframe: toggle('wireframe'),
@@ -50,6 +55,14 @@ const ACTIONS: Readonly<Record<KeyAction, Action | null>> = {
   saveKeyframe: null,
   playKeyframes: null,
   exportAnimation: null,
+  deleteJoint: (host) => host.build.deleteSelected(),
+  mirror: (host) => host.build.setMirror(!host.build.mirror),
+  capsules: (host) => host.build.setCapsules(!host.build.capsules),
+  ballSmaller: (host) => host.build.scaleSelected(1 / BALL_STEP),
+  ballBigger: (host) => host.build.scaleSelected(BALL_STEP),
+  markFeet: (host) => host.build.mark('feet'),
+  markHead: (host) => host.build.mark('head'),
+  markFront: (host) => host.build.mark('front'),
 };
 
 export class KeyActions {

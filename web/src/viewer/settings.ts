@@ -3,7 +3,7 @@
 
 import type { KernelName } from '../body.js';
 
-export type ViewerMode = 'interactive' | 'walk';
+export type ViewerMode = 'interactive' | 'walk' | 'build';
 
 /** What the panel and the URL control. */
 export interface ViewerSettings {

@@ -33,7 +33,7 @@ export class StatusLine {
 
   /** What to do with a character just loaded in `mode`. */
   loaded(character: Character, mode: ViewerMode): void {
-    const hint = mode === 'walk' ? (character.gait ? 'Space to step, hold W to walk' : 'no gait: switch to interactive mode') : 'drag a joint';
+    const hint = mode === 'walk' ? (character.gait ? 'Space to step, hold W to walk' : 'no gait: switch to interactive mode') : mode === 'build' ? 'drag out from a ball to grow a bone' : 'drag a joint';
     this.set(`${character.name}: ${hint}`);
   }
 

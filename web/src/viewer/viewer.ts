@@ -27,6 +27,7 @@ import { animationGlb, type AnimationExportOptions } from './animation-export.js
 import { loadRiggedGltf, type RiggedGltf } from '../gltf/load.js';
 import { importedCharacter } from '../gltf/imported-character.js';
 import { PointerPosing } from './pointer-posing.js';
+import { BuildMode } from './build-mode.js';
 import { DEFAULT_SETTINGS, type ViewerMode, type ViewerSettings } from './settings.js';
 import { Stage } from './stage.js';
 import { StatusLine } from './status-line.js';
@@ -69,6 +70,9 @@ export class Viewer {
   private readonly cameraRig: CameraRig;
   private readonly posing: PointerPosing;
   private readonly keys: KeyActions;
+  /** Build mode: growing the character out of balls (web/src/viewer/build-mode.ts). */
+  readonly build: BuildMode;
+  private framing = true;
   /** The metaball body, the look of characters from Skeg files. */
   private readonly metaballLook: MetaballLook;
   /** The current character's look: the metaball body, or an imported file's skinned meshes. */
@@ -93,12 +97,13 @@ export class Viewer {
     this.statusLine = new StatusLine(callbacks);
     this.cameraRig = new CameraRig(this.stage);
     this.posing = new PointerPosing(this.canvas, this.stage.camera, this.skeleton, this, this.statusLine, callbacks);
+    this.build = new BuildMode(this.canvas, this.stage.camera, this, this.skeleton, this.statusLine, callbacks, { onEdit: (label) => callbacks.onBuildEdit?.(label) });
     this.keys = new KeyActions(this, this.cameraRig);
     // Skeg characters look like their metaball body; an imported glTF brings its own look.
     this.metaballLook = new MetaballLook(callbacks);
     this.look = this.metaballLook;
     this.ikErrors = new FrameErrors(callbacks);
-    this.stage.scene.add(this.skeleton.group, this.rails.object, this.look.object);
+    this.stage.scene.add(this.skeleton.group, this.rails.object, this.look.object, this.build.object);
   }
 
   /** The canvas (focusable: keys go to it when the owner wires them). */
@@ -220,12 +225,23 @@ export class Viewer {
     this.look.attach(character);
     this.applySolverSettings();
     this.posing.attach();
-    this.resetCamera();
+    this.build.attach();
+    if (this.framing) this.resetCamera();
     this.keys.syncWalking();
     this.update(0);
     this.statusLine.loaded(character, this.settings.mode);
     this.callbacks.onCharacter?.(character);
     return character;
+  }
+
+  /** A builder edit: `setCharacter(doc)` with the camera left where it is. */
+  rebuild(doc: CharacterDocument): Character {
+    this.framing = false;
+    try {
+      return this.setCharacter(doc);
+    } finally {
+      this.framing = true;
+    }
   }
 
   /** Rebuilds the character from its file (rest pose), keeping settings. */
@@ -270,9 +286,10 @@ export class Viewer {
     if (!c) return;
     this.posing.end();
     this.keys.forgetHeld();
-    if (mode === 'walk') {
-      // The walk starts from the rest pose, standing on its rails.
-      this.setCharacter(c.document);
+    if (mode === 'walk' || mode === 'build') {
+      // The walk starts from the rest pose, standing on its rails; building edits the rest pose.
+      this.rebuild(c.document);
+      this.build.showHint();
     } else {
       c.gait?.setWalking(false);
       c.gait?.finish();
@@ -331,6 +348,7 @@ export class Viewer {
   setInteractive(on: boolean): void {
     this.cameraRig.enabled = on;
     this.posing.enabled = on;
+    this.build.enabled = on;
   }
 
   /** Frames the character (or the empty stage). */
@@ -361,7 +379,7 @@ export class Viewer {
     const triangles = this.look.update(c, this.settings);
     const t2 = performance.now();
     // Interactive mode always shows the skeleton: its joints are what the user drags.
-    const skeleton = this.settings.showSkeleton || this.settings.mode === 'interactive';
+    const skeleton = this.settings.showSkeleton || this.settings.mode !== 'walk';
     this.skeleton.group.visible = skeleton;
     if (skeleton) this.skeleton.update(c.rig.positions(), c.rig.bones());
     this.updateWalk(c);
@@ -436,6 +454,7 @@ export class Viewer {
     this.disposed = true;
     this.stop();
     this.posing.dispose();
+    this.build.dispose();
     this.character?.dispose();
     this.character = null;
     this.skeleton.dispose();

@@ -1,0 +1,363 @@
+// Build mode: growing a character out of balls with the pointer, ZSpheres-like. Drag out from a
+// ball to grow a child joint (a bone; mirrored, two), Shift+drag a ball to move it in the rest
+// pose, the wheel over a ball (or [ ]) sizes it, Delete removes the selected joint and its
+// subtree; the panel and keys mark the feet, head and front, parts, colours and capsules. Every
+// edit is a function of web/src/build/ on the character document, then the character is rebuilt
+// from the new document (WASM validates it; the same mesher draws it), so the document always
+// describes what is shown. `onEdit(label)` is called once per completed edit (one drag = one edit).
+
+import type { Camera } from 'three';
+import type { Character, CharacterDocument } from '../character.js';
+import { JointDrag } from '../controls/joint-drag.js';
+import type { SkeletonView } from '../render/skeleton-view.js';
+import { BuildError, MAX_RADIUS, MIN_BONE, MIN_RADIUS, distance, draft, hasCapsules, radiusOf } from '../build/document.js';
+import { addJoint, deleteJoint, moveJoint, setCapsules, setRadius } from '../build/edit.js';
+import { markFeet, markFront, markHead, markOf } from '../build/gait-marks.js';
+import { blendOf, colorOf, setBlend, setColor, type PartBlend } from '../build/parts.js';
+import { template, type TemplateName } from '../build/templates.js';
+import { BuildHandles, surfaceRadius } from './build-handles.js';
+import { errorMessage, type ViewerCallbacks } from './callbacks.js';
+import type { ViewerSettings } from './settings.js';
+import type { StatusLine } from './status-line.js';
+
+const EMPTY = new Float32Array(0);
+/** The wheel's radius factor per pixel of `deltaY` (a notch of 100: × 0.86). */
+const WHEEL = 0.0015;
+/** Wheel turns closer together than this (ms) are one edit. */
+const WHEEL_EDIT_MS = 400;
+
+/** What build mode reads from and asks of its viewer. */
+export interface BuildHost {
+  readonly character: Character | null;
+  readonly settings: Readonly<Pick<ViewerSettings, 'mode'>>;
+  /** Rebuilds the character from `doc` without moving the camera. @throws Error (reported) when invalid; the current stays */
+  rebuild(doc: CharacterDocument): Character;
+  resetCamera(): void;
+}
+
+export interface BuildModeOptions {
+  /** Called after each completed edit (one drag, one wheel turn, one key or button) with what it did. */
+  onEdit?(label: string): void;
+}
+
+export type BuildMark = 'feet' | 'head' | 'front';
+
+/** A pointer gesture under way: growing a bone from `joint`, or moving `joint`. */
+interface Gesture {
+  kind: 'grow' | 'move';
+  joint: string;
+  start: CharacterDocument;
+  made: string[] | null;
+  changed: boolean;
+}
+
+export class BuildMode {
+  /** Edits apply to the mirror twin too (X-mirror). */
+  mirror = true;
+  /** The selected joint (by name), or null. */
+  selected: string | null = null;
+  /** Milliseconds of the last edit: the model's edit, the rebuild (WASM checks, body) and one frame. */
+  lastEditMs = 0;
+  private readonly handles: BuildHandles;
+  private readonly drag: JointDrag;
+  private gesture: Gesture | null = null;
+  private hovered = -1;
+  private wheelTimer: ReturnType<typeof setTimeout> | undefined;
+  private wheelPending = false;
+  private enabledFlag = true;
+
+  constructor(
+    private readonly canvas: HTMLElement,
+    camera: Camera,
+    private readonly host: BuildHost,
+    private readonly skeleton: SkeletonView,
+    private readonly status: StatusLine,
+    private readonly callbacks: ViewerCallbacks,
+    private readonly options: BuildModeOptions = {},
+  ) {
+    this.handles = new BuildHandles(skeleton.maxJoints);
+    this.drag = new JointDrag(canvas, camera, {
+      positions: () => (this.active ? this.host.character!.rig.positions() : EMPTY),
+      onHover: (j) => {
+        this.hovered = j;
+        this.refresh();
+      },
+      onStart: (j, e) => this.start(j, e),
+      onMove: (_j, target) => this.move([target.x, target.y, target.z]),
+      onEnd: () => this.end(),
+    });
+    this.drag.pickRadius = 22;
+    canvas.addEventListener('wheel', this.wheel, { capture: true, passive: false });
+  }
+
+  /** The balls drawn over the body (add to the scene once). */
+  get object(): BuildHandles['object'] {
+    return this.handles.object;
+  }
+
+  /** Pointer building on or off (with the viewer's other input). */
+  set enabled(on: boolean) {
+    this.enabledFlag = on;
+    this.drag.enabled = on;
+  }
+
+  /** In build mode with a character. */
+  get active(): boolean {
+    return this.host.settings.mode === 'build' && this.host.character !== null;
+  }
+
+  private get doc(): CharacterDocument {
+    const c = this.host.character;
+    if (!c) throw new BuildError('no character is loaded');
+    return c.document;
+  }
+
+  /** A character was (re)built: keep the selection if its joint is still there, redraw the balls. */
+  attach(): void {
+    const c = this.host.character;
+    if (this.selected !== null && !c?.rig.jointNames.includes(this.selected)) this.selected = null;
+    this.hovered = -1;
+    this.refresh();
+  }
+
+  // ---- edits (keys, panel, gestures) ----
+
+  /**
+   * Applies `op` to the document and rebuilds the character; `label` goes to `onEdit` when
+   * `final`. A refused edit shows its message and changes nothing. Returns whether it applied.
+   */
+  edit(label: string, op: (doc: CharacterDocument) => CharacterDocument, final = true): boolean {
+    if (!this.host.character) return false;
+    if (final) this.flushWheel();
+    const t0 = performance.now();
+    let next: CharacterDocument;
+    try {
+      next = op(this.doc);
+    } catch (e) {
+      this.status.set(errorMessage(e));
+      if (!(e instanceof BuildError)) this.callbacks.onError?.(errorMessage(e));
+      return false;
+    }
+    try {
+      this.host.rebuild(next);
+    } catch {
+      return false; // reported by the viewer; the last good character stays
+    }
+    this.lastEditMs = performance.now() - t0;
+    if (final) this.options.onEdit?.(label);
+    this.showHint(label);
+    return true;
+  }
+
+  /** Starts again from a template (the camera frames it). */
+  useTemplate(name: TemplateName): void {
+    this.selected = null;
+    if (this.edit(`template ${name}`, () => template(name))) this.host.resetCamera();
+  }
+
+  /** Grows a child of `parent` at `position` (model space, metres); returns the new joints' names. */
+  grow(parent: string, position: readonly number[]): string[] {
+    let names: string[] = [];
+    this.edit('grow a bone', (doc) => {
+      const added = addJoint(doc, parent, position, { mirror: this.mirror });
+      names = added.names;
+      return added.doc;
+    });
+    if (names.length > 0) {
+      this.selected = names[0]!;
+      this.refresh();
+      this.showHint(`grew ${names.join(' and ')}`);
+    }
+    return names;
+  }
+
+  moveJoint(name: string, position: readonly number[]): boolean {
+    return this.edit('move a joint', (doc) => moveJoint(doc, name, position, { mirror: this.mirror }));
+  }
+
+  select(name: string | null): void {
+    if (name !== null) this.host.character?.rig.jointIndex(name); // throws for an unknown joint
+    this.selected = name;
+    this.refresh();
+    this.showHint();
+  }
+
+  setMirror(on: boolean): void {
+    this.mirror = on;
+    this.showHint(`mirror ${on ? 'on' : 'off'}`);
+  }
+
+  get capsules(): boolean {
+    return this.host.character ? hasCapsules(draft(this.doc)) : false;
+  }
+
+  setCapsules(on: boolean): void {
+    this.edit(`capsules ${on ? 'on' : 'off'}`, (doc) => setCapsules(doc, on));
+  }
+
+  /** The selected joint's ball support radius (metres; 0 without a selection). */
+  get radius(): number {
+    return this.selected !== null && this.host.character ? radiusOf(draft(this.doc), this.selected) : 0;
+  }
+
+  /** Sets the selected ball's radius; `final` false while a slider or the wheel is still moving. */
+  setRadius(r: number, final = true): void {
+    const name = this.requireSelected('size');
+    if (name === null) return;
+    this.edit('ball radius', (doc) => setRadius(doc, name, r, { mirror: this.mirror }), final);
+  }
+
+  /** Scales the selected ball (the [ and ] keys). */
+  scaleSelected(factor: number): void {
+    if (this.requireSelected('size') === null) return;
+    this.setRadius(clampRadius(this.radius * factor));
+  }
+
+  deleteSelected(): void {
+    const name = this.requireSelected('delete');
+    if (name === null) return;
+    if (this.edit(`delete ${name}`, (doc) => deleteJoint(doc, name, { mirror: this.mirror }))) this.select(null);
+  }
+
+  /** Marks the selected joint (and its twin, for the feet) for the walk. */
+  mark(kind: BuildMark): void {
+    const name = this.requireSelected(`mark as the ${kind}`);
+    if (name === null) return;
+    const op = kind === 'feet' ? (d: CharacterDocument) => markFeet(d, name) : kind === 'head' ? (d: CharacterDocument) => markHead(d, name) : (d: CharacterDocument) => markFront(d, name);
+    this.edit(`mark the ${kind}`, op);
+  }
+
+  get blend(): PartBlend {
+    return this.selected !== null && this.host.character ? blendOf(this.doc, this.selected) : 'joined';
+  }
+
+  setBlend(blend: PartBlend): void {
+    const name = this.requireSelected('change its part');
+    if (name !== null) this.edit('part', (doc) => setBlend(doc, name, blend, { mirror: this.mirror }));
+  }
+
+  get color(): string {
+    return this.selected !== null && this.host.character ? colorOf(this.doc, this.selected) : '#b0b4bc';
+  }
+
+  setColor(color: string): void {
+    const name = this.requireSelected('colour it');
+    if (name !== null) this.edit('colour', (doc) => setColor(doc, name, color, { mirror: this.mirror }));
+  }
+
+  private requireSelected(what: string): string | null {
+    if (this.selected === null) this.status.set(`select a ball first (click it) to ${what}`);
+    return this.selected;
+  }
+
+  /** The status line's hint: what to do next (after `done`, when given). */
+  showHint(done?: string): void {
+    if (!this.active) return;
+    const c = this.host.character!;
+    const n = c.rig.jointCount;
+    const head = done ? `${done} · ` : '';
+    const walk = c.gait ? 'M: walk it' : 'select a foot and press T to mark the feet, then M to walk';
+    if (this.selected === null) {
+      this.status.set(`${head}Build (${n} joints, mirror ${this.mirror ? 'on' : 'off'}): drag out from a ball to grow a bone · click a ball to select it · Shift+drag moves it · wheel sizes it · ${walk}`);
+    } else {
+      const mark = markOf(c.document, this.selected);
+      this.status.set(`${head}selected ${this.selected}${mark ? ` (${mark})` : ''}: drag from it to grow · Shift+drag moves · wheel or [ ] sizes · Del deletes · T feet, Y head, U front · ${walk}`);
+    }
+  }
+
+  // ---- pointer gestures ----
+
+  private start(j: number, e: PointerEvent): boolean {
+    if (!this.active || !this.enabledFlag) return false;
+    this.flushWheel();
+    const c = this.host.character!;
+    this.gesture = { kind: e.shiftKey ? 'move' : 'grow', joint: c.rig.jointNames[j]!, start: c.document, made: null, changed: false };
+    return true;
+  }
+
+  private move(target: [number, number, number]): void {
+    const g = this.gesture;
+    if (!g) return;
+    if (g.kind === 'grow') {
+      const from = g.start.skeleton.joints.find((j) => j.name === g.joint)!.position;
+      if (!g.changed && distance(from, target) < MIN_BONE) return; // a click so far
+      this.edit('grow a bone', () => {
+        const added = addJoint(g.start, g.joint, target, { mirror: this.mirror });
+        g.made = added.names;
+        return added.doc;
+      }, false) && (g.changed = true);
+    } else {
+      this.edit('move a joint', () => moveJoint(g.start, g.joint, target, { mirror: this.mirror }), false) && (g.changed = true);
+    }
+  }
+
+  private end(): void {
+    const g = this.gesture;
+    this.gesture = null;
+    if (!g) return;
+    if (!g.changed) {
+      this.select(g.joint); // a click selects
+      return;
+    }
+    const label = g.kind === 'grow' ? `grew ${g.made!.join(' and ')}` : `moved ${g.joint}`;
+    this.selected = g.kind === 'grow' ? g.made![0]! : g.joint;
+    this.refresh();
+    this.options.onEdit?.(g.kind === 'grow' ? 'grow a bone' : 'move a joint');
+    this.showHint(label);
+  }
+
+  private readonly wheel = (e: WheelEvent): void => {
+    if (!this.active || !this.enabledFlag || this.gesture) return;
+    const r = this.canvas.getBoundingClientRect();
+    const j = this.drag.pick(e.clientX - r.left, e.clientY - r.top);
+    if (j < 0) return;
+    // Over a ball, the wheel sizes it instead of zooming.
+    e.preventDefault();
+    e.stopImmediatePropagation();
+    const name = this.host.character!.rig.jointNames[j]!;
+    if (this.selected !== name) this.flushWheel();
+    this.selected = name;
+    const radius = clampRadius(radiusOf(draft(this.doc), name) * Math.exp(-e.deltaY * WHEEL));
+    if (this.edit('ball radius', (doc) => setRadius(doc, name, radius, { mirror: this.mirror }), false)) {
+      this.wheelPending = true;
+      clearTimeout(this.wheelTimer);
+      this.wheelTimer = setTimeout(() => this.flushWheel(), WHEEL_EDIT_MS);
+    }
+  };
+
+  /** Ends a wheel turn: one edit for the history. */
+  private flushWheel(): void {
+    clearTimeout(this.wheelTimer);
+    if (!this.wheelPending) return;
+    this.wheelPending = false;
+    this.options.onEdit?.('ball radius');
+  }
+
+  // ---- drawing ----
+
+  /** Balls and joint colours: the selected joint, the hovered one. */
+  private refresh(): void {
+    const c = this.host.character;
+    this.handles.object.visible = this.active;
+    if (!c || !this.active) return;
+    const d = draft(c.document);
+    const iso = d.body.iso ?? 0.5;
+    const names = c.rig.jointNames;
+    const selected = this.selected === null ? -1 : names.indexOf(this.selected);
+    const radii = names.map((n) => surfaceRadius(radiusOf(d, n), iso));
+    const positions = d.skeleton.joints.flatMap((j) => j.position);
+    this.handles.update(positions, radii, selected, this.hovered);
+    for (let j = 0; j < names.length; j++) this.skeleton.setState(j, j === selected ? 'dragged' : j === this.hovered ? 'hovered' : 'normal');
+  }
+
+  dispose(): void {
+    clearTimeout(this.wheelTimer);
+    this.canvas.removeEventListener('wheel', this.wheel, { capture: true });
+    this.drag.dispose();
+    this.handles.dispose();
+  }
+}
+
+function clampRadius(r: number): number {
+  return Math.min(MAX_RADIUS, Math.max(MIN_RADIUS, r));
+}

@@ -191,7 +191,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
   function playKeyframes(secondsPerKeyframe = 1): void {
     const c = character();
     if (timeline.count === 0) throw new Error('no keyframes: save a pose first (J)');
-    if (viewer.settings.mode === 'walk') viewer.applySettings({ mode: 'interactive' });
+    if (viewer.settings.mode !== 'interactive') viewer.applySettings({ mode: 'interactive' });
     // Pins are goals too: the timeline's goals would take them over.
     for (const j of [...viewer.pins.keys()]) viewer.pinJoint(c.rig.jointNames[j]!, false);
     timeline.play(c.rig, { secondsPerKeyframe });

@@ -211,8 +211,8 @@ export class SkegViewerElement extends ElementBase {
     const mode = this.getAttribute('mode');
     const resolution = Number(this.getAttribute('resolution'));
     const patch: Partial<ViewerSettings> = { autoWalk: this.autoWalk() };
-    if (mode === 'walk' || mode === 'interactive') patch.mode = mode as ViewerMode;
-    else if (mode !== null) this.showError(`mode must be "walk" or "interactive", got "${mode}"`);
+    if (mode === 'walk' || mode === 'interactive' || mode === 'build') patch.mode = mode as ViewerMode;
+    else if (mode !== null) this.showError(`mode must be "walk", "interactive" or "build", got "${mode}"`);
     if (this.hasAttribute('resolution')) {
       if (Number.isInteger(resolution) && resolution >= 8 && resolution <= 256) patch.resolution = resolution;
       else this.showError(`resolution must be a whole number of cells from 8 to 256, got "${this.getAttribute('resolution')}"`);

@@ -79,8 +79,22 @@ describe('the builder', () => {
     await page.mouse.move(hx, hy);
     await page.mouse.wheel(0, -400); // a bigger head
     actions++;
+    await page.waitForFunction(() => window.skeg!.viewer.build.selected === 'joint3');
+    const wheeled = await page.evaluate(() => window.skeg!.viewer.build.radius);
+    expect(wheeled).toBeGreaterThan(0.224 * 1.5); // 80 % of the chest's 0.28, then × e^0.6
+    // The selected ball's knob: drag it out to 12 cm from the centre (the ball's surface radius).
+    const knob = (await page.evaluate(() => window.skeg!.viewer.build.knobScreenPosition()))!;
+    const box = (await page.locator('canvas').boundingBox())!;
+    const centre = await joint(page, 'joint3');
+    const [kx, ky] = await screenOf(page, [centre[0] + 0.12, centre[1], centre[2]]);
+    await page.mouse.move(box.x + knob[0], box.y + knob[1]);
+    await page.mouse.down();
+    for (let k = 1; k <= 4; k++) await page.mouse.move(box.x + knob[0] + ((kx - box.x - knob[0]) * k) / 4, box.y + knob[1] + ((ky - box.y - knob[1]) * k) / 4);
+    await page.mouse.up();
+    actions++;
+    const sized = await page.evaluate(() => window.skeg!.viewer.build.radius);
+    expect(sized).toBeCloseTo(0.12 / 0.4542, 2); // a lone ball's surface radius is 0.4542 R at iso 0.5
     await drag('joint3', [0, 1.04, 0.03], true); // Shift+drag: move the head up
-    await page.waitForTimeout(500); // the wheel's edit closes after 400 ms of quiet
     await waitFrames(page, 3);
     await page.screenshot({ path: join(OUTPUT_DIR, 'builder-built.png') });
     expect(actions).toBeLessThanOrEqual(30);
@@ -94,8 +108,8 @@ describe('the builder', () => {
     expect(built.doc.skeleton.joints.map((j) => j.name)).toEqual(['hip', 'chest', 'joint1.L', 'joint1.R', 'joint2.L', 'joint2.R', 'joint3', 'joint4.L', 'joint4.R', 'joint5.R', 'joint5.L']);
     expect(built.doc.skeleton.bones).toContainEqual(['joint4.L', 'joint5.L']);
     expect(built.doc.gait).toMatchObject({ leftFoot: 'joint2.L', rightFoot: 'joint2.R', head: 'joint3' });
-    // One edit per change: 5 drags out, the feet, one wheel turn, one move (the click selects only).
-    expect(built.edits).toEqual(['template one bone', 'grow a bone', 'grow a bone', 'grow a bone', 'grow a bone', 'grow a bone', 'mark the feet', 'ball radius', 'move a joint']);
+    // One edit per change: 5 drags out, the feet, one wheel turn, one knob drag, one move (the click selects only).
+    expect(built.edits).toEqual(['template one bone', 'grow a bone', 'grow a bone', 'grow a bone', 'grow a bone', 'grow a bone', 'mark the feet', 'ball radius', 'ball radius', 'move a joint']);
     // Mirrored: each .R joint is its .L twin with x negated.
     for (const n of ['joint1', 'joint2', 'joint4', 'joint5']) {
       const [l, r] = [await joint(page, `${n}.L`), await joint(page, `${n}.R`)];
@@ -110,7 +124,7 @@ describe('the builder', () => {
     expect(head[0]).toBe(0);
     expect(head[1]).toBeCloseTo(1.04, 1);
     const headBall = built.doc.body.sources.find((s) => s.kind === 'ball' && s.bone?.includes('joint3') && s.center?.[1] === head[1])!;
-    expect(headBall.radius!).toBeGreaterThan(0.24 * 1.3); // grown from 80 % of the chest's 0.28 by the wheel
+    expect(headBall.radius).toBe(sized);
 
     // The help lists the builder's keys from the key table.
     await page.keyboard.press('KeyH');
@@ -155,7 +169,7 @@ describe('the builder', () => {
     expect(Math.hypot(handAfter[0]! - handBefore[0]!, handAfter[1]! - handBefore[1]!)).toBeGreaterThan(0.05);
     expect(handAfter[1]).toBeGreaterThan(handBefore[1]!);
     await page.close();
-  });
+  }, 300_000);
 
   it('refuses an edit with a message and leaves the character as it was', async () => {
     const page = await app.open('?mode=build', 960, 640);

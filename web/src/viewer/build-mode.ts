@@ -16,11 +16,13 @@ import { markFeet, markFront, markHead, markOf } from '../build/gait-marks.js';
 import { blendOf, colorOf, setBlend, setColor, type PartBlend } from '../build/parts.js';
 import { template, type TemplateName } from '../build/templates.js';
 import { BuildHandles, surfaceRadius } from './build-handles.js';
+import { BuildKnob } from './build-knob.js';
 import { errorMessage, type ViewerCallbacks } from './callbacks.js';
 import type { ViewerSettings } from './settings.js';
 import type { StatusLine } from './status-line.js';
 
 const EMPTY = new Float32Array(0);
+
 /** The wheel's radius factor per pixel of `deltaY` (a notch of 100: × 0.86). */
 const WHEEL = 0.0015;
 /** Wheel turns closer together than this (ms) are one edit. */
@@ -65,6 +67,7 @@ export class BuildMode {
   private wheelTimer: ReturnType<typeof setTimeout> | undefined;
   private wheelPending = false;
   private enabledFlag = true;
+  private readonly knob: BuildKnob;
 
   constructor(
     private readonly canvas: HTMLElement,
@@ -76,6 +79,20 @@ export class BuildMode {
     private readonly options: BuildModeOptions = {},
   ) {
     this.handles = new BuildHandles(skeleton.maxJoints);
+    // Made before the JointDrag: a press on the knob sizes the ball rather than growing one.
+    this.knob = new BuildKnob(canvas, camera, this.handles, {
+      selected: () => (this.active && this.enabledFlag && !this.gesture ? this.selected : null),
+      iso: () => this.host.character?.document.body.iso ?? 0.5,
+      size: (name, radius, final) => {
+        if (final) {
+          this.options.onEdit?.('ball radius');
+          this.showHint('sized');
+        } else {
+          this.flushWheel();
+          this.edit('ball radius', (doc) => setRadius(doc, name, clampRadius(radius), { mirror: this.mirror }), false);
+        }
+      },
+    });
     this.drag = new JointDrag(canvas, camera, {
       positions: () => (this.active ? this.host.character!.rig.positions() : EMPTY),
       onHover: (j) => {
@@ -93,6 +110,11 @@ export class BuildMode {
   /** The balls drawn over the body (add to the scene once). */
   get object(): BuildHandles['object'] {
     return this.handles.object;
+  }
+
+  /** Where the selected ball's size knob is on the canvas (CSS pixels), or null. */
+  knobScreenPosition(): [number, number] | null {
+    return this.active ? this.knob.screenPosition() : null;
   }
 
   /** Pointer building on or off (with the viewer's other input). */
@@ -261,7 +283,7 @@ export class BuildMode {
       this.status.set(`${head}Build (${n} joints, mirror ${this.mirror ? 'on' : 'off'}): drag out from a ball to grow a bone · click a ball to select it · Shift+drag moves it · wheel sizes it · ${walk}`);
     } else {
       const mark = markOf(c.document, this.selected);
-      this.status.set(`${head}selected ${this.selected}${mark ? ` (${mark})` : ''}: drag from it to grow · Shift+drag moves · wheel or [ ] sizes · Del deletes · T feet, Y head, U front · ${walk}`);
+      this.status.set(`${head}selected ${this.selected}${mark ? ` (${mark})` : ''}: drag from it to grow · Shift+drag moves · its knob, the wheel or [ ] size it · Del deletes · T feet, Y head, U front · ${walk}`);
     }
   }
 
@@ -353,6 +375,7 @@ export class BuildMode {
   dispose(): void {
     clearTimeout(this.wheelTimer);
     this.canvas.removeEventListener('wheel', this.wheel, { capture: true });
+    this.knob.dispose();
     this.drag.dispose();
     this.handles.dispose();
   }

@@ -213,6 +213,13 @@ describe('the builder', () => {
     const sorted = [...ms.times].sort((a, c) => a - c);
     console.log(`builder: ${ms.joints} joints, ms per edit (model + rebuild + mesh + one frame, SwiftShader): median ${sorted[5]!.toFixed(1)}, min ${sorted[0]!.toFixed(1)}, max ${sorted[9]!.toFixed(1)}`);
     await page.screenshot({ path: join(OUTPUT_DIR, 'builder-20-joints.png') });
+    await page.evaluate(() => {
+      const b = window.skeg!.viewer.build;
+      b.useTemplate('quadruped');
+      b.select('paw1.L');
+    });
+    await waitFrames(page, 2);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'builder-quadruped.png') });
     await page.close();
   });
 });

@@ -64,6 +64,19 @@ describe('build edits', () => {
     expect(valid(moved)).toBeGreaterThan(500);
   });
 
+  it("carries a built-in character's other sources with the joints they hang on (the penguin's eyes)", () => {
+    const penguin = template('penguin');
+    const eye = (doc: CharacterDocument) => doc.body.sources.find((s) => s.group === 'eyes')!.center!;
+    const belly = (doc: CharacterDocument) => doc.body.sources[2]!.center!; // on hip–belly, 55 % of the way up
+    const moved = moveJoint(penguin, 'head', [0, 0.94, 0]);
+    expect(eye(moved)[1]).toBeCloseTo(eye(penguin)[1] + 0.1, 6); // beyond the head along neck–head: carried fully
+    expect(belly(moved)).toEqual(belly(penguin)); // on a bone the head is not on
+    const hip = moveJoint(penguin, 'belly', [0, 0.6, 0]);
+    expect(belly(hip)[1]).toBeCloseTo(0.4 + 0.5 * 0.1, 6); // half-way from hip to belly: half the move
+    expect(valid(moved)).toBeGreaterThan(1000);
+    expect(valid(hip)).toBeGreaterThan(1000);
+  });
+
   it('sets a ball radius on both sides and refits the capsules', () => {
     const { doc } = addJoint(setCapsules(template('one bone'), true), 'hip', [0.12, 0.25, 0]);
     const big = setRadius(doc, 'joint1.R', 0.25);

@@ -51,6 +51,9 @@ interface Gesture {
   start: CharacterDocument;
   made: string[] | null;
   changed: boolean;
+  /** The latest pointer target not applied yet (moves are applied once per animation frame). */
+  target: [number, number, number] | null;
+  frame: number;
 }
 
 export class BuildMode {
@@ -100,7 +103,7 @@ export class BuildMode {
         this.refresh();
       },
       onStart: (j, e) => this.start(j, e),
-      onMove: (_j, target) => this.move([target.x, target.y, target.z]),
+      onMove: (_j, target) => this.queueMove([target.x, target.y, target.z]),
       onEnd: () => this.end(),
     });
     this.drag.pickRadius = 22;
@@ -293,13 +296,24 @@ export class BuildMode {
     if (!this.active || !this.enabledFlag) return false;
     this.flushWheel();
     const c = this.host.character!;
-    this.gesture = { kind: e.shiftKey ? 'move' : 'grow', joint: c.rig.jointNames[j]!, start: c.document, made: null, changed: false };
+    this.gesture = { kind: e.shiftKey ? 'move' : 'grow', joint: c.rig.jointNames[j]!, start: c.document, made: null, changed: false, target: null, frame: 0 };
     return true;
   }
 
-  private move(target: [number, number, number]): void {
+  /** Pointer moves come faster than frames on a slow machine: rebuild once per frame, for the latest. */
+  private queueMove(target: [number, number, number]): void {
     const g = this.gesture;
     if (!g) return;
+    const first = g.target === null;
+    g.target = target;
+    if (first) g.frame = requestAnimationFrame(() => this.applyMove(g));
+  }
+
+  private applyMove(g: Gesture): void {
+    cancelAnimationFrame(g.frame);
+    const target = g.target;
+    g.target = null;
+    if (target === null || g !== this.gesture) return;
     if (g.kind === 'grow') {
       const from = g.start.skeleton.joints.find((j) => j.name === g.joint)!.position;
       if (!g.changed && distance(from, target) < MIN_BONE) return; // a click so far
@@ -315,8 +329,9 @@ export class BuildMode {
 
   private end(): void {
     const g = this.gesture;
-    this.gesture = null;
     if (!g) return;
+    this.applyMove(g);
+    this.gesture = null;
     if (!g.changed) {
       this.select(g.joint); // a click selects
       return;

@@ -62,7 +62,7 @@ export const POINTER_HELP: { label: string; description: string; mode?: KeyBindi
   { label: 'drag out from a ball', description: 'grow a new joint (a bone); with mirror, two', mode: 'build' },
   { label: 'click a ball', description: 'select it (the panel\'s Build folder edits it)', mode: 'build' },
   { label: 'Shift + drag a ball', description: 'move it in the rest pose', mode: 'build' },
-  { label: 'wheel over a ball', description: 'size it', mode: 'build' },
+  { label: 'wheel over a ball, or drag the knob of the selected one', description: 'size it', mode: 'build' },
   { label: 'drag elsewhere', description: 'orbit the camera' },
   { label: 'right drag / wheel', description: 'pan / zoom' },
 ];

@@ -183,16 +183,15 @@ export class BuildMode {
   /** Grows a child of `parent` at `position` (model space, metres); returns the new joints' names. */
   grow(parent: string, position: readonly number[]): string[] {
     let names: string[] = [];
-    this.edit('grow a bone', (doc) => {
+    const done = this.edit('grow a bone', (doc) => {
       const added = addJoint(doc, parent, position, { mirror: this.mirror });
       names = added.names;
       return added.doc;
     });
-    if (names.length > 0) {
-      this.selected = names[0]!;
-      this.refresh();
-      this.showHint(`grew ${names.join(' and ')}`);
-    }
+    if (!done) return [];
+    this.selected = names[0]!;
+    this.refresh();
+    this.showHint(`grew ${names.join(' and ')}`);
     return names;
   }
 
@@ -241,7 +240,10 @@ export class BuildMode {
   deleteSelected(): void {
     const name = this.requireSelected('delete');
     if (name === null) return;
-    if (this.edit(`delete ${name}`, (doc) => deleteJoint(doc, name, { mirror: this.mirror }))) this.select(null);
+    if (!this.edit(`delete ${name}`, (doc) => deleteJoint(doc, name, { mirror: this.mirror }))) return;
+    this.selected = null;
+    this.refresh();
+    this.showHint(`deleted ${name} and its subtree`);
   }
 
   /** Marks the selected joint (and its twin, for the feet) for the walk. */

@@ -70,7 +70,7 @@ export class Viewer {
   private readonly cameraRig: CameraRig;
   private readonly posing: PointerPosing;
   private readonly keys: KeyActions;
-  /** Build mode: growing the character out of balls (web/src/viewer/build-mode.ts). */
+  /** Build mode: growing the character out of balls. */
   readonly build: BuildMode;
   private framing = true;
   /** The metaball body, the look of characters from Skeg files. */
@@ -288,7 +288,7 @@ export class Viewer {
     this.keys.forgetHeld();
     if (mode === 'walk' || mode === 'build') {
       // The walk starts from the rest pose, standing on its rails; building edits the rest pose.
-      this.rebuild(c.document);
+      this.setCharacter(c.document);
       this.build.showHint();
     } else {
       c.gait?.setWalking(false);
@@ -378,7 +378,7 @@ export class Viewer {
     const t1 = performance.now();
     const triangles = this.look.update(c, this.settings);
     const t2 = performance.now();
-    // Interactive mode always shows the skeleton: its joints are what the user drags.
+    // Interactive and build modes always show the skeleton: its joints are what the user drags.
     const skeleton = this.settings.showSkeleton || this.settings.mode !== 'walk';
     this.skeleton.group.visible = skeleton;
     if (skeleton) this.skeleton.update(c.rig.positions(), c.rig.bones());

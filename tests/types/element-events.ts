@@ -28,7 +28,7 @@ document.body.addEventListener('skeg-error', (e) => e.detail.message);
 el.addEventListener('click', (e) => e.clientX);
 
 // Reflected attributes.
-const mode: 'walk' | 'interactive' = el.mode;
+const mode: 'walk' | 'interactive' | 'build' = el.mode;
 el.mode = 'interactive';
 // @ts-expect-error not a mode
 el.mode = 'fly';

@@ -11,7 +11,7 @@ export interface ReflectedProperties {
   characterName: string;
   /** `src`: a character file or rigged glTF by URL ('' when absent); wins over `character`. */
   src: string;
-  /** `mode`: 'walk' (also for a missing or unknown value) or 'interactive'. */
+  /** `mode`: 'walk' (also for a missing or unknown value), 'interactive' or 'build'. */
   mode: ViewerMode;
   /** `resolution`: cells along the body's longest side; null when absent (the file's cell size). */
   resolution: number | null;
@@ -36,7 +36,7 @@ type Spec =
 const SPECS: { readonly [P in keyof ReflectedProperties]: Spec } = {
   characterName: { attribute: 'character', kind: 'string', fallback: 'penguin' },
   src: { attribute: 'src', kind: 'string', fallback: '' },
-  mode: { attribute: 'mode', kind: 'enum', values: ['walk', 'interactive'], fallback: 'walk' },
+  mode: { attribute: 'mode', kind: 'enum', values: ['walk', 'interactive', 'build'], fallback: 'walk' },
   resolution: { attribute: 'resolution', kind: 'integer' },
   autoWalk: { attribute: 'auto-walk', kind: 'flag', fallback: false },
   autoplay: { attribute: 'autoplay', kind: 'flag', fallback: false },

@@ -9,6 +9,10 @@ use super::solver::Workspace;
 use crate::skeleton::{Skeleton, SkeletonError};
 use glam::{DQuat, DVec3};
 
+/// How far from 1 a quaternion's squared length may be for `set_pose` to keep it as given:
+/// above f32 rounding (≈ 2.4e-7), far below any real error.
+const UNIT_AS_GIVEN: f64 = 1e-6;
+
 /// A posable skeleton solved by damped least squares.
 ///
 /// The pose is one unit quaternion per bone, *rest-relative*: bone `b = [a, c]` currently
@@ -348,8 +352,9 @@ impl Rig {
         self.publish();
     }
 
-    /// Sets the pose from bone rotations (x, y, z, w per bone, rest-relative, normalised here)
-    /// and the root's position; positions are rebuilt from the root.
+    /// Sets the pose from bone rotations (x, y, z, w per bone, rest-relative, normalised here
+    /// unless unit to f32 rounding already) and the root's position; positions are rebuilt from
+    /// the root.
     ///
     /// # Errors
     /// [`IkError::BadPose`] for a wrong length, non-finite or zero quaternions;
@@ -369,7 +374,11 @@ impl Rig {
             }
         }
         for (b, q) in rotations.chunks_exact(4).enumerate() {
-            self.rotations[b] = DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64).normalize();
+            let q = DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64);
+            // A pose read back from `bone_rotations` (unit to f32 rounding) is kept as given,
+            // so setting it again reads back bit for bit (undo, shared links); normalising it
+            // would move one component in five by an ulp.
+            self.rotations[b] = if (q.length_squared() - 1.0).abs() <= UNIT_AS_GIVEN { q } else { q.normalize() };
         }
         self.positions[self.skeleton.root()] = root_position;
         pose::forward(&self.skeleton, &self.rotations, &mut self.positions);

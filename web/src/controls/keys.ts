@@ -4,7 +4,7 @@
 export type KeyAction =
   | 'step' | 'walk' | 'turnLeft' | 'turnRight' | 'follow' | 'cameraFront' | 'cameraSide' | 'cameraTop'
   | 'zoomIn' | 'zoomOut' | 'mode' | 'nextCharacter' | 'body' | 'skeleton' | 'wireframe' | 'reset' | 'help'
-  | 'record' | 'saveKeyframe' | 'playKeyframes' | 'exportAnimation';
+  | 'record' | 'saveKeyframe' | 'playKeyframes' | 'exportAnimation' | 'undo' | 'redo';
 
 export interface KeyBinding {
   action: KeyAction;
@@ -19,6 +19,8 @@ export interface KeyBinding {
   hold?: boolean;
   /** Acts again on the keyboard's auto-repeat while held (others act once per press). */
   repeat?: boolean;
+  /** Only with Ctrl or Cmd held ('mod'), or with Shift too ('shift+mod'); plain keys never match then. */
+  modifier?: 'mod' | 'shift+mod';
 }
 
 export const KEY_BINDINGS: KeyBinding[] = [
@@ -42,6 +44,9 @@ export const KEY_BINDINGS: KeyBinding[] = [
   { action: 'saveKeyframe', codes: ['KeyJ'], label: 'J', description: 'save the pose as a keyframe' },
   { action: 'playKeyframes', codes: ['KeyP'], label: 'P', description: 'play the keyframes (interpolated by IK)' },
   { action: 'exportAnimation', codes: ['KeyG'], label: 'G', description: 'export an animated, skinned .glb (the keyframes, else the walk, else the pose; an imported file with its pose)' },
+  { action: 'undo', codes: ['KeyZ'], label: 'Ctrl/⌘ + Z', description: 'undo the last edit (a drag, a root change, a reset, a keyframe, a build edit)', modifier: 'mod', repeat: true },
+  { action: 'redo', codes: ['KeyZ'], label: 'Shift + Ctrl/⌘ + Z', description: 'redo', modifier: 'shift+mod', repeat: true },
+  { action: 'redo', codes: ['KeyY'], label: 'Ctrl/⌘ + Y', description: 'redo', modifier: 'mod', repeat: true },
   { action: 'help', codes: ['Slash', 'KeyH'], label: '? / H', description: 'show or hide this help' },
 ];
 
@@ -54,11 +59,16 @@ export const POINTER_HELP: { label: string; description: string; mode?: 'walk' |
   { label: 'right drag / wheel', description: 'pan / zoom' },
 ];
 
+/** Bindings by modifier and code: `KeyR`, `mod:KeyZ`, `shift+mod:KeyZ`. */
 const byCode = new Map<string, KeyBinding>();
-for (const b of KEY_BINDINGS) for (const c of b.codes) byCode.set(c, b);
+for (const b of KEY_BINDINGS) for (const c of b.codes) byCode.set(b.modifier ? `${b.modifier}:${c}` : c, b);
 
-/** The binding of a key event, if any (ignores events with Ctrl / Meta / Alt held). */
-export function bindingFor(e: KeyboardEvent): KeyBinding | undefined {
-  if (e.ctrlKey || e.metaKey || e.altKey) return undefined;
+/**
+ * The binding of a key event, if any: with Ctrl or Cmd held only a binding of that modifier
+ * (Shift decides between 'mod' and 'shift+mod'); with Alt held, none.
+ */
+export function bindingFor(e: Pick<KeyboardEvent, 'code' | 'ctrlKey' | 'metaKey' | 'altKey' | 'shiftKey'>): KeyBinding | undefined {
+  if (e.altKey) return undefined;
+  if (e.ctrlKey || e.metaKey) return byCode.get(`${e.shiftKey ? 'shift+mod' : 'mod'}:${e.code}`);
   return byCode.get(e.code);
 }

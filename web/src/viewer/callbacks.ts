@@ -13,6 +13,10 @@ export interface ViewerCallbacks {
   onDragStart?(joint: string): void;
   /** The drag of `joint` ended (one drag: one undo step). */
   onDragEnd?(joint: string): void;
+  /** `joint` became the root (Alt/Ctrl+click or `setRoot`; an undo step). */
+  onRoot?(joint: string): void;
+  /** The undo history changed (an edit recorded, an undo or a redo): update buttons, autosave. */
+  onHistory?(): void;
   /** Something went wrong; the viewer keeps the last good state. */
   onError?(message: string): void;
   /** The status line changed. */

@@ -19,6 +19,8 @@ export interface ActionHost {
   readonly callbacks: ViewerCallbacks;
   step(): void;
   reset(): void;
+  undo(): boolean;
+  redo(): boolean;
   applySettings(patch: Partial<ViewerSettings>): void;
 }
 
@@ -50,6 +52,8 @@ const ACTIONS: Readonly<Record<KeyAction, Action | null>> = {
   saveKeyframe: null,
   playKeyframes: null,
   exportAnimation: null,
+  undo: (host) => host.undo(),
+  redo: (host) => host.redo(),
 };
 
 export class KeyActions {

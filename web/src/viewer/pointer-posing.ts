@@ -108,6 +108,7 @@ export class PointerPosing {
     this.applyMobility(); // what each bone carries depends on the root
     this.refresh();
     this.status.set(`root: ${name}`);
+    this.callbacks.onRoot?.(name);
   }
 
   /** Lets go of a dragged joint (its goal goes; the pose stays). */

@@ -31,6 +31,7 @@ import { DEFAULT_SETTINGS, type ViewerMode, type ViewerSettings } from './settin
 import { Stage } from './stage.js';
 import { StatusLine } from './status-line.js';
 import { WalkRails } from './walk-rails.js';
+import { ViewerHistory } from '../session/viewer-history.js';
 
 // The viewer's vocabulary, named here for the public entry (web/src/index.ts).
 export { CHARACTER_NAMES } from '../characters.js';
@@ -79,6 +80,8 @@ export class Viewer {
   /** The last 10 s of the character's motion, for "export the last seconds". */
   readonly recording = new PoseRecorder(10, 30);
   private readonly ikErrors: FrameErrors;
+  /** Undo / redo (session/viewer-history.ts): a step per drag, root change, reset, load, edit. */
+  readonly history: ViewerHistory;
   /** Reused every frame (no allocation in the frame loop). */
   private readonly walkState = gaitStateScratch();
   private readonly solveOptions: SolveOptions = { maxSteps: DEFAULT_SETTINGS.solverSteps, tolerance: 1e-4, stepAngle: 0.1 };
@@ -92,7 +95,8 @@ export class Viewer {
     this.loader = new CharacterLoader(callbacks);
     this.statusLine = new StatusLine(callbacks);
     this.cameraRig = new CameraRig(this.stage);
-    this.posing = new PointerPosing(this.canvas, this.stage.camera, this.skeleton, this, this.statusLine, callbacks);
+    this.history = new ViewerHistory(this, callbacks);
+    this.posing = new PointerPosing(this.canvas, this.stage.camera, this.skeleton, this, this.statusLine, this.history.posingCallbacks);
     this.keys = new KeyActions(this, this.cameraRig);
     // Skeg characters look like their metaball body; an imported glTF brings its own look.
     this.metaballLook = new MetaballLook(callbacks);
@@ -132,7 +136,9 @@ export class Viewer {
       const bytes = await this.loader.fetchBytes(url);
       return this.loadGltf(bytes, decodeURIComponent(url.pathname.replace(/^.*\//, '')) || url.href);
     }
-    return this.setCharacter(await this.loader.fetch(nameOrUrl, base));
+    const character = this.setCharacter(await this.loader.fetch(nameOrUrl, base));
+    this.history.commit(`load ${character.name}`);
+    return character;
   }
 
   /**
@@ -152,6 +158,7 @@ export class Viewer {
     const look = new SkinnedLook(imported, this.callbacks);
     const character = this.setCharacter(document, look);
     this.statusLine.set(summary);
+    this.history.restart(`import ${fileName}`);
     return character;
   }
 
@@ -231,7 +238,15 @@ export class Viewer {
   /** Rebuilds the character from its file (rest pose), keeping settings. */
   reset(): void {
     if (this.character) this.setCharacter(this.character.document);
+    this.history.commit('reset');
   }
+
+  /** Undo / redo (every mode; false when there is none); `commitEdit`: an edit (builder, import, keyframe) as one step. */
+  undo(): boolean { return this.history.undo(); }
+  redo(): boolean { return this.history.redo(); }
+  get canUndo(): boolean { return this.history.canUndo; }
+  get canRedo(): boolean { return this.history.canRedo; }
+  commitEdit(label: string): boolean { return this.history.commit(label); }
 
   // ---- settings ----
 

@@ -394,6 +394,22 @@ fn pose_round_trips_through_set_pose_and_translate() {
 }
 
 #[test]
+fn a_pose_read_back_is_set_bit_for_bit() {
+    let mut rig = body();
+    let mut other = body();
+    for i in 0..12 {
+        let t = i as f64;
+        let hand = if i % 2 == 0 { "rhand" } else { "lhand" };
+        rig.set_goal(Goal::reach(idx(&rig, hand), DVec3::new(0.4 * t.sin(), 1.5 + 0.3 * (1.3 * t).cos(), 0.3 * (0.7 * t).sin()))).unwrap();
+        rig.solve(SolveOptions::until(1e-6)).unwrap();
+        rig.clear_goals();
+        let rotations = rig.bone_rotations().to_vec();
+        other.set_pose(&rotations, DVec3::new(0.0, 1.0, 0.0)).unwrap();
+        assert_eq!(other.bone_rotations(), &rotations[..], "pose {i}");
+    }
+}
+
+#[test]
 fn out_of_range_numbers_are_named_with_a_readable_range() {
     let mut rig = chain(3);
     let solve = |rig: &mut Rig, tolerance: f64, step_angle: f64| rig.solve(SolveOptions { tolerance, step_angle, ..SolveOptions::default() }).unwrap_err().to_string();

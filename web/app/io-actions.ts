@@ -27,6 +27,8 @@ const OWN_ACTIONS: ReadonlySet<KeyAction> = new Set(['record', 'saveKeyframe', '
 export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
   const recorder = new CanvasRecorder(viewer.canvas);
   const timeline = new PoseTimeline();
+  // Undo and the autosave keep the keyframes with each state.
+  viewer.history.keyframes = timeline;
   const errors: string[] = [];
   let lastRecording: Blob | null = null;
   let lastImport: ImportPlan | null = null;
@@ -145,6 +147,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
       // Only a good file stops a playback: a bad one changes nothing.
       timeline.stop();
       applyImport(viewer, plan);
+      viewer.commitEdit(`import ${file.name}`);
       lastImport = plan;
       options.showNote(`imported ${plan.note}`);
       return plan;
@@ -184,6 +187,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
 
   function saveKeyframe(): number {
     const n = timeline.save(character().rig);
+    viewer.commitEdit(`keyframe ${n}`);
     options.showNote(`keyframe ${n} saved`);
     return n;
   }
@@ -201,6 +205,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
 
   function clearKeyframes(): void {
     timeline.clear();
+    viewer.commitEdit('clear keyframes');
     options.showNote('keyframes cleared');
   }
 

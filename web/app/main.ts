@@ -7,6 +7,7 @@ import {
   type ViewerSettings,
 } from '../src/index.js';
 import { createIoActions, type IoActions } from './io-actions.js';
+import { createSessionActions, type SessionActions } from './session-actions.js';
 
 const stageEl = document.getElementById('stage')!;
 const fpsEl = document.getElementById('fps')!;
@@ -24,6 +25,8 @@ export interface AppHandle {
   loadCharacter(name: string): Promise<void>;
   /** Record, export, import, keyframes (web/app/io-actions.ts). */
   io: IoActions;
+  /** Autosave, share, start over (web/app/session-actions.ts). */
+  session: SessionActions;
 }
 declare global {
   interface Window {
@@ -51,6 +54,7 @@ async function main(): Promise<void> {
     history.replaceState(null, '', `${location.pathname}${formatUrlState(characterName, settings)}${location.hash}`);
   };
 
+  let session: SessionActions | null = null;
   const viewer = new Viewer(stageEl, initial.settings, {
     onError: (message) => {
       errors.push(message);
@@ -65,6 +69,10 @@ async function main(): Promise<void> {
       nameEl.textContent = `· ${c.name}`;
       // The viewer has made the character's look by now: an imported glTF lists its clips.
       queueMicrotask(() => panel?.setClips(viewer.clips));
+    },
+    onHistory: () => {
+      session?.changed();
+      panel?.refresh();
     },
   });
 
@@ -83,9 +91,16 @@ async function main(): Promise<void> {
     picker: document.getElementById('import-file') as HTMLInputElement,
   });
 
+  session = createSessionActions(viewer, io.timeline, { showError, showNote: (text) => (statusEl.textContent = text), exportCharacter: io.exportCharacter });
+  const sessionActions = session;
+  const startOver = async () => {
+    await sessionActions.startOver(characterName);
+    panel?.setCharacter(characterName);
+  };
+
   let panel: ReturnType<typeof createPanel> | null = null;
   panel = createPanel(viewer, {
-    file: io.panel.file,
+    file: { ...io.panel.file, share: () => void sessionActions.share().catch((e: unknown) => showError(e instanceof Error ? e.message : String(e))), startOver: () => void startOver().catch(() => undefined) },
     keyframes: io.panel.keyframes,
     character: characterName,
     onCharacter: (name) => void loadCharacter(name).catch(() => panel?.setCharacter(characterName)),
@@ -93,7 +108,9 @@ async function main(): Promise<void> {
     onHelp: () => help.toggle(),
   });
 
-  if (initial.src) {
+  if (await session.restore(initial)) {
+    // A share link or the autosave is shown (session-actions.ts).
+  } else if (initial.src) {
     // A file named by the link (a character or a rigged glTF); a built-in when it fails.
     await viewer.load(initial.src).catch(() => viewer.load(characterName));
   } else {
@@ -135,6 +152,7 @@ async function main(): Promise<void> {
     errors,
     loadCharacter,
     io,
+    session,
   };
 
   viewer.start();

@@ -35,3 +35,8 @@ export { SkinPoser } from './gltf/skin-pose.js';
 export { mapHumanoid, humanoidGait, poseRoot, nameParts, roleOf, type HumanoidMap, type NameParts, type Role, type Side } from './gltf/humanoid.js';
 export { importedCharacter, type ImportedCharacter, type GltfBinding } from './gltf/imported-character.js';
 export { GAIT_STATE, GAIT_JOINTS, SOLVER_SETTINGS, GRID_STATS, PART_RANGE, LIMITS } from './generated/layout.js';
+export { History, samePose, DEFAULT_HISTORY_LIMITS, type SessionState, type PoseSnapshot, type HistoryStep, type HistoryLimits } from './session/history.js';
+export { ViewerHistory, captureState, type KeyframeStore } from './session/viewer-history.js';
+export { sessionToJson, sessionFromJson, SESSION_FORMAT, SESSION_VERSION } from './session/session-file.js';
+export { Autosave, isPristine, AUTOSAVE_KEY, type AutosaveOptions, type AutosaveRead } from './session/autosave.js';
+export { shareLink, shareHash, sharedPayload, readShared, SHARE_PARAM, MAX_LINK_CHARS } from './session/share.js';

@@ -31,6 +31,10 @@ export interface PanelFileActions {
   exportCharacter(): void;
   /** Opens the file picker. */
   importFile(): void;
+  /** The character and pose as a link (a file when too big). */
+  share?(): void;
+  /** Forgets the autosave: back to a built-in character. */
+  startOver?(): void;
 }
 
 export interface PanelKeyframeActions {
@@ -44,7 +48,7 @@ export interface PanelKeyframeActions {
 /** A lil-gui panel bound to `viewer.settings`; call `refresh()` after outside changes. */
 export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; refresh(): void; setCharacter(name: string): void; setClips(names: readonly string[]): void } {
   const gui = new GUI({ title: 'Skeg', container: options.container, width: 250 });
-  const model = { ...viewer.settings, character: options.character, cellMm: viewer.settings.cellSize * 1000, step: () => viewer.act('step'), reset: () => viewer.act('reset'), help: () => options.onHelp?.() };
+  const model = { ...viewer.settings, character: options.character, cellMm: viewer.settings.cellSize * 1000, step: () => viewer.act('step'), reset: () => viewer.act('reset'), help: () => options.onHelp?.(), undo: () => viewer.act('undo'), redo: () => viewer.act('redo') };
   const push = (patch: Partial<ViewerSettings>) => {
     viewer.applySettings(patch);
     options.onChange(viewer.settings);
@@ -78,6 +82,8 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     file.add(f, 'exportSkeleton').name('export skeleton + pose .json');
     file.add(f, 'exportCharacter').name('export posed character .json');
     file.add(f, 'importFile').name('import character, skeleton or rigged glTF…');
+    if (f.share) file.add(f, 'share').name('share: a link with this character and pose');
+    if (f.startOver) file.add(f, 'startOver').name('start over with a built-in character');
     file.close();
   }
   if (options.keyframes) {
@@ -110,6 +116,13 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
   };
   clips.add(clipModel, 'paused').name('paused (pose from here)').onChange(playClip);
   setClips([]);
+  const undo = gui.add(model, 'undo').name('undo (Ctrl/⌘+Z)');
+  const redo = gui.add(model, 'redo').name('redo (Shift+Ctrl/⌘+Z)');
+  const historyButtons = () => {
+    undo.enable(viewer.canUndo);
+    redo.enable(viewer.canRedo);
+  };
+  historyButtons();
   gui.add(model, 'reset').name('reset pose (R)');
   gui.add(model, 'help').name('help (?)');
   // Small screens: the panel starts folded so the character stays visible.
@@ -119,6 +132,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     refresh() {
       Object.assign(model, viewer.settings, { cellMm: viewer.settings.cellSize * 1000 });
       gui.controllersRecursive().forEach((c) => c.updateDisplay());
+      historyButtons();
     },
     setCharacter(name: string) {
       model.character = name;

@@ -48,7 +48,12 @@ export interface PanelKeyframeActions {
 /** A lil-gui panel bound to `viewer.settings`; call `refresh()` after outside changes. */
 export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; refresh(): void; setCharacter(name: string): void; setClips(names: readonly string[]): void } {
   const gui = new GUI({ title: 'Skeg', container: options.container, width: 250 });
-  const model = { ...viewer.settings, character: options.character, cellMm: viewer.settings.cellSize * 1000, step: () => viewer.act('step'), reset: () => viewer.act('reset'), help: () => options.onHelp?.(), undo: () => viewer.act('undo'), redo: () => viewer.act('redo') };
+  // lil-gui keeps key events from a focused controller: let go of the button, so Ctrl+Z works next.
+  const historyAct = (action: 'undo' | 'redo') => {
+    viewer.act(action);
+    if (document.activeElement instanceof HTMLElement && gui.domElement.contains(document.activeElement)) document.activeElement.blur();
+  };
+  const model = { ...viewer.settings, character: options.character, cellMm: viewer.settings.cellSize * 1000, step: () => viewer.act('step'), reset: () => viewer.act('reset'), help: () => options.onHelp?.(), undo: () => historyAct('undo'), redo: () => historyAct('redo') };
   const push = (patch: Partial<ViewerSettings>) => {
     viewer.applySettings(patch);
     options.onChange(viewer.settings);

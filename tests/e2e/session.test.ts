@@ -45,6 +45,14 @@ async function altClick(page: Page, name: string): Promise<void> {
 
 const shot = (page: Page, name: string) => page.screenshot({ path: join(OUTPUT_DIR, name) });
 
+/** Opens the app on the built-in penguin at rest, whatever an earlier test left in the autosave. */
+async function openFresh(query: string, width?: number, height?: number): Promise<Page> {
+  const page = await app.open(query, width, height);
+  await page.evaluate(() => window.skeg!.session.startOver('penguin'));
+  await frames(page, 1);
+  return page;
+}
+
 describe('the session', () => {
   it('undoes every drag, root change and build edit back to the start, and redoes to the same end (JSON equal)', async () => {
     const page = await app.open('?mode=interactive');
@@ -117,7 +125,7 @@ describe('the session', () => {
   });
 
   it('a reload restores the character, pose and keyframes; a corrupt entry gives a message; start over clears it', async () => {
-    const page = await app.open('?mode=interactive');
+    const page = await openFresh('?mode=interactive');
     await dragJoint(page, 'flipperL', 40, -50);
     await page.keyboard.press('KeyJ');
     await dragJoint(page, 'head', -30, -10);
@@ -167,7 +175,7 @@ describe('the session', () => {
   });
 
   it('a share link opened in a fresh browser shows the same character in the same pose; a broken link says so', async () => {
-    const page = await app.open('?mode=interactive');
+    const page = await openFresh('?mode=interactive');
     await dragJoint(page, 'flipperL', 60, -40);
     await dragJoint(page, 'footR', 30, -30);
     await page.evaluate(() => {
@@ -183,9 +191,12 @@ describe('the session', () => {
     // Through the File menu, as a user does it.
     await page.locator('button.lil-title', { hasText: /^File$/ }).click();
     await page.locator('button', { hasText: 'share: a link' }).click();
-    await page.waitForFunction(() => (document.getElementById('status')!.textContent ?? '').includes('#s='));
+    await page.waitForFunction(() => (document.getElementById('status')!.textContent ?? '').startsWith('share link'));
     const url = await page.evaluate(async () => ((await window.skeg!.session.share()) as { url: string }).url);
-    expect(await page.locator('#status').textContent()).toContain(url);
+    // Headless Chromium grants no clipboard: the link waits in the address bar.
+    const status = (await page.locator('#status').textContent())!;
+    expect(status).toMatch(/^share link (copied to the clipboard|in the address bar) \([\d,]+ characters\)/);
+    if (status.includes('address bar')) expect(await page.evaluate(() => location.href)).toBe(url);
     console.log(`share link: ${url.length} characters (character JSON ${(sent.document as string).length} characters)`);
     expect(url.length).toBeLessThanOrEqual(8192);
     expect(url).toMatch(/#s=[A-Za-z0-9_-]+$/);
@@ -233,7 +244,7 @@ describe('the session', () => {
 
   it('300 drags keep the last 200 steps, within the history byte budget', { timeout: 600_000 }, async () => {
     // The body hidden: 300 drags of frames that mesh nothing.
-    const page = await app.open('?mode=interactive&body=0', 480, 320);
+    const page = await openFresh('?mode=interactive&body=0', 480, 320);
     const start = await historyFigures(page);
     expect(start.undo).toBe(0);
     for (let i = 0; i < 300; i++) await dragJoint(page, i % 2 === 0 ? 'flipperL' : 'flipperR', i % 4 < 2 ? 25 : -25, i % 4 < 2 ? -20 : 20, 1);
@@ -241,7 +252,7 @@ describe('the session', () => {
     const f = await historyFigures(page);
     console.log(`after 300 drags: ${f.undo} undo steps kept, ${f.dropped} dropped, ${f.bytes} bytes (${f.documents} document) of a ${f.budget}-byte budget`);
     expect(f.undo).toBe(200);
-    expect(f.dropped).toBe(101); // the start and the first 100 drags
+    expect(f.dropped).toBe(100); // the start and the first 99 drags
     expect(f.bytes).toBeLessThan(f.budget);
     expect(f.documents).toBe(1);
     // 200 undos reach the oldest kept step, and no further.

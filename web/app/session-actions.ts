@@ -25,7 +25,10 @@ export function createSessionActions(viewer: Viewer, timeline: PoseTimeline, opt
 
   /** The viewer's history changed: save a moment later. */
   function changed(): void {
-    if (!quiet && !viewer.importedGltf) autosave.schedule(saved);
+    if (quiet) return;
+    // A link put in the address bar by `share` is stale once the state changes.
+    if (sharedPayload(location.hash) !== null) history.replaceState(null, '', location.pathname + location.search);
+    if (!viewer.importedGltf) autosave.schedule(saved);
   }
   addEventListener('pagehide', () => autosave.flush());
   addEventListener('visibilitychange', () => document.visibilityState === 'hidden' && autosave.flush());
@@ -64,8 +67,8 @@ export function createSessionActions(viewer: Viewer, timeline: PoseTimeline, opt
       history.replaceState(null, '', location.pathname + location.search);
       try {
         apply(await readShared(payload), 'shared link', 'always');
-        options.showNote(`opened a shared ${viewer.character!.name}: drag to pose it, File → share to pass it on`);
-        changed();
+        options.showNote(`opened a shared link: ${viewer.character!.name} · drag to pose it, File → share to pass it on`);
+        autosave.schedule(saved);
         return true;
       } catch (e) {
         options.showError(`This share link is broken (${e instanceof Error ? e.message : String(e)}): showing a built-in character instead.`);
@@ -100,14 +103,15 @@ export function createSessionActions(viewer: Viewer, timeline: PoseTimeline, opt
       options.showNote(`too big for a link (${link.tooLong.toLocaleString('en')} characters): the posed character was downloaded as a file instead`);
       return { file: text };
     }
-    let copied = false;
+    const size = `${link.url.length.toLocaleString('en')} characters`;
     try {
       await navigator.clipboard.writeText(link.url);
-      copied = true;
+      options.showNote(`share link copied to the clipboard (${size})`);
     } catch {
-      /* no clipboard (permissions, an insecure page): the link is shown */
+      // No clipboard (permission, an insecure page): the address bar holds the link until the next edit.
+      history.replaceState(null, '', link.url);
+      options.showNote(`share link in the address bar (${size}): copy it from there`);
     }
-    options.showNote(`${copied ? 'link copied' : 'share link'} (${link.url.length.toLocaleString('en')} characters): ${link.url}`);
     return link;
   }
 

@@ -80,6 +80,8 @@ describe('the session', () => {
     states.push(await stateJson(page));
     const figures = await historyFigures(page);
     expect(figures.undo).toBe(states.length - 1);
+    // The help, made from the key table, lists the keys.
+    expect(await page.locator('.skeg-help').textContent()).toMatch(/Ctrl\/⌘ \+ Zundo the last edit.*Shift \+ Ctrl\/⌘ \+ Zredo.*Ctrl\/⌘ \+ Yredo/);
     expect(new Set(states).size).toBe(states.length);
     expect(figures.documents).toBe(2);
     await shot(page, 'session-edited.png');

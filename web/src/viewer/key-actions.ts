@@ -21,6 +21,8 @@ export interface ActionHost {
   readonly build: BuildMode;
   step(): void;
   reset(): void;
+  undo(): boolean;
+  redo(): boolean;
   applySettings(patch: Partial<ViewerSettings>): void;
 }
 
@@ -63,6 +65,8 @@ const ACTIONS: Readonly<Record<KeyAction, Action | null>> = {
   markFeet: (host) => host.build.mark('feet'),
   markHead: (host) => host.build.mark('head'),
   markFront: (host) => host.build.mark('front'),
+  undo: (host) => host.undo(),
+  redo: (host) => host.redo(),
 };
 
 export class KeyActions {

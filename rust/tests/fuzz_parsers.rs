@@ -137,7 +137,12 @@ fn check_skeleton(s: &Skeleton) -> Result<(), TestCaseError> {
         seen[j as usize] = true;
     }
     prop_assert!(seen.iter().all(|&x| x), "the order misses joints");
-    let limit = |j: usize| s.limit(j).map(|l| json!({"cone": l.cone_angle(), "twist": l.twist_angle()}));
+    let limit = |j: usize| {
+        s.limit(j).map(|l| match l.hinge_limit() {
+            Some(h) => json!({"hinge": {"axis": h.axis().to_array(), "min": h.range().0, "max": h.range().1}}),
+            None => json!({"cone": l.cone_angle(), "twist": l.twist_angle()}),
+        })
+    };
     let joints: Vec<Value> = (0..n).map(|j| {
         let mut doc = json!({"name": s.joint_name(j), "position": s.rest_positions_f64()[j].to_array()});
         if let Some(l) = limit(j) {
@@ -153,6 +158,7 @@ fn check_skeleton(s: &Skeleton) -> Result<(), TestCaseError> {
     prop_assert_eq!(again.bones(), s.bones());
     prop_assert_eq!(again.order(), s.order());
     prop_assert!((0..n).all(|j| again.limit(j) == s.limit(j)), "limits changed in the round trip");
+    prop_assert!((0..n).all(|j| again.hinge_parent(j) == s.hinge_parent(j)), "hinge references changed in the round trip");
     Ok(())
 }
 
@@ -327,11 +333,12 @@ const HOSTILE: &[&str] = &[
     "5e-324", "-0", "0", "null", "true", "[]", "{}", "\"\"", "\"\\u0000\"", "\"\\ud800\"", "18446744073709551616",
     "4294967296", "-1", "1.0000000000000002", "\"footL\"", "\"hip\"", ",", ":", "]", "}", "[", "{", "\"", "\\",
     "[\"hip\", \"hip\"]", "[\"footL\", \"footR\"]", "{\"cone\": -1}", "{\"cone\": 1e9}", "[0, 0]", "[0, 0, 0, 0]",
+    "{\"hinge\": {\"axis\": [0, 0, 0], \"min\": 0, \"max\": 1}}", "{\"hinge\": {\"axis\": [1, 0, 0], \"min\": 1, \"max\": -1}}",
 ];
 
 /// Keys that appear in the files: inserted again after a `{` they make duplicated fields.
 const KEYS: &[&str] = &[
-    "name", "joints", "bones", "root", "position", "limit", "cone", "skeleton", "body", "gait", "groups", "sources",
+    "name", "joints", "bones", "root", "position", "limit", "cone", "hinge", "axis", "min", "max", "skeleton", "body", "gait", "groups", "sources",
     "kind", "bone", "center", "from", "to", "radius", "strength", "iso", "cellSize", "resolution", "leftFoot",
     "rightFoot", "head", "front", "stride", "lift", "stepSeconds", "color", "blendsWith", "kernel",
 ];
@@ -598,6 +605,7 @@ fn random_skeleton() -> impl Strategy<Value = Value> {
         prop::option::weighted(0.1, prop::array::uniform3(extreme_f64())),
         prop::array::uniform3(-1.0f64..1.0),
         prop::option::weighted(0.3, prop_oneof![3 => 0.05f64..3.2, 1 => extreme_f64()]),
+        prop::option::weighted(0.15, (prop::array::uniform3(extreme_f64()), extreme_f64(), extreme_f64())),
     );
     (
         prop::collection::vec(joint, 0..14),
@@ -617,11 +625,12 @@ fn random_skeleton() -> impl Strategy<Value = Value> {
             let joints: Vec<Value> = joints
                 .iter()
                 .zip(&names)
-                .map(|((_, wild, tame, cone), n)| {
+                .map(|((_, wild, tame, cone, hinge), n)| {
                     let p = wild.unwrap_or(*tame);
-                    match cone {
-                        Some(c) => json!({"name": n, "position": p, "limit": {"cone": c}}),
-                        None => json!({"name": n, "position": p}),
+                    match (cone, hinge) {
+                        (_, Some((axis, min, max))) => json!({"name": n, "position": p, "limit": {"hinge": {"axis": axis, "min": min, "max": max}}}),
+                        (Some(c), None) => json!({"name": n, "position": p, "limit": {"cone": c}}),
+                        (None, None) => json!({"name": n, "position": p}),
                     }
                 })
                 .collect();
@@ -734,6 +743,8 @@ enum Edit {
     Flip(u32),
     /// Gives the k-th joint a limit within range (cone, and maybe twist).
     Limit(u32, f64, Option<f64>),
+    /// Gives the k-th joint a hinge within range (axis, min, max) if one bone ends at it.
+    Hinge(u32, [f64; 3], f64, f64),
     /// Adds a leaf joint hanging from the k-th joint, `r` metres away in direction (θ, φ).
     Leaf(u32, f64, f64, f64),
 }
@@ -747,8 +758,32 @@ fn edit() -> impl Strategy<Value = Edit> {
         any::<u32>().prop_map(Edit::Rotate),
         any::<u32>().prop_map(Edit::Flip),
         (any::<u32>(), 0.3f64..=PI, prop::option::of(0.0f64..=PI)).prop_map(|(k, c, t)| Edit::Limit(k, c, t)),
+        (any::<u32>(), hinge_axis(), -PI..=0.0, 0.0f64..=PI).prop_map(|(k, a, lo, hi)| Edit::Hinge(k, a, lo, hi)),
         (any::<u32>(), 0.05f64..0.3, 0.0f64..PI, 0.0f64..TAU).prop_map(|(k, r, t, f)| Edit::Leaf(k, r, t, f)),
     ]
+}
+
+/// A hinge axis: any direction of length 0.1 to 1 (the parser normalises it).
+fn hinge_axis() -> impl Strategy<Value = [f64; 3]> {
+    (0.0f64..PI, 0.0f64..TAU, 0.1f64..1.0).prop_map(|(t, f, r)| unit(t, f).map(|x| x * r))
+}
+
+/// How many bones of skeleton document `sk` end at joint `name` (a hinge needs exactly one).
+fn bones_ending_at(sk: &Value, name: &str) -> usize {
+    sk["bones"].as_array().map_or(0, |b| b.iter().filter(|pair| pair.get(1).and_then(Value::as_str) == Some(name)).count())
+}
+
+/// Turns a hinge at joint `name` into a cone limit once a bone flip leaves it without exactly one
+/// bone ending at it (an edit that keeps the document valid).
+fn unhinge_if_needed(sk: &mut Value, name: &str) {
+    if bones_ending_at(sk, name) == 1 {
+        return;
+    }
+    if let Some(j) = sk["joints"].as_array_mut().unwrap().iter_mut().find(|j| j["name"] == name) {
+        if j["limit"].get("hinge").is_some() {
+            j["limit"] = json!({"cone": 1.0});
+        }
+    }
 }
 
 /// The unit vector at polar angle `theta` from +y and azimuth `phi`.
@@ -794,7 +829,18 @@ fn apply_edit(doc: &mut Value, e: &Edit) {
         Edit::Rename(..) => {}
         Edit::Root(k) => sk["root"] = json!(name(sk, *k)),
         Edit::Rotate(k) => sk["joints"].as_array_mut().unwrap().rotate_left(pick(*k)),
-        Edit::Flip(b) => sk["bones"][*b as usize % nb].as_array_mut().unwrap().reverse(),
+        Edit::Flip(b) => {
+            let bone = sk["bones"][*b as usize % nb].as_array_mut().unwrap();
+            bone.reverse();
+            let ends: Vec<String> = bone.iter().filter_map(|v| v.as_str().map(String::from)).collect();
+            ends.iter().for_each(|e| unhinge_if_needed(sk, e));
+        }
+        Edit::Hinge(k, axis, min, max) => {
+            let joint = name(sk, *k);
+            if bones_ending_at(sk, &joint) == 1 {
+                sk["joints"][pick(*k)]["limit"] = json!({"hinge": {"axis": axis, "min": min, "max": max}});
+            }
+        }
         Edit::Limit(k, cone, twist) => {
             let limit = match twist {
                 Some(t) => json!({"cone": cone, "twist": t}),
@@ -898,16 +944,23 @@ fn gait_numbers() -> impl Strategy<Value = [Option<f64>; 3]> {
 }
 
 /// A valid skeleton: a tree of 2 to 13 uniquely named joints, bones of 5 to 50 cm, limits
-/// within range, any root.
+/// (cones, twists, hinges) within range, any root.
 fn valid_skeleton() -> impl Strategy<Value = Value> {
-    let joint = (any::<u16>(), 0.05f64..0.5, 0.0f64..PI, 0.0f64..TAU, prop::option::weighted(0.3, (0.2f64..3.1, prop::option::of(0.0f64..3.1))));
+    let joint = (
+        any::<u16>(),
+        0.05f64..0.5,
+        0.0f64..PI,
+        0.0f64..TAU,
+        prop::option::weighted(0.3, (0.2f64..3.1, prop::option::of(0.0f64..3.1))),
+        prop::option::weighted(0.2, (hinge_axis(), -PI..=0.0, 0.0f64..=PI)),
+    );
     (prop::sample::select(vec!["j", "bone ", "ünï", "Hip-"]), prop::array::uniform3(-1.0f64..1.0), prop::collection::vec(joint, 1..13), any::<u16>(), any::<bool>()).prop_map(
         |(prefix, start, joints, root, with_root)| {
             let mut names = vec![format!("{prefix}0")];
             let mut positions = vec![start];
             let mut out = vec![json!({"name": names[0], "position": start})];
             let mut bones = Vec::new();
-            for (i, (parent, r, theta, phi, limit)) in joints.iter().enumerate() {
+            for (i, (parent, r, theta, phi, limit, hinge)) in joints.iter().enumerate() {
                 let parent = *parent as usize % positions.len();
                 let p = positions[parent];
                 let d = unit(*theta, *phi);
@@ -919,6 +972,10 @@ fn valid_skeleton() -> impl Strategy<Value = Value> {
                         Some(t) => json!({"cone": cone, "twist": t}),
                         None => json!({"cone": cone}),
                     };
+                }
+                // The bone [parent, name] ends at this joint: a hinge is valid here.
+                if let Some((axis, min, max)) = hinge {
+                    j["limit"] = json!({"hinge": {"axis": axis, "min": min, "max": max}});
                 }
                 bones.push(json!([names[parent], name]));
                 out.push(j);

@@ -1,5 +1,5 @@
 //! Applying a motion (seed §2.1.3): per-bone rotation increments are composed from the root
-//! down the current order, joint limits are projected on the way, and positions are rebuilt
+//! down the current order, joint limits (cone, twist, hinge) are projected on the way, and positions are rebuilt
 //! from the rest offsets so bone lengths never drift.
 
 use crate::skeleton::Skeleton;
@@ -45,7 +45,17 @@ pub(crate) fn apply(skeleton: &Skeleton, rotations: &mut [DQuat], positions: &mu
         let offset = rest[j] - rest[p];
         if let Some(limit) = skeleton.limit(p) {
             let base = if p == root { DQuat::IDENTITY } else { rotations[parent_bones[p] as usize] };
-            if let Some(corr) = cone_correction(r * offset, base * offset, limit.cos_sin()) {
+            if let Some(hinge) = limit.hinge_limit() {
+                // The hinge turns the other bones relative to the reference one; when the root
+                // is on the far side the reference bone is the one turning, the other way round.
+                let reference = skeleton.hinge_parent(p);
+                let axis = if parents[p] == reference { hinge.axis() } else { -hinge.axis() };
+                if p != root && (parents[p] == reference || j as u32 == reference) {
+                    let target = (base * hinge_clamp(base.inverse() * r, axis, hinge.half_cos_sin())).normalize();
+                    a = target * r.inverse() * a;
+                    r = target;
+                }
+            } else if let Some(corr) = cone_correction(r * offset, base * offset, limit.cos_sin()) {
                 r = (corr * r).normalize();
                 a = corr * a;
             }
@@ -108,6 +118,23 @@ fn twist_clamp(q: DQuat, d: DVec3, (cos_half, sin_half): (f64, f64)) -> Option<D
     Some((swing * limited).normalize())
 }
 
+/// The relative rotation `q` (rest frame) made a rotation about unit `axis` only, by an angle
+/// clamped to the hinge's range (cos and sin of min / 2 and max / 2): the swing-twist
+/// decomposition about the axis, keeping the twist. Half-angles lie in [−π/2, π/2] with
+/// w ≥ 0, where the sine is monotonic, so the range is checked on sines.
+fn hinge_clamp(q: DQuat, axis: DVec3, (lo, hi): ((f64, f64), (f64, f64))) -> DQuat {
+    let q = if q.w < 0.0 { -q } else { q };
+    let along = DVec3::new(q.x, q.y, q.z).dot(axis);
+    let norm = (q.w * q.w + along * along).sqrt();
+    let (mut c, mut s) = if norm < 1e-12 { (1.0, 0.0) } else { (q.w / norm, along / norm) };
+    if s < lo.1 {
+        (c, s) = lo;
+    } else if s > hi.1 {
+        (c, s) = hi;
+    }
+    DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c)
+}
+
 /// The twist angle of relative rotation `q` about rest direction `d`, radians in [0, π].
 #[cfg(test)]
 pub(crate) fn twist_angle(q: DQuat, d: DVec3) -> f64 {
@@ -119,6 +146,7 @@ pub(crate) fn twist_angle(q: DQuat, d: DVec3) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     #[test]
     fn small_rotation_turns_about_the_axis_by_about_the_angle() {
@@ -143,6 +171,40 @@ mod tests {
         assert!(twist_clamp(swing * DQuat::from_rotation_y(-0.2), d, (c, s)).is_none());
         let neg = twist_clamp(swing * DQuat::from_rotation_y(-0.9), d, (c, s)).unwrap();
         assert!((twist_angle(neg, d) - 0.3).abs() < 1e-12);
+    }
+
+    fn half(min: f64, max: f64) -> ((f64, f64), (f64, f64)) {
+        let (a, b) = ((min * 0.5).sin_cos(), (max * 0.5).sin_cos());
+        ((a.1, a.0), (b.1, b.0))
+    }
+
+    #[test]
+    fn hinge_clamp_keeps_a_rotation_about_the_axis_within_its_range() {
+        let range = half(-0.1, 2.0);
+        let inside = DQuat::from_rotation_x(1.2);
+        assert!(hinge_clamp(inside, DVec3::X, range).angle_between(inside) < 1e-12);
+        // Bent the wrong way: stopped at min; too far: stopped at max.
+        let back = hinge_clamp(DQuat::from_rotation_x(-0.8), DVec3::X, range);
+        assert!(back.angle_between(DQuat::from_rotation_x(-0.1)) < 1e-12);
+        let far = hinge_clamp(DQuat::from_rotation_x(2.9), DVec3::X, range);
+        assert!(far.angle_between(DQuat::from_rotation_x(2.0)) < 1e-12);
+        // The negative quaternion of the same rotation gives the same answer.
+        assert!(hinge_clamp(-DQuat::from_rotation_x(1.2), DVec3::X, range).angle_between(inside) < 1e-12);
+    }
+
+    #[test]
+    fn hinge_clamp_drops_the_turn_about_other_axes() {
+        let range = half(-1.0, 1.0);
+        let q = DQuat::from_rotation_y(0.3) * DQuat::from_rotation_x(0.5);
+        let h = hinge_clamp(q, DVec3::X, range);
+        let (axis, angle) = h.to_axis_angle();
+        assert!(axis.distance(DVec3::X) < 1e-12 && (angle - 0.5).abs() < 1e-12, "{axis} {angle}");
+        // A half turn about another axis has no component about this one: the rest.
+        let h = hinge_clamp(DQuat::from_rotation_y(PI), DVec3::X, range);
+        assert!(h.angle_between(DQuat::IDENTITY) < 1e-12);
+        // With 0 outside the range, that lands on the nearest end.
+        let h = hinge_clamp(DQuat::from_rotation_y(PI), DVec3::X, half(0.2, 1.0));
+        assert!(h.angle_between(DQuat::from_rotation_x(0.2)) < 1e-12);
     }
 
     #[test]

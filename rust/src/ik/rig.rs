@@ -422,3 +422,5 @@ mod mobility;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod hinge_tests;

@@ -4,7 +4,8 @@
 //! pairs, limits), before the skeleton's geometry and tree are validated.
 
 use super::error::SkeletonError;
-use super::limit::JointLimit;
+use super::limit::{JointLimit, LimitError};
+use super::order::NONE;
 use glam::DVec3;
 use serde::Deserialize;
 use std::collections::HashMap;
@@ -55,6 +56,21 @@ pub struct LimitDoc {
     /// Twist about the bone, ± radians, in [0, π].
     #[serde(default)]
     pub twist: Option<f64>,
+    /// A one-axis joint instead (knee, elbow): see [`Hinge`](super::Hinge).
+    #[serde(default)]
+    pub hinge: Option<HingeDoc>,
+}
+
+/// A hinge in a [`LimitDoc`]: `{"axis": [x, y, z], "min": radians, "max": radians}`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HingeDoc {
+    /// The axis, model space at rest (turns with the bone ending at the joint).
+    pub axis: [f64; 3],
+    /// The smallest angle about the axis, radians (0 = rest).
+    pub min: f64,
+    /// The largest angle about the axis, radians.
+    pub max: f64,
 }
 
 /// A document resolved to joint indices: what the skeleton is built from.
@@ -65,6 +81,9 @@ pub struct Resolved {
     pub rest: Vec<DVec3>,
     pub bones: Vec<[u32; 2]>,
     pub limits: Vec<Option<JointLimit>>,
+    /// Per joint with a hinge: the other end of its reference bone (the bone `[parent, joint]`);
+    /// [`NONE`] elsewhere.
+    pub hinge_parents: Vec<u32>,
     pub root: u32,
 }
 
@@ -86,9 +105,7 @@ pub fn resolve(doc: SkeletonDoc) -> Result<Resolved, SkeletonError> {
     for j in &doc.joints {
         limits.push(match j.limit {
             None => None,
-            Some(l) => Some(
-                JointLimit::new(l.cone, l.twist).map_err(|reason| SkeletonError::InvalidLimit { joint: j.name.clone(), reason })?,
-            ),
+            Some(l) => Some(limit(l).map_err(|reason| SkeletonError::InvalidLimit { joint: j.name.clone(), reason })?),
         });
     }
     let lookup = |name: &str, context: &dyn Fn() -> String| {
@@ -102,6 +119,19 @@ pub fn resolve(doc: SkeletonDoc) -> Result<Resolved, SkeletonError> {
         let ctx = || format!("bone {b} ['{a}', '{c}']");
         bones.push([lookup(a, &ctx)?, lookup(c, &ctx)?]);
     }
+    let mut hinge_parents = vec![NONE; n];
+    for (j, l) in limits.iter().enumerate() {
+        if l.is_some_and(|l| l.hinge_limit().is_some()) {
+            let mut ending = bones.iter().filter(|b| b[1] == j as u32);
+            match (ending.next(), ending.next()) {
+                (Some(b), None) => hinge_parents[j] = b[0],
+                (first, _) => {
+                    let count = if first.is_none() { 0 } else { 2 + ending.count() };
+                    return Err(SkeletonError::HingeParent { joint: doc.joints[j].name.clone(), count });
+                }
+            }
+        }
+    }
     let root = match &doc.root {
         None => 0,
         Some(r) => lookup(r, &|| "the root".to_string())?,
@@ -113,8 +143,18 @@ pub fn resolve(doc: SkeletonDoc) -> Result<Resolved, SkeletonError> {
         rest: doc.joints.iter().map(|j| DVec3::from_array(j.position)).collect(),
         bones,
         limits,
+        hinge_parents,
         root,
     })
+}
+
+/// The limit a [`LimitDoc`] describes.
+fn limit(l: LimitDoc) -> Result<JointLimit, LimitError> {
+    match l.hinge {
+        None => JointLimit::new(l.cone, l.twist),
+        Some(_) if l.cone.is_some() || l.twist.is_some() => Err(LimitError::HingeAndCone),
+        Some(h) => JointLimit::hinge(DVec3::from_array(h.axis), h.min, h.max),
+    }
 }
 
 /// A joint name must be non-empty, printable and at most [`MAX_NAME_CHARS`] long: names

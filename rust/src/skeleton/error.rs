@@ -68,6 +68,9 @@ pub enum SkeletonError {
         #[source]
         reason: LimitError,
     },
+    /// A joint with a hinge has no single bone ending at it to turn relative to.
+    #[error("joint '{joint}' has a hinge, so exactly one bone must end at it ([parent, '{joint}']: the bone its axis turns with); {count} do")]
+    HingeParent { joint: String, count: usize },
     /// The adjacency matrix does not have n × n entries for n joints.
     #[error("the adjacency matrix must have {joints} × {joints} = {} entries for {joints} joints, got {entries}", .joints * .joints)]
     AdjacencySize { joints: usize, entries: usize },

@@ -8,7 +8,7 @@
 //! Model space, metres, radians, y up.
 //!
 //! - `document`: the JSON document, its names, bone pairs and limits resolved to indices;
-//! - `limit`: [`JointLimit`], a joint's swing cone and twist;
+//! - `limit`: [`JointLimit`], a joint's swing cone and twist, or a one-axis [`Hinge`];
 //! - `tree`: the check that bones form one tree (cycles, disconnected parts);
 //! - `order`: the traversal from the current root (re-rooting);
 //! - `error`: [`SkeletonError`]; `spherical`: [`Spherical`] directions.
@@ -20,9 +20,9 @@ mod order;
 mod spherical;
 mod tree;
 
-pub use document::{JointDoc, LimitDoc, SkeletonDoc};
+pub use document::{HingeDoc, JointDoc, LimitDoc, SkeletonDoc};
 pub use error::SkeletonError;
-pub use limit::{JointLimit, LimitError};
+pub use limit::{Hinge, JointLimit, LimitError};
 pub use spherical::Spherical;
 
 use document::Resolved;
@@ -41,6 +41,7 @@ pub struct Skeleton {
     bones: Vec<u32>,
     bone_lengths: Vec<f64>,
     limits: Vec<Option<JointLimit>>,
+    hinge_parents: Vec<u32>,
     adj_start: Vec<u32>,
     adj: Vec<[u32; 2]>,
     root: u32,
@@ -115,13 +116,13 @@ impl Skeleton {
                 }
             }
         }
-        Self::build(Resolved { name: String::new(), names, index, rest, bones, limits: vec![None; n], root: 0 })
+        Self::build(Resolved { name: String::new(), names, index, rest, bones, limits: vec![None; n], hinge_parents: vec![Self::NONE; n], root: 0 })
     }
 
     /// Checks the geometry (finite, near positions; distinct, non-zero bones) and the tree,
     /// then lays out the adjacency lists and the traversal from the root.
     fn build(doc: Resolved) -> Result<Self, SkeletonError> {
-        let Resolved { name, names, index, rest, bones, limits, root } = doc;
+        let Resolved { name, names, index, rest, bones, limits, hinge_parents, root } = doc;
         let n = names.len();
         for (i, p) in rest.iter().enumerate() {
             if !p.is_finite() {
@@ -179,6 +180,7 @@ impl Skeleton {
             bones: bones.iter().flatten().copied().collect(),
             bone_lengths,
             limits,
+            hinge_parents,
             adj_start,
             adj,
             root,
@@ -264,8 +266,14 @@ impl Skeleton {
     }
 
     /// The limit of joint `j`, if any.
-    pub fn limit(&self, j: usize) -> Option<JointLimit> {
-        self.limits[j]
+    pub fn limit(&self, j: usize) -> Option<&JointLimit> {
+        self.limits[j].as_ref()
+    }
+
+    /// For a joint with a hinge, the other end of its reference bone (the bone listed as
+    /// `[parent, j]`, see [`Hinge`]); [`Skeleton::NONE`] otherwise.
+    pub fn hinge_parent(&self, j: usize) -> u32 {
+        self.hinge_parents[j]
     }
 
     /// The current root joint.

@@ -159,7 +159,7 @@ fn rejects_bad_limits_and_bad_json() {
     let e = err(&doc(r#"{"name":"a","position":[0,0,0],"limit":{"cone":-1}},{"name":"b","position":[0,1,0]}"#, r#"["a","b"]"#));
     assert!(e.to_string().starts_with("joint 'a' has an invalid limit: cone must be an angle in (0, π]"), "{e}");
     let e = err(&doc(r#"{"name":"a","position":[0,0,0],"limit":{}},{"name":"b","position":[0,1,0]}"#, r#"["a","b"]"#));
-    assert!(e.to_string().ends_with("a limit needs \"cone\" and/or \"twist\" (radians)"), "{e}");
+    assert!(e.to_string().ends_with("a limit needs \"cone\" and/or \"twist\" (radians), or a \"hinge\""), "{e}");
     let e = err(&doc(r#"{"name":"a","position":[0,0,0],"limit":{"twist":4}},{"name":"b","position":[0,1,0]}"#, r#"["a","b"]"#));
     assert!(e.to_string().contains("twist must be an angle in [0, π]"), "{e}");
     let s = Skeleton::from_json(&doc(r#"{"name":"a","position":[0,0,0],"limit":{"twist":0.5}},{"name":"b","position":[0,1,0]}"#, r#"["a","b"]"#)).unwrap();

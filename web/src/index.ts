@@ -4,7 +4,7 @@ export { init, initFromBytes, isReady, version, wasmMemory, type WasmSource } fr
 export { Swing } from './swing.js';
 export { DynamicMesh, DynamicLines } from './render/dynamic-buffers.js';
 export { Body, type BodyOptions, type BodyDocument, type SourceOptions, type GroupOptions, type PolygonizeOptions, type PolygonizeResult, type RigLike, type KernelName, type ColorLike } from './body.js';
-export { Rig, type Vec3Like, type JointDocument, type SkeletonDocument, type GoalKind, type GoalOptions, type SolveStatus, type SolveOptions, type SolveResult, type StepResult, type SolverSettings } from './rig.js';
+export { Rig, type Vec3Like, type JointDocument, type HingeLimit, type SkeletonDocument, type GoalKind, type GoalOptions, type SolveStatus, type SolveOptions, type SolveResult, type StepResult, type SolverSettings } from './rig.js';
 export { Gait, type GaitDocument, type GaitPhase, type GaitState } from './gait.js';
 export { Character, parseCharacter, MAX_CHARACTER_BYTES, type CharacterDocument } from './character.js';
 export { SkeletonView, JOINT_COLORS, type JointState } from './render/skeleton-view.js';

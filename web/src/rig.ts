@@ -16,9 +16,21 @@ export interface JointDocument {
   position: readonly [number, number, number];
   /**
    * Optional limit on the bones pivoting here (radians): `cone` = largest angle between a bone
-   * and its reference direction (swing), `twist` = largest roll about the bone itself (±).
+   * and its reference direction (swing), `twist` = largest roll about the bone itself (±); or
+   * a `hinge` (knee, elbow) instead of both.
    */
-  limit?: { cone?: number; twist?: number };
+  limit?: { cone?: number; twist?: number; hinge?: HingeLimit };
+}
+
+/**
+ * A one-axis joint: the bones pivoting at the joint turn, relative to the bone that ends at it
+ * (listed as `[parent, joint]`), only about `axis` (model space at rest, turning with that
+ * bone), by an angle in [`min`, `max`] radians (right-handed about the axis; 0 = rest).
+ */
+export interface HingeLimit {
+  axis: readonly [number, number, number];
+  min: number;
+  max: number;
 }
 
 /** The JSON skeleton document (README, "Skeleton file format"). */

@@ -73,7 +73,14 @@ export function withDefaultHinges(skeleton: SkeletonDocument, map: HumanoidMap):
   return { skeleton: { ...skeleton, joints }, hinges };
 }
 
-/** The character's front, horizontal: the way its feet point (foot → toe), else +z. */
+/** The character's front in model space, horizontal and unit: the way its feet point (foot → toe), else +z. */
+export function characterFront(skeleton: SkeletonDocument, map: HumanoidMap): V3 {
+  const at = new Map(skeleton.joints.map((j) => [j.name, j.position as V3]));
+  const children = new Map<string, string[]>();
+  for (const [a, b] of skeleton.bones) children.set(a, [...(children.get(a) ?? []), b]);
+  return frontOf(at, children, map);
+}
+
 function frontOf(at: Map<string, V3>, children: Map<string, string[]>, map: HumanoidMap): V3 {
   let sum: V3 = [0, 0, 0];
   for (const foot of [map.leftFoot, map.rightFoot]) {

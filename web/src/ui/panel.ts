@@ -109,6 +109,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     clips.show(names.length > 0);
   };
   clips.add(clipModel, 'paused').name('paused (pose from here)').onChange(playClip);
+  clips.add(model, 'lockFeet').name('feet locked while playing').onChange((v: boolean) => push({ lockFeet: v }));
   setClips([]);
   gui.add(model, 'reset').name('reset pose (R)');
   gui.add(model, 'help').name('help (?)');

@@ -33,6 +33,8 @@ export interface ViewerSettings {
   plantFeet: boolean;
   /** How many bones up from a dragged joint may turn (0: all, to the root). */
   chainLength: number;
+  /** While an imported file's clip plays: the feet that are down hold where they landed (foot locking). */
+  lockFeet: boolean;
 }
 
 export const DEFAULT_SETTINGS: ViewerSettings = {
@@ -51,4 +53,5 @@ export const DEFAULT_SETTINGS: ViewerSettings = {
   naturalPosing: true,
   plantFeet: true,
   chainLength: 0,
+  lockFeet: false,
 };

@@ -5,6 +5,7 @@ import { Character } from '../../web/src/character.js';
 import { humanoidGait, mapHumanoid, nameParts, roleOf } from '../../web/src/gltf/humanoid.js';
 import { loadSkeg } from '../support/wasm-node.js';
 import { loadAsset } from '../support/gltf-assets.js';
+import { defaultChain, importedCharacter, remapCharacter } from '../../web/src/gltf/imported-character.js';
 
 
 beforeAll(loadSkeg);
@@ -68,5 +69,41 @@ describe('RobotExpressive.glb, a humanoid made with FBX2glTF', () => {
     }
     lengths().forEach((l, i) => expect(Math.abs(l - rest[i]!)).toBeLessThan(1e-5 * Math.max(1, rest[i]!)));
     c.dispose();
+  });
+});
+
+describe('the mapping saved with an imported character, edited', () => {
+  it('RobotExpressive.glb: detected mapping and the limbs\' default chains are in the document', async () => {
+    const { document } = importedCharacter(await loadAsset('RobotExpressive.glb'));
+    expect(document.gltf.mapping).toEqual({ leftFoot: 'Foot.L', rightFoot: 'Foot.R', head: 'Head', hips: 'Hips' });
+    const chains = document.gltf.chains;
+    expect([chains['Palm2.L'], chains['Palm2.R'], chains['LowerArm.L'], chains['Foot.L'], chains['Foot.R']]).toEqual([3, 3, 2, 2, 2]);
+    // The head, the spine and the hips turn every bone (0: no default).
+    expect([chains['Head'], chains['Torso'], chains['Hips']]).toEqual([undefined, undefined, undefined]);
+    expect(defaultChain(document, 'Palm2.L')).toBe(3);
+    expect(defaultChain({ name: 'x', skeleton: { joints: [], bones: [] }, body: { sources: [] } }, 'Palm2.L')).toBe(0);
+  });
+
+  it('an edited mapping derives the walk again, and the character walks with it', async () => {
+    const { document } = importedCharacter(await loadAsset('RobotExpressive.glb'));
+    const swapped = remapCharacter(document, { leftFoot: 'Foot.R', rightFoot: 'Foot.L', head: 'Head', hips: 'Hips' });
+    expect(swapped.document.gait).toMatchObject({ leftFoot: 'Foot.R', rightFoot: 'Foot.L', head: 'Head' });
+    expect(swapped.document.gltf.mapping.leftFoot).toBe('Foot.R');
+    expect(swapped.summary).toBe('RobotExpressive: mapping edited; walks on Space (feet Foot.R / Foot.L, head Head)');
+    const c = Character.fromJSON(swapped.document);
+    c.walk();
+    c.gait!.finish();
+    expect(c.state()!.steps).toBe(1);
+    expect(c.state()!.maxRailError).toBeLessThan(1e-4);
+    c.dispose();
+    // Without a head it cannot walk, says why, and can still be posed.
+    const headless = remapCharacter(document, { leftFoot: 'Foot.L', rightFoot: 'Foot.R', head: undefined, hips: 'Hips' });
+    expect(headless.document.gait).toBeUndefined();
+    expect(headless.summary).toBe('RobotExpressive: mapping edited; it cannot walk: no joint is named like a head (Head, head, mixamorig:Head); it can still be posed');
+    const posed = Character.fromJSON(headless.document);
+    expect(posed.gait).toBeNull();
+    posed.dispose();
+    expect(remapCharacter(document, { leftFoot: 'Foot.L', rightFoot: 'Foot.L', head: 'Head' }).summary).toContain("both feet are 'Foot.L'");
+    expect(() => remapCharacter(document, { leftFoot: 'Toe.L', rightFoot: 'Foot.R', head: 'Head' })).toThrow("RobotExpressive has no joint 'Toe.L' to be its leftFoot");
   });
 });

@@ -14,6 +14,9 @@ export type Side = 'left' | 'right' | 'center';
 /** The roles the walk and the default limits use. */
 export type Role = 'foot' | 'toe' | 'knee' | 'elbow' | 'head' | 'hips';
 
+/** The joints the walk uses, as saved with an imported character (`gltf.mapping`) and edited in the panel. */
+export type HumanoidRoles = Pick<HumanoidMap, 'leftFoot' | 'rightFoot' | 'head' | 'hips'>;
+
 /** A joint name split into what it is and which side it is on. */
 export interface NameParts {
   side: Side;
@@ -105,12 +108,19 @@ export function mapHumanoid(skeleton: SkeletonDocument): HumanoidMap {
     const role = roleOf(j.name);
     if (role === 'knee' || role === 'elbow') map.hinges.push({ joint: j.name, role, side: nameParts(j.name).side });
   }
-  const missing: string[] = [];
-  if (!map.leftFoot) missing.push('a left foot (Foot.L, LeftFoot, foot_l, mixamorig:LeftFoot, leftFoot)');
-  if (!map.rightFoot) missing.push('a right foot (Foot.R, RightFoot, foot_r, mixamorig:RightFoot, rightFoot)');
-  if (!map.head) missing.push('a head (Head, head, mixamorig:Head)');
-  if (missing.length > 0) map.problem = `it cannot walk: no joint is named like ${missing.join(', nor like ')}; it can still be posed`;
+  map.problem = mappingProblem(map);
   return map;
+}
+
+/** Why `roles` cannot walk (what is missing, and how such joints are named), or null. */
+export function mappingProblem(roles: HumanoidRoles): string | null {
+  const missing: string[] = [];
+  if (!roles.leftFoot) missing.push('a left foot (Foot.L, LeftFoot, foot_l, mixamorig:LeftFoot, leftFoot)');
+  if (!roles.rightFoot) missing.push('a right foot (Foot.R, RightFoot, foot_r, mixamorig:RightFoot, rightFoot)');
+  if (!roles.head) missing.push('a head (Head, head, mixamorig:Head)');
+  if (missing.length > 0) return `it cannot walk: no joint is named like ${missing.join(', nor like ')}; it can still be posed`;
+  if (roles.leftFoot === roles.rightFoot) return `it cannot walk: both feet are '${roles.leftFoot}'; it can still be posed`;
+  return null;
 }
 
 /**

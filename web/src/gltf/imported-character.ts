@@ -5,12 +5,13 @@
 
 import type { CharacterDocument } from '../character.js';
 import { withDefaultHinges, type DefaultHinge } from './hinge-limits.js';
-import { humanoidGait, mapHumanoid, poseRoot, type HumanoidMap } from './humanoid.js';
+import { humanoidGait, mapHumanoid, mappingProblem, poseRoot, type HumanoidMap, type HumanoidRoles } from './humanoid.js';
+import { limbChains } from './limb-chains.js';
 import type { RiggedGltf } from './load.js';
 
 /** The document of an imported character, and what the import found. */
 export interface ImportedCharacter {
-  document: CharacterDocument & { gltf: GltfBinding };
+  document: ImportedDocument;
   map: HumanoidMap;
   /** The knees and elbows given a hinge limit (they bend one way only). */
   hinges: DefaultHinge[];
@@ -23,7 +24,14 @@ export interface GltfBinding {
   file: string;
   displayScale: number;
   joints: Record<string, string[]>;
+  /** The joints the walk uses (detected from names, or edited); a missing role cannot walk. */
+  mapping: HumanoidRoles;
+  /** Per joint in a limb: the default IK chain length of a drag (see limb-chains.ts). */
+  chains: Record<string, number>;
 }
+
+/** The document of an imported character. */
+export type ImportedDocument = CharacterDocument & { gltf: GltfBinding };
 
 /** The character document of `imported` (see the module comment). */
 export function importedCharacter(imported: RiggedGltf): ImportedCharacter {
@@ -44,9 +52,38 @@ export function importedCharacter(imported: RiggedGltf): ImportedCharacter {
       file: imported.fileName,
       displayScale: imported.displayScale,
       joints: Object.fromEntries(rig.joints.map((j) => [j.name, j.identities.map((i) => i.name || `node ${i.index}`)])),
+      mapping: { leftFoot: map.leftFoot, rightFoot: map.rightFoot, head: map.head, hips: map.hips },
+      chains: limbChains(skeleton, skeleton.root),
     },
   };
   const walk = gait ? `walks on Space (feet ${gait.leftFoot} / ${gait.rightFoot}, head ${gait.head})` : map.problem!;
   const summary = `${name}: ${rig.joints.length} joints, ${rig.skeleton.bones.length} bones, ${clips} clip${clips === 1 ? '' : 's'}; ${walk}`;
   return { document, map, hinges, summary };
+}
+
+/**
+ * `document` with its humanoid mapping replaced by `roles` (role → joint name; a role left out
+ * cannot walk): the walk is derived again from it, and the mapping saved in `gltf.mapping`.
+ *
+ * # Errors
+ * Throws an Error naming a joint the skeleton does not have; nothing changes.
+ */
+export function remapCharacter(document: ImportedDocument, roles: HumanoidRoles): { document: ImportedDocument; summary: string } {
+  if (!document.gltf?.mapping) throw new Error(`${document.name} has no humanoid mapping: only an imported glTF has one`);
+  const names = new Set(document.skeleton.joints.map((j) => j.name));
+  for (const [role, joint] of Object.entries(roles)) {
+    if (joint !== undefined && !names.has(joint)) throw new Error(`${document.name} has no joint '${joint}' to be its ${role}`);
+  }
+  const mapping: HumanoidRoles = { leftFoot: roles.leftFoot, rightFoot: roles.rightFoot, head: roles.head, hips: roles.hips };
+  const problem = mappingProblem(mapping);
+  const { gait: _, ...rest } = document;
+  const gait = problem ? undefined : humanoidGait(document.skeleton, { ...mapping, hinges: [], problem });
+  const next: ImportedDocument = { ...rest, ...(gait ? { gait } : {}), gltf: { ...document.gltf, mapping } };
+  const walk = gait ? `walks on Space (feet ${gait.leftFoot} / ${gait.rightFoot}, head ${gait.head})` : problem!;
+  return { document: next, summary: `${document.name}: mapping edited; ${walk}` };
+}
+
+/** The default IK chain length of a drag of `joint` of an imported character (0 for every other character: all bones). */
+export function defaultChain(document: CharacterDocument, joint: string): number {
+  return (document as Partial<ImportedDocument>).gltf?.chains?.[joint] ?? 0;
 }

@@ -4,6 +4,7 @@
 
 import GUI from 'lil-gui';
 import { CHARACTER_NAMES } from '../characters.js';
+import { mappingFolder } from './mapping-folder.js';
 import type { ViewerSettings } from '../viewer/settings.js';
 import type { Viewer } from '../viewer/viewer.js';
 
@@ -63,7 +64,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
   skel.add(model, 'damping', 0.01, 2, 0.01).name('damping gain').onFinishChange((v: number) => push({ damping: v }));
   skel.add(model, 'naturalPosing').name('natural posing').onChange((v: boolean) => push({ naturalPosing: v }));
   skel.add(model, 'plantFeet').name('feet stay planted').onChange((v: boolean) => push({ plantFeet: v }));
-  skel.add(model, 'chainLength', 0, 12, 1).name('IK chain length (0 = all)').onChange((v: number) => push({ chainLength: v }));
+  skel.add(model, 'chainLength', 0, 12, 1).name('IK chain length (0 = default)').onChange((v: number) => push({ chainLength: v }));
   skel.close();
   const walk = gui.addFolder('Walk');
   walk.add(model, 'follow').name('camera follows').onChange((v: boolean) => push({ follow: v }));
@@ -102,6 +103,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     }
   };
   const setClips = (names: readonly string[]) => {
+    mapping?.refresh();
     clipList?.destroy();
     clipModel.clip = '(none)';
     clipModel.paused = false;
@@ -110,6 +112,8 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
   };
   clips.add(clipModel, 'paused').name('paused (pose from here)').onChange(playClip);
   clips.add(model, 'lockFeet').name('feet locked while playing').onChange((v: boolean) => push({ lockFeet: v }));
+  // An imported humanoid's mapping (role → joint), editable; refreshed with the clips on each character.
+  const mapping: { refresh(): void } | null = mappingFolder(gui, viewer, (m) => viewer.callbacks.onError?.(m));
   setClips([]);
   gui.add(model, 'reset').name('reset pose (R)');
   gui.add(model, 'help').name('help (?)');

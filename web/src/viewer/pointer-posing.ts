@@ -4,6 +4,7 @@
 
 import { Vector3, type Camera } from 'three';
 import type { Character } from '../character.js';
+import { defaultChain } from '../gltf/imported-character.js';
 import { JointDrag } from '../controls/joint-drag.js';
 import type { SkeletonView } from '../render/skeleton-view.js';
 import { report, type ViewerCallbacks } from './callbacks.js';
@@ -168,7 +169,8 @@ export class PointerPosing {
     if (c.rig.root !== name) {
       const p = jointPosition(c, j, _p);
       this.plantFeet(c, name);
-      this.dragGoal = c.rig.setGoal(name, [p.x, p.y, p.z], { chain: this.host.settings.chainLength });
+      // Chain length 0 = the character's default (an imported limb's bones, else all).
+      this.dragGoal = c.rig.setGoal(name, [p.x, p.y, p.z], { chain: this.host.settings.chainLength || defaultChain(c.document, name) });
     }
     this.refresh(j);
     this.dragged = name;

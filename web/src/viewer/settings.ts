@@ -31,7 +31,7 @@ export interface ViewerSettings {
   naturalPosing: boolean;
   /** Interactive mode: the feet stay where they are while another joint is dragged. */
   plantFeet: boolean;
-  /** How many bones up from a dragged joint may turn (0: all, to the root). */
+  /** How many bones up from a dragged joint may turn (0: the character's default: an imported limb's bones, else all). */
   chainLength: number;
   /** While an imported file's clip plays: the feet that are down hold where they landed (foot locking). */
   lockFeet: boolean;

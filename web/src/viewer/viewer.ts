@@ -25,7 +25,8 @@ import { MetaballLook } from './metaball-look.js';
 import { SkinnedLook } from './skinned-look.js';
 import { animationGlb, type AnimationExportOptions } from './animation-export.js';
 import { loadRiggedGltf, type RiggedGltf } from '../gltf/load.js';
-import { importedCharacter } from '../gltf/imported-character.js';
+import { importedCharacter, remapCharacter, type ImportedDocument } from '../gltf/imported-character.js';
+import type { HumanoidRoles } from '../gltf/humanoid.js';
 import { PointerPosing } from './pointer-posing.js';
 import { DEFAULT_SETTINGS, type ViewerMode, type ViewerSettings } from './settings.js';
 import { Stage } from './stage.js';
@@ -188,6 +189,14 @@ export class Viewer {
     }
     look.pause(pause);
     this.statusLine.set(`clip ${name}${pause ? ' (paused: drag a joint to pose from here)' : ''}`);
+  }
+
+  /** An imported character's humanoid mapping (role → joint), or null; `setMapping` derives the walk again (remapCharacter, which throws for a joint it does not have). */
+  get mapping(): HumanoidRoles | null { return (this.character?.document as Partial<ImportedDocument> | undefined)?.gltf?.mapping ?? null; }
+  setMapping(roles: HumanoidRoles): void {
+    const { document, summary } = remapCharacter(this.requireCharacter().document as ImportedDocument, roles);
+    this.setCharacter(document, this.look);
+    this.statusLine.set(summary);
   }
 
   /** The rigged glTF the current character was imported from, or null. */

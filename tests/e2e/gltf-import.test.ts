@@ -200,3 +200,49 @@ describe('rigged glTF import', () => {
     expect(await page.evaluate(() => window.skeg!.viewer.character!.name)).toBe('Fox');
   });
 });
+
+describe('feet locked while playing', () => {
+  it('RobotExpressive.glb Walking with the panel\'s toggle on: it walks forwards, its skin on the solved legs, a foot down stays put', async () => {
+    const page = await openImported('RobotExpressive.glb');
+    await frames(page, 2);
+    // The Clips folder's checkbox (clicked in the page: the panel may be scrolled past it).
+    const found = await page.evaluate(() => {
+      const row = [...document.querySelectorAll('.lil-controller')].find((c) => c.querySelector('.lil-name')?.textContent === 'feet locked while playing');
+      row?.querySelector('input')?.click();
+      return row !== undefined;
+    });
+    expect(found).toBe(true);
+    expect(await page.evaluate(() => window.skeg!.viewer.settings.lockFeet)).toBe(true);
+    await page.evaluate(() => window.skeg!.viewer.playClip('Walking'));
+    await frames(page, 5);
+    // Every frame's joints, sampled in the page (one viewer frame apart).
+    const samples = await page.evaluate(async () => {
+      const out: { hips: number[]; left: number[]; right: number[] }[] = [];
+      for (let i = 0; i < 60; i++) {
+        await new Promise((r) => requestAnimationFrame(r));
+        const rig = window.skeg!.viewer.character!.rig;
+        out.push({ hips: rig.jointPosition('Hips'), left: rig.jointPosition('Foot.L'), right: rig.jointPosition('Foot.R') });
+      }
+      return out;
+    });
+    // Per foot, while it stays at its lowest (down for a frame already: at 10 fps a landing is
+    // seen a frame late), how far it moves from one frame to the next.
+    const low = Math.min(...samples.flatMap((s) => [s.left[1]!, s.right[1]!])) + 0.01;
+    let slide = 0;
+    for (let i = 2; i < samples.length; i++) {
+      for (const f of ['left', 'right'] as const) {
+        const [z, a, b] = [samples[i - 2]![f], samples[i - 1]![f], samples[i]![f]];
+        if (z[1]! < low && a[1]! < low && b[1]! < low) slide = Math.max(slide, Math.hypot(b[0]! - a[0]!, b[2]! - a[2]!));
+      }
+    }
+    const [start, prev] = [samples[0]!, samples[samples.length - 1]!];
+    const travel = Math.hypot(prev.hips[0] - start.hips[0], prev.hips[2] - start.hips[2]);
+    console.log(`RobotExpressive Walking, feet locked: hips travelled ${(travel * 1000).toFixed(0)} mm in 60 frames; a foot down moved at most ${(slide * 1000).toFixed(2)} mm between frames`);
+    expect(travel).toBeGreaterThan(0.2);
+    expect(slide).toBeLessThan(0.002);
+    // The file's nodes show the solved pose (the legs' IK), not the clip's.
+    expect(await nodeError(page)).toBeLessThan(1e-4);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'gltf-robot-feet-locked.png') });
+    expect(app.browser.errors).toEqual([]);
+  });
+});

@@ -11,8 +11,10 @@ import { loadSkeg } from '../support/wasm-node.js';
 
 beforeAll(loadSkeg);
 
+const FPS = Number(process.env.FPS ?? 60);
+
 /** Plays `clip` for `seconds` at 60 Hz; per contact (a foot down), the farthest it slid on the floor from where it landed (metres, horizontal). */
-async function slides(file: string, clip: string, lock: boolean, seconds = 2): Promise<{ slides: number[]; travel: number; height: number }> {
+async function slides(file: string, clip: string, lock: boolean, seconds = 2, fps = 60): Promise<{ slides: number[]; travel: number; height: number }> {
   const imported = await loadAsset(file, { fitHeight: 1.2 });
   const { document } = importedCharacter(imported);
   const c = Character.fromJSON(document);
@@ -27,8 +29,8 @@ async function slides(file: string, clip: string, lock: boolean, seconds = 2): P
     const far = feet.map(() => 0);
     const out: number[] = [];
     const hips0 = c.rig.jointPosition(look.clipRootName);
-    for (let f = 0; f < seconds * 60; f++) {
-      look.advance(c, 1 / 60);
+    for (let f = 0; f < seconds * fps; f++) {
+      look.advance(c, 1 / fps);
       const down = look.footLocking!.contacts();
       feet.forEach((foot, i) => {
         const p = c.rig.jointPosition(foot.joint);
@@ -69,8 +71,8 @@ describe('feet locked while playing', () => {
     // A gallop: the hind feet land while the body still flies forward, so a leg cannot always hold its foot.
     ['Fox.glb', 'Run', 0.012],
   ])('%s %s: the feet slide far less during contacts (at most %s m)', async (file, clip, most) => {
-    const free = await slides(file, clip, false);
-    const locked = await slides(file, clip, true);
+    const free = await slides(file, clip, false, 2, FPS);
+    const locked = await slides(file, clip, true, 2, FPS);
     const mm = (v: number) => (v * 1000).toFixed(1);
     const max = (a: number[]) => Math.max(0, ...a);
     console.log(`${file} ${clip} (${mm(free.height)} mm tall as shown): ${free.slides.length} contacts; slide per contact free ${free.slides.map(mm).join(', ')} mm; locked ${locked.slides.map(mm).join(', ')} mm; in 2 s the body travelled ${mm(locked.travel)} mm locked, ${mm(free.travel)} mm free`);

@@ -148,6 +148,11 @@ export class SkinnedLook implements CharacterLook {
     this.lockFeet = on;
   }
 
+  /** True while a clip plays with its feet locked (the character travels with its root motion). */
+  get travelling(): boolean {
+    return this.locked && this.mixer !== null && !this.paused;
+  }
+
   /** The foot lock of the clip playing, if any (its root motion and contacts). */
   get footLocking(): FootLock | null {
     return this.lock;

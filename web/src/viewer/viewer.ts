@@ -405,6 +405,8 @@ export class Viewer {
     const gait = this.settings.mode === 'walk' ? c.gait : null;
     this.rails.object.visible = gait !== null;
     if (!gait) {
+      // A clip played with its feet locked travels: followed as a walk is.
+      if (this.settings.follow && this.look instanceof SkinnedLook && this.look.travelling) this.cameraRig.follow(head);
       if (this.lastSolve) this.statusLine.solve(this.lastSolve);
       return;
     }

@@ -32,6 +32,6 @@ export { riggedGlb, type NodeClip, type RiggedExportReport } from './io/rigged-g
 export { loadRiggedGltf, MAX_GLTF_BYTES, type RiggedGltf, type RiggedGltfOptions } from './gltf/load.js';
 export { rigFromSkins, gltfIdentities, SkinRigError, MERGE_FRACTION, type SkinRig, type SkinJoint, type NodeIdentity } from './gltf/skin-rig.js';
 export { SkinPoser } from './gltf/skin-pose.js';
-export { mapHumanoid, humanoidGait, poseRoot, nameParts, roleOf, type HumanoidMap, type NameParts, type Role, type Side } from './gltf/humanoid.js';
-export { importedCharacter, type ImportedCharacter, type GltfBinding } from './gltf/imported-character.js';
+export { mapHumanoid, humanoidGait, poseRoot, nameParts, roleOf, type HumanoidMap, type HumanoidRoles, mappingProblem, type NameParts, type Role, type Side } from './gltf/humanoid.js';
+export { importedCharacter, remapCharacter, type ImportedCharacter, type ImportedDocument, type GltfBinding } from './gltf/imported-character.js';
 export { GAIT_STATE, GAIT_JOINTS, SOLVER_SETTINGS, GRID_STATS, PART_RANGE, LIMITS } from './generated/layout.js';

@@ -242,6 +242,9 @@ describe('feet locked while playing', () => {
     expect(slide).toBeLessThan(0.002);
     // The file's nodes show the solved pose (the legs' IK), not the clip's.
     expect(await nodeError(page)).toBeLessThan(1e-4);
+    // Paused, the camera (following the travelling robot) catches up with it.
+    await page.evaluate(() => window.skeg!.viewer.playClip('Walking', true));
+    await frames(page, 40);
     await page.screenshot({ path: join(OUTPUT_DIR, 'gltf-robot-feet-locked.png') });
     expect(app.browser.errors).toEqual([]);
   });

@@ -148,9 +148,9 @@ export class SkinnedLook implements CharacterLook {
     this.lockFeet = on;
   }
 
-  /** True while a clip plays with its feet locked (the character travels with its root motion). */
+  /** True while a clip plays (or is paused) with its feet locked: the character travels with its root motion. */
   get travelling(): boolean {
-    return this.locked && this.mixer !== null && !this.paused;
+    return this.locked && this.mixer !== null;
   }
 
   /** The foot lock of the clip playing, if any (its root motion and contacts). */

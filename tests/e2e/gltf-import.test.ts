@@ -1,7 +1,8 @@
 // Rigged glTF files made by others brought into the app (dist/) in real headless Chromium: the
 // picker reads RobotExpressive.glb and Fox.glb, their own skinned meshes are drawn, dragging a
 // hand moves the file's joint nodes onto Skeg's solved joints, the robot walks on Space, and a
-// file without a skin is refused with a message naming it while the scene stays.
+// file without a skin is refused with a message naming it while the scene stays; a clip walks
+// with its feet locked; the panel's mapping edits the walk.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Download, Page } from 'playwright-core';
@@ -246,6 +247,38 @@ describe('feet locked while playing', () => {
     await page.evaluate(() => window.skeg!.viewer.playClip('Walking', true));
     await frames(page, 40);
     await page.screenshot({ path: join(OUTPUT_DIR, 'gltf-robot-feet-locked.png') });
+    expect(app.browser.errors).toEqual([]);
+  });
+});
+
+describe('the humanoid mapping in the panel', () => {
+  it('RobotExpressive.glb: the Mapping folder shows the detected joints; swapping the feet walks with them, no head says why', async () => {
+    const page = await openImported('RobotExpressive.glb');
+    await frames(page, 2);
+    // The folder's dropdowns, by their labels (opened first: the folder starts closed).
+    await page.evaluate(() => {
+      const title = [...document.querySelectorAll('.lil-title')].find((t) => t.textContent === 'Mapping') as HTMLElement | undefined;
+      title?.click();
+    });
+    const select = (label: string) => page.locator('.lil-controller', { has: page.locator('.lil-name', { hasText: new RegExp(`^${label}$`) }) }).locator('select');
+    expect(await select('left foot').inputValue()).toBe('Foot.L');
+    expect(await select('head').inputValue()).toBe('Head');
+    await select('left foot').selectOption('Foot.R');
+    await frames(page, 2);
+    await select('right foot').selectOption('Foot.L');
+    await frames(page, 2);
+    const after = await page.evaluate(() => ({ mapping: window.skeg!.viewer.mapping, gait: window.skeg!.viewer.character!.document.gait, status: window.skeg!.viewer.status }));
+    expect(after.mapping).toMatchObject({ leftFoot: 'Foot.R', rightFoot: 'Foot.L', head: 'Head' });
+    expect(after.gait).toMatchObject({ leftFoot: 'Foot.R', rightFoot: 'Foot.L' });
+    await page.evaluate(() => window.skeg!.viewer.applySettings({ mode: 'walk' }));
+    await page.keyboard.press('Space');
+    await page.waitForFunction(() => (window.skeg!.viewer.character!.state()?.steps ?? 0) >= 1, null, { timeout: 60_000 });
+    await page.evaluate(() => window.skeg!.viewer.applySettings({ mode: 'interactive' }));
+    await select('head').selectOption('(none)');
+    await frames(page, 2);
+    const headless = await page.evaluate(() => ({ gait: window.skeg!.viewer.character!.gait, status: window.skeg!.viewer.status }));
+    expect(headless.gait).toBeNull();
+    expect(headless.status).toContain('it cannot walk: no joint is named like a head');
     expect(app.browser.errors).toEqual([]);
   });
 });

@@ -4,7 +4,7 @@ export { init, initFromBytes, isReady, version, wasmMemory, type WasmSource } fr
 export { Swing } from './swing.js';
 export { DynamicMesh, DynamicLines } from './render/dynamic-buffers.js';
 export { Body, type BodyOptions, type BodyDocument, type SourceOptions, type GroupOptions, type PolygonizeOptions, type PolygonizeResult, type RigLike, type KernelName, type ColorLike } from './body.js';
-export { Rig, type Vec3Like, type JointDocument, type SkeletonDocument, type GoalKind, type GoalOptions, type SolveStatus, type SolveOptions, type SolveResult, type StepResult, type SolverSettings } from './rig.js';
+export { Rig, type Vec3Like, type JointDocument, type HingeLimit, type SkeletonDocument, type GoalKind, type GoalOptions, type SolveStatus, type SolveOptions, type SolveResult, type StepResult, type SolverSettings } from './rig.js';
 export { Gait, type GaitDocument, type GaitPhase, type GaitState } from './gait.js';
 export { Character, parseCharacter, MAX_CHARACTER_BYTES, type CharacterDocument } from './character.js';
 export { SkeletonView, JOINT_COLORS, type JointState } from './render/skeleton-view.js';
@@ -32,8 +32,8 @@ export { riggedGlb, type NodeClip, type RiggedExportReport } from './io/rigged-g
 export { loadRiggedGltf, MAX_GLTF_BYTES, type RiggedGltf, type RiggedGltfOptions } from './gltf/load.js';
 export { rigFromSkins, gltfIdentities, SkinRigError, MERGE_FRACTION, type SkinRig, type SkinJoint, type NodeIdentity } from './gltf/skin-rig.js';
 export { SkinPoser } from './gltf/skin-pose.js';
-export { mapHumanoid, humanoidGait, poseRoot, nameParts, roleOf, type HumanoidMap, type NameParts, type Role, type Side } from './gltf/humanoid.js';
-export { importedCharacter, type ImportedCharacter, type GltfBinding } from './gltf/imported-character.js';
+export { mapHumanoid, humanoidGait, poseRoot, nameParts, roleOf, type HumanoidMap, type HumanoidRoles, mappingProblem, type NameParts, type Role, type Side } from './gltf/humanoid.js';
+export { importedCharacter, remapCharacter, type ImportedCharacter, type ImportedDocument, type GltfBinding } from './gltf/imported-character.js';
 export { GAIT_STATE, GAIT_JOINTS, SOLVER_SETTINGS, GRID_STATS, PART_RANGE, LIMITS } from './generated/layout.js';
 export { History, samePose, DEFAULT_HISTORY_LIMITS, type SessionState, type PoseSnapshot, type HistoryStep, type HistoryLimits } from './session/history.js';
 export { ViewerHistory, captureState, type KeyframeStore } from './session/viewer-history.js';

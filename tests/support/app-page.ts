@@ -4,7 +4,7 @@
 import { fileURLToPath } from 'node:url';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll } from 'vitest';
-import { launch, type Browser } from './browser.js';
+import { launch, type Browser, type LaunchOptions } from './browser.js';
 import { serveStatic, type StaticServer } from './static-server.js';
 
 const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
@@ -21,12 +21,12 @@ export interface AppUnderTest {
  * Serves dist/ under `prefix` and launches Chromium in this file's `beforeAll`, closing both in
  * its `afterAll`. Call at the top level of a test file; `size` is the default page size.
  */
-export function useApp(prefix: string, [width, height]: [number, number] = [720, 480]): AppUnderTest {
+export function useApp(prefix: string, [width, height]: [number, number] = [720, 480], launchOptions: LaunchOptions = {}): AppUnderTest {
   let server: StaticServer | undefined;
   let browser: Browser | undefined;
   beforeAll(async () => {
     server = await serveStatic(DIST, prefix);
-    browser = await launch();
+    browser = await launch(launchOptions);
   });
   afterAll(async () => {
     await browser?.close();

@@ -35,14 +35,22 @@ export interface Browser {
   close(): Promise<void>;
 }
 
-export async function launch(): Promise<Browser> {
+/** `mobile`: a phone (390×844, touch, mobile viewport); `reducedMotion`: the media feature. */
+export interface LaunchOptions {
+  mobile?: boolean;
+  reducedMotion?: 'reduce' | 'no-preference';
+}
+
+export async function launch(options: LaunchOptions = {}): Promise<Browser> {
   const profile = mkdtempSync(join(tmpdir(), 'skeg-chromium-'));
   mkdirSync(OUTPUT_DIR, { recursive: true });
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: chromePath(),
     headless: true,
     args: CHROMIUM_ARGS,
-    viewport: { width: 960, height: 640 },
+    viewport: options.mobile ? { width: 390, height: 844 } : { width: 960, height: 640 },
+    ...(options.mobile ? { hasTouch: true, isMobile: true, deviceScaleFactor: 1 } : {}),
+    ...(options.reducedMotion ? { reducedMotion: options.reducedMotion } : {}),
   });
   const errors: string[] = [];
   const watch = (page: Page) => {

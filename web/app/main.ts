@@ -7,6 +7,7 @@ import {
   type ViewerSettings,
 } from '../src/index.js';
 import { createIoActions, type IoActions } from './io-actions.js';
+import { setupAccess, type Access } from './access.js';
 
 const stageEl = document.getElementById('stage')!;
 const fpsEl = document.getElementById('fps')!;
@@ -44,6 +45,7 @@ async function main(): Promise<void> {
   const initial = parseUrlState(location.search);
   let characterName = initial.character;
   const errors: string[] = [];
+  let access: Access | null = null;
   const help = createHelp();
   document.body.appendChild(help.element);
 
@@ -57,9 +59,12 @@ async function main(): Promise<void> {
       showError(message);
     },
     onStatus: (text) => (statusEl.textContent = text),
+    onAnnounce: (text) => access?.say(text),
+    onJointMenu: (joint, x, y, pinned) => access?.showJointMenu(joint, x, y, pinned),
     onSettings: (settings) => {
       syncUrl(settings);
       panel?.refresh();
+      access?.toolbar.refresh();
     },
     onCharacter: (c) => {
       nameEl.textContent = `· ${c.name}`;
@@ -67,6 +72,12 @@ async function main(): Promise<void> {
       queueMicrotask(() => panel?.setClips(viewer.clips));
     },
   });
+
+  const nextCharacter = () => {
+    const next = CHARACTER_NAMES[(CHARACTER_NAMES.indexOf(characterName as (typeof CHARACTER_NAMES)[number]) + 1) % CHARACTER_NAMES.length]!;
+    void loadCharacter(next).catch(() => undefined);
+  };
+  access = setupAccess(viewer, { stage: stageEl, onNextCharacter: nextCharacter, onHelp: () => help.toggle() });
 
   const loadCharacter = async (name: string) => {
     await viewer.load(name);
@@ -109,8 +120,7 @@ async function main(): Promise<void> {
       return;
     }
     if (down && !e.repeat && e.code === 'KeyN' && !e.ctrlKey && !e.metaKey && !e.altKey) {
-      const next = CHARACTER_NAMES[(CHARACTER_NAMES.indexOf(characterName as (typeof CHARACTER_NAMES)[number]) + 1) % CHARACTER_NAMES.length]!;
-      void loadCharacter(next).catch(() => undefined);
+      nextCharacter();
       e.preventDefault();
       return;
     }

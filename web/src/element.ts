@@ -7,6 +7,8 @@ import { init, isReady, wasmMemory } from './wasm.js';
 import { Viewer } from './viewer/viewer.js';
 import type { ViewerMode, ViewerSettings } from './viewer/settings.js';
 import type { Character } from './character.js';
+import { ElementA11y } from './element/a11y.js';
+import { ElementTouchUi } from './element/touch-ui.js';
 
 const STYLE = `
 :host { display: block; position: relative; width: 400px; height: 320px; contain: content; outline: none; overflow: hidden; border-radius: inherit; }
@@ -55,7 +57,7 @@ const ElementBase = (typeof HTMLElement === 'undefined' ? class {} : HTMLElement
  * background="#fff">`. See README, "Embedding".
  */
 export class SkegViewerElement extends ElementBase {
-  static readonly observedAttributes = ['character', 'src', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background'];
+  static readonly observedAttributes = ['character', 'src', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background', 'alt', 'toolbar', 'touch-action', 'motion'];
 
   private viewer: Viewer | null = null;
   private readonly root: ShadowRoot;
@@ -66,6 +68,8 @@ export class SkegViewerElement extends ElementBase {
   private visible = true;
   private loading: Promise<void> = Promise.resolve();
   private generation = 0;
+  private a11y: ElementA11y | null = null;
+  private touchUi: ElementTouchUi | null = null;
 
   constructor() {
     super();
@@ -123,7 +127,11 @@ export class SkegViewerElement extends ElementBase {
           onDrag: (joint, target) => this.emit<SkegDragDetail>('skeg-drag', { joint, target }),
           onError: (message) => this.showError(message),
           onStatus: (text) => (this.statusEl.textContent = text),
+          onAnnounce: (text) => this.a11y?.announcer.say(text),
+          onJointMenu: (joint, x, y, pinned) => this.touchUi?.showMenu(joint, x, y, pinned),
+          onSettings: () => this.touchUi?.toolbar.refresh(),
         }, this.getAttribute('background') ?? undefined);
+        this.attachFeatures(this.viewer);
         this.applyControls();
         this.viewer.paused = !this.visible;
         this.viewer.start();
@@ -140,6 +148,10 @@ export class SkegViewerElement extends ElementBase {
     this.removeEventListener('pointerdown', this.onPointerDown);
     this.visibility?.disconnect();
     this.visibility = null;
+    this.touchUi?.dispose();
+    this.touchUi = null;
+    this.a11y?.dispose();
+    this.a11y = null;
     this.viewer?.dispose();
     this.viewer = null;
   }
@@ -166,6 +178,9 @@ export class SkegViewerElement extends ElementBase {
       case 'background':
         v.stage.setBackground(value ?? '#1d2330');
         break;
+      default: // alt, toolbar, touch-action, motion
+        this.applyFeatures();
+        if (name === 'motion') v.applySettings({ autoWalk: this.autoWalk() });
     }
   }
 
@@ -204,7 +219,27 @@ export class SkegViewerElement extends ElementBase {
   // ---- internals ----
 
   private autoWalk(): boolean {
+    // Reduced motion: no walk starts by itself unless `motion="full"` asks for it.
+    if (this.a11y?.reducedMotion()) return false;
     return this.hasAttribute('auto-walk') || boolAttr(this.getAttribute('autoplay'), false);
+  }
+
+  /** Accessibility (role, name, live region, one tab stop) and touch (toolbar, long press). */
+  private attachFeatures(v: Viewer): void {
+    this.a11y = new ElementA11y(this, this.root);
+    this.a11y.focusOnHost(v.canvas);
+    this.touchUi = new ElementTouchUi(this, this.root, v, (message) => this.showError(message));
+    this.applyFeatures();
+    v.applySettings({ autoWalk: this.autoWalk() });
+  }
+
+  private applyFeatures(): void {
+    const v = this.viewer;
+    if (!v || !this.a11y || !this.touchUi) return;
+    const problem = this.touchUi.applyAttributes();
+    if (problem) this.showError(problem);
+    this.a11y.describe(v.character?.name ?? this.getAttribute('character'), boolAttr(this.getAttribute('controls'), true));
+    v.reducedMotion = this.a11y.reducedMotion();
   }
 
   private settingsFromAttributes(): Partial<ViewerSettings> {
@@ -223,6 +258,7 @@ export class SkegViewerElement extends ElementBase {
   private applyControls(): void {
     const on = boolAttr(this.getAttribute('controls'), true);
     this.viewer?.setInteractive(on);
+    this.applyFeatures();
   }
 
   private async loadCharacter(): Promise<void> {
@@ -235,6 +271,7 @@ export class SkegViewerElement extends ElementBase {
       .load(source, document.baseURI)
       .then(() => {
         if (generation === this.generation) this.errorEl.hidden = true;
+        this.applyFeatures(); // the name says which character
         this.emit('skeg-ready', { character: v.character?.name ?? '' });
       })
       .catch(() => {

@@ -1,6 +1,8 @@
 // Dragging joints with the pointer: picks the joint nearest the cursor on screen (within a few
 // pixels of its sphere), then moves a target on the camera-facing plane through that joint.
 // The owner turns targets into IK goals; orbiting is switched off while a joint is held.
+// Fingers get a larger pick radius, and a finger held still on a joint is a long press (the
+// owner's joint menu) instead of a drag; a finger on a joint also keeps the page from scrolling.
 
 import { Camera, Plane, Raycaster, Vector2, Vector3 } from 'three';
 
@@ -20,7 +22,13 @@ export interface JointDragHandlers {
   /** The dragged joint's target moved (model space, metres). */
   onMove(joint: number, target: Vector3): void;
   onEnd(joint: number): void;
+  /** A finger held still on `joint` (canvas pixels x, y); the drag has ended first. */
+  onLongPress?(joint: number, x: number, y: number): void;
 }
+
+/** How long a finger stays still on a joint to make a long press (ms), and how still (CSS px). */
+export const LONG_PRESS_MS = 550;
+const LONG_PRESS_SLOP = 8;
 
 /** Projects joint `i` to canvas pixels; returns the depth-free distance to (x, y). */
 function screenDistance(camera: Camera, canvas: HTMLElement, p: Float32Array, i: number, x: number, y: number): number {
@@ -33,12 +41,17 @@ function screenDistance(camera: Camera, canvas: HTMLElement, p: Float32Array, i:
 
 /** Attaches joint dragging to `canvas`; call `dispose()` to remove the listeners. */
 export class JointDrag {
-  /** Pick radius in CSS pixels. */
+  /** Pick radius in CSS pixels (mouse); fingers and pens get `touchPickRadius`. */
   pickRadius = 14;
+  touchPickRadius = 30;
   hovered = -1;
   dragging = -1;
   enabled = true;
   private readonly target = new Vector3();
+  private pressTimer = 0;
+  /** When the finger of a possible long press landed (event time, ms). */
+  private pressStart = 0;
+  private readonly pressAt: [number, number] = [0, 0];
 
   constructor(private readonly canvas: HTMLElement, private camera: Camera, private readonly handlers: JointDragHandlers) {
     canvas.addEventListener('pointerdown', this.down, { capture: true });
@@ -46,17 +59,18 @@ export class JointDrag {
     canvas.addEventListener('pointerup', this.up);
     canvas.addEventListener('pointercancel', this.up);
     canvas.addEventListener('pointerleave', this.leave);
+    canvas.addEventListener('touchstart', this.touchStart, { passive: false });
   }
 
   setCamera(camera: Camera): void {
     this.camera = camera;
   }
 
-  /** The joint under canvas pixel (x, y), or -1. */
-  pick(x: number, y: number): number {
+  /** The joint under canvas pixel (x, y), or -1; `touch`: a finger's larger radius. */
+  pick(x: number, y: number, touch = false): number {
     const p = this.handlers.positions();
     let best = -1;
-    let bestD = this.pickRadius;
+    let bestD = touch ? this.touchPickRadius : this.pickRadius;
     for (let i = 0; i < p.length / 3; i++) {
       const d = screenDistance(this.camera, this.canvas, p, i, x, y);
       if (d < bestD) {
@@ -73,9 +87,11 @@ export class JointDrag {
   }
 
   private readonly down = (e: PointerEvent): void => {
-    if (!this.enabled || e.button !== 0) return;
+    // A second finger is the camera's (pinch, pan), never a second drag.
+    if (!this.enabled || e.button !== 0 || !e.isPrimary) return;
     const [x, y] = this.local(e);
-    const joint = this.pick(x, y);
+    const touch = e.pointerType === 'touch' || e.pointerType === 'pen';
+    const joint = this.pick(x, y, touch);
     if (joint < 0) return;
     if (this.handlers.onStart(joint, e) === false) return;
     // Keep OrbitControls (listening on the same canvas) from starting an orbit.
@@ -87,6 +103,32 @@ export class JointDrag {
     _p.set(p[3 * joint], p[3 * joint + 1], p[3 * joint + 2]);
     this.camera.getWorldDirection(_n);
     _plane.setFromNormalAndCoplanarPoint(_n, _p);
+    if (touch && this.handlers.onLongPress) {
+      this.pressAt[0] = x;
+      this.pressAt[1] = y;
+      this.pressStart = e.timeStamp;
+      this.pressTimer = window.setTimeout(() => this.longPress(joint, e.pointerId), LONG_PRESS_MS);
+    }
+  };
+
+  /** A finger still on its joint: the drag ends (nothing moved) and the owner opens its menu. */
+  private longPress(joint: number, pointerId: number): void {
+    this.pressTimer = 0;
+    if (this.dragging !== joint) return;
+    this.dragging = -1;
+    this.canvas.releasePointerCapture?.(pointerId);
+    this.handlers.onEnd(joint);
+    this.handlers.onLongPress?.(joint, this.pressAt[0], this.pressAt[1]);
+  }
+
+  private cancelPress(): void {
+    if (this.pressTimer) clearTimeout(this.pressTimer);
+    this.pressTimer = 0;
+  }
+
+  /** A finger that landed on a joint drags it: the page must not scroll under it. */
+  private readonly touchStart = (e: TouchEvent): void => {
+    if (this.dragging >= 0 && e.cancelable) e.preventDefault();
   };
 
   private readonly move = (e: PointerEvent): void => {
@@ -101,6 +143,7 @@ export class JointDrag {
       }
       return;
     }
+    if (this.pressTimer && Math.hypot(x - this.pressAt[0], y - this.pressAt[1]) > LONG_PRESS_SLOP) this.cancelPress();
     _ndc.set((x / this.canvas.clientWidth) * 2 - 1, 1 - (y / this.canvas.clientHeight) * 2);
     _ray.setFromCamera(_ndc, this.camera);
     if (_ray.ray.intersectPlane(_plane, this.target)) {
@@ -110,6 +153,13 @@ export class JointDrag {
   };
 
   private readonly up = (e: PointerEvent): void => {
+    // A busy frame can delay the timer past the finger's lift: the events' own times decide.
+    const long = this.pressTimer !== 0 && e.type === 'pointerup' && e.timeStamp - this.pressStart >= LONG_PRESS_MS;
+    this.cancelPress();
+    if (long && this.dragging >= 0) {
+      this.longPress(this.dragging, e.pointerId);
+      return;
+    }
     if (this.dragging < 0) return;
     const joint = this.dragging;
     this.dragging = -1;
@@ -127,6 +177,8 @@ export class JointDrag {
   };
 
   dispose(): void {
+    this.cancelPress();
+    this.canvas.removeEventListener('touchstart', this.touchStart);
     this.canvas.removeEventListener('pointerdown', this.down, { capture: true });
     this.canvas.removeEventListener('pointermove', this.move);
     this.canvas.removeEventListener('pointerup', this.up);

@@ -4,7 +4,9 @@
 export type KeyAction =
   | 'step' | 'walk' | 'turnLeft' | 'turnRight' | 'follow' | 'cameraFront' | 'cameraSide' | 'cameraTop'
   | 'zoomIn' | 'zoomOut' | 'mode' | 'nextCharacter' | 'body' | 'skeleton' | 'wireframe' | 'reset' | 'help'
-  | 'record' | 'saveKeyframe' | 'playKeyframes' | 'exportAnimation';
+  | 'record' | 'saveKeyframe' | 'playKeyframes' | 'exportAnimation'
+  | 'selectPrevious' | 'selectNext' | 'nudgeLeft' | 'nudgeRight' | 'nudgeUp' | 'nudgeDown' | 'nudgeNear' | 'nudgeFar'
+  | 'pinSelected' | 'deselect';
 
 export interface KeyBinding {
   action: KeyAction;
@@ -42,6 +44,16 @@ export const KEY_BINDINGS: KeyBinding[] = [
   { action: 'saveKeyframe', codes: ['KeyJ'], label: 'J', description: 'save the pose as a keyframe' },
   { action: 'playKeyframes', codes: ['KeyP'], label: 'P', description: 'play the keyframes (interpolated by IK)' },
   { action: 'exportAnimation', codes: ['KeyG'], label: 'G', description: 'export an animated, skinned .glb (the keyframes, else the walk, else the pose; an imported file with its pose)' },
+  { action: 'selectPrevious', codes: ['BracketLeft'], label: '[', description: 'select the previous joint (keyboard posing)', mode: 'interactive' },
+  { action: 'selectNext', codes: ['BracketRight'], label: ']', description: 'select the next joint (keyboard posing)', mode: 'interactive' },
+  { action: 'nudgeLeft', codes: ['ArrowLeft'], label: '←', description: 'move the selected joint left (2 cm, in the screen plane)', mode: 'interactive', repeat: true },
+  { action: 'nudgeRight', codes: ['ArrowRight'], label: '→', description: 'move the selected joint right', mode: 'interactive', repeat: true },
+  { action: 'nudgeUp', codes: ['ArrowUp'], label: '↑', description: 'move the selected joint up', mode: 'interactive', repeat: true },
+  { action: 'nudgeDown', codes: ['ArrowDown'], label: '↓', description: 'move the selected joint down', mode: 'interactive', repeat: true },
+  { action: 'nudgeFar', codes: ['PageUp'], label: 'PageUp', description: 'move the selected joint away from the camera', mode: 'interactive', repeat: true },
+  { action: 'nudgeNear', codes: ['PageDown'], label: 'PageDown', description: 'move the selected joint towards the camera', mode: 'interactive', repeat: true },
+  { action: 'pinSelected', codes: ['Enter', 'NumpadEnter'], label: 'Enter', description: 'pin / unpin the selected joint', mode: 'interactive' },
+  { action: 'deselect', codes: ['Escape'], label: 'Esc', description: 'let go of the selected joint (the pose stays)', mode: 'interactive' },
   { action: 'help', codes: ['Slash', 'KeyH'], label: '? / H', description: 'show or hide this help' },
 ];
 
@@ -52,13 +64,23 @@ export const POINTER_HELP: { label: string; description: string; mode?: 'walk' |
   { label: 'Alt (or Ctrl) + click a joint', description: 'make it the root (fixed point)', mode: 'interactive' },
   { label: 'drag elsewhere', description: 'orbit the camera' },
   { label: 'right drag / wheel', description: 'pan / zoom' },
+  { label: 'touch: long press a joint', description: 'its menu: pin / make root', mode: 'interactive' },
+  { label: 'touch: one finger / pinch / two fingers', description: 'orbit (or drag a joint) / zoom / pan' },
+  { label: 'toolbar', description: 'mode, step, walk, turn, character, help without a keyboard' },
 ];
 
-const byCode = new Map<string, KeyBinding>();
-for (const b of KEY_BINDINGS) for (const c of b.codes) byCode.set(c, b);
+// A code may be bound once per mode (the arrows walk in walk mode and move a joint in
+// interactive mode), so each code keeps its bindings in table order.
+const byCode = new Map<string, KeyBinding[]>();
+for (const b of KEY_BINDINGS) for (const c of b.codes) byCode.set(c, [...(byCode.get(c) ?? []), b]);
 
-/** The binding of a key event, if any (ignores events with Ctrl / Meta / Alt held). */
-export function bindingFor(e: KeyboardEvent): KeyBinding | undefined {
+/**
+ * The binding of a key event in `mode` (any mode's first when absent), if any; ignores events
+ * with Ctrl / Meta / Alt held.
+ */
+export function bindingFor(e: KeyboardEvent, mode?: 'walk' | 'interactive'): KeyBinding | undefined {
   if (e.ctrlKey || e.metaKey || e.altKey) return undefined;
-  return byCode.get(e.code);
+  const bindings = byCode.get(e.code);
+  if (!bindings) return undefined;
+  return mode === undefined ? bindings[0] : bindings.find((b) => !b.mode || b.mode === mode);
 }

@@ -12,6 +12,7 @@ export const JOINT_COLORS = {
   normal: 0xffa040,
   hovered: 0xfff07a,
   dragged: 0x6cf0ff,
+  selected: 0x7dff8a,
   pinned: 0xff4d6d,
   root: 0xb388ff,
 } as const;

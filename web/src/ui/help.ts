@@ -19,6 +19,13 @@ export function createHelp(): { element: HTMLElement; toggle(show?: boolean): vo
     KEY_BINDINGS.map((b) => row(b.label, b.description, b.mode)).join('') +
     POINTER_HELP.map((p) => row(p.label, p.description, p.mode)).join('') +
     `</table><p class="skeg-help-foot">Press <kbd>?</kbd> or <kbd>H</kbd> to close.</p>`;
+  // A close button for fingers (and anyone without the keys).
+  const close = document.createElement('button');
+  close.type = 'button';
+  close.className = 'skeg-help-close';
+  close.textContent = 'Close';
+  close.addEventListener('click', () => (element.hidden = true));
+  element.append(close);
   return {
     element,
     toggle(show?: boolean) {

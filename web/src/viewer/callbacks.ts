@@ -17,6 +17,13 @@ export interface ViewerCallbacks {
   onError?(message: string): void;
   /** The status line changed. */
   onStatus?(text: string): void;
+  /**
+   * Something the user did or should know (an action's result, a character loaded), not the
+   * walk's or solver's running figures: for a polite live region (screen readers).
+   */
+  onAnnounce?(text: string): void;
+  /** A long press on `joint` (touch): show its menu at canvas pixels (x, y). */
+  onJointMenu?(joint: string, x: number, y: number, pinned: boolean): void;
   /** Settings changed from inside (keys). */
   onSettings?(settings: ViewerSettings): void;
   /** The character changed. */

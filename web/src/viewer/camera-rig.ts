@@ -9,7 +9,15 @@ const _v = new Vector3();
 const FOLLOW_RATE = 0.08;
 
 export class CameraRig {
+  private followRate = FOLLOW_RATE;
+
   constructor(private readonly stage: Stage) {}
+
+  /** Reduced motion: the orbit stops when the pointer does and the follow keeps up at once. */
+  set reducedMotion(on: boolean) {
+    this.stage.controls.enableDamping = !on;
+    this.followRate = on ? 1 : FOLLOW_RATE;
+  }
 
   /** Orbiting by pointer on or off. */
   set enabled(on: boolean) {
@@ -43,7 +51,7 @@ export class CameraRig {
   /** One frame of following: target and camera move a share of the way to above `head`. */
   follow(head: Vector3): void {
     const target = this.stage.controls.target;
-    _v.set(head.x, target.y, head.z).sub(target).multiplyScalar(FOLLOW_RATE);
+    _v.set(head.x, target.y, head.z).sub(target).multiplyScalar(this.followRate);
     target.add(_v);
     this.stage.camera.position.add(_v);
   }

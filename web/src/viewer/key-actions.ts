@@ -6,6 +6,7 @@ import type { Character } from '../character.js';
 import { bindingFor, type KeyAction } from '../controls/keys.js';
 import { report, type ViewerCallbacks } from './callbacks.js';
 import type { CameraRig } from './camera-rig.js';
+import type { KeyboardPosing } from './keyboard-posing.js';
 import type { ViewerSettings } from './settings.js';
 
 const TURN_STEP = (15 * Math.PI) / 180;
@@ -17,6 +18,7 @@ export interface ActionHost {
   readonly settings: ViewerSettings;
   readonly character: Character | null;
   readonly callbacks: ViewerCallbacks;
+  readonly keyPosing: KeyboardPosing;
   step(): void;
   reset(): void;
   applySettings(patch: Partial<ViewerSettings>): void;
@@ -50,6 +52,16 @@ const ACTIONS: Readonly<Record<KeyAction, Action | null>> = {
   saveKeyframe: null,
   playKeyframes: null,
   exportAnimation: null,
+  selectPrevious: (host) => host.keyPosing.select(-1),
+  selectNext: (host) => host.keyPosing.select(1),
+  nudgeLeft: (host) => host.keyPosing.nudge(-1, 0, 0),
+  nudgeRight: (host) => host.keyPosing.nudge(1, 0, 0),
+  nudgeUp: (host) => host.keyPosing.nudge(0, 1, 0),
+  nudgeDown: (host) => host.keyPosing.nudge(0, -1, 0),
+  nudgeFar: (host) => host.keyPosing.nudge(0, 0, 1),
+  nudgeNear: (host) => host.keyPosing.nudge(0, 0, -1),
+  pinSelected: (host) => host.keyPosing.togglePin(),
+  deselect: (host) => host.keyPosing.deselect(),
 };
 
 export class KeyActions {
@@ -60,9 +72,10 @@ export class KeyActions {
 
   /** Keyboard input: call from keydown and keyup; returns true when the key was used. */
   handleKey(e: KeyboardEvent, down: boolean): boolean {
-    const binding = bindingFor(e);
+    const binding = bindingFor(e, this.host.settings.mode);
     if (!binding) return false;
-    if (binding.mode && binding.mode !== this.host.settings.mode) return false;
+    // Escape with no joint selected is not ours: it goes on to the page (a dialog, leaving).
+    if (binding.action === 'deselect' && (!down || this.host.keyPosing.selected === null)) return false;
     e.preventDefault();
     if (binding.hold) {
       if (down) this.held.add(e.code);

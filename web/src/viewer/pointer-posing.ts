@@ -1,6 +1,8 @@
 // Posing with the pointer (interactive mode): dragging a joint moves an IK goal (or, for the
 // root, the whole skeleton), Shift+click pins a joint where it is, Alt/Ctrl+click makes it the
 // root. Owns the pins and the drag goal, and colours the skeleton's joints by their state.
+// A long press (touch) asks the owner for the joint's menu; keyboard posing
+// (keyboard-posing.ts) grabs and moves joints through the same goals (`grab`, `moveTo`).
 
 import { Vector3, type Camera } from 'three';
 import type { Character } from '../character.js';
@@ -28,6 +30,8 @@ export class PointerPosing {
   private dragGoal = -1;
   /** The joint being dragged (its name), or null. */
   private dragged: string | null = null;
+  /** The joint selected for keyboard posing (-1: none). */
+  selected = -1;
   /** Goals holding the feet where they were while another joint is dragged. */
   private readonly plantGoals: number[] = [];
 
@@ -43,8 +47,12 @@ export class PointerPosing {
       positions: () => this.posable()?.rig.positions() ?? EMPTY,
       onHover: (j) => this.refresh(j),
       onStart: (j, e) => this.start(j, e),
-      onMove: (j, target) => this.move(j, target),
+      onMove: (j, target) => this.moveTo(j, target),
       onEnd: () => this.end(),
+      onLongPress: (j, x, y) => {
+        const c = this.posable();
+        if (c) this.callbacks.onJointMenu?.(c.rig.jointNames[j]!, x, y, this.pins.has(j));
+      },
     });
   }
 
@@ -58,6 +66,7 @@ export class PointerPosing {
     this.pins.clear();
     this.dragGoal = -1;
     this.dragged = null;
+    this.selected = -1;
     this.plantGoals.length = 0;
     this.skeleton.clearStates();
     this.applyMobility();
@@ -133,7 +142,7 @@ export class PointerPosing {
     if (!c) return;
     const root = c.rig.jointIndex(c.rig.root);
     for (let j = 0; j < c.rig.jointCount; j++) {
-      const state = j === this.drag.dragging ? 'dragged' : this.pins.has(j) ? 'pinned' : j === root ? 'root' : j === hovered ? 'hovered' : 'normal';
+      const state = j === this.drag.dragging ? 'dragged' : j === this.selected ? 'selected' : this.pins.has(j) ? 'pinned' : j === root ? 'root' : j === hovered ? 'hovered' : 'normal';
       this.skeleton.setState(j, state);
     }
   }
@@ -165,15 +174,33 @@ export class PointerPosing {
       this.setRoot(name);
       return false;
     }
+    this.grab(j);
+    return true;
+  }
+
+  /**
+   * Takes hold of joint `j` as a drag does (a goal where it is, the feet planted; the root
+   * takes none: moving it translates the skeleton); `moveTo` moves it, `end` lets go.
+   * @returns false when the character may not be posed now (walk mode, none loaded)
+   */
+  grab(j: number): boolean {
+    const c = this.posable();
+    if (!c) return false;
+    const name = c.rig.jointNames[j]!;
     if (c.rig.root !== name) {
       const p = jointPosition(c, j, _p);
       this.plantFeet(c, name);
       this.dragGoal = c.rig.setGoal(name, [p.x, p.y, p.z], { chain: this.host.settings.chainLength });
     }
-    this.refresh(j);
     this.dragged = name;
+    this.refresh(j);
     this.callbacks.onDragStart?.(name);
     return true;
+  }
+
+  /** The joint held now (by the pointer or the keyboard), or null. */
+  get held(): string | null {
+    return this.dragged;
   }
 
   /** Holds the gait's feet (not the dragged one, the root or a pinned one) where they are. */
@@ -199,7 +226,8 @@ export class PointerPosing {
     this.plantGoals.length = 0;
   }
 
-  private move(j: number, target: Vector3): void {
+  /** Moves held joint `j`'s goal (or, for the root, the skeleton) to `target` (model space, metres). */
+  moveTo(j: number, target: Vector3): void {
     const c = this.host.character;
     if (!c) return;
     const name = c.rig.jointNames[j]!;

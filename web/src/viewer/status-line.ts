@@ -21,8 +21,12 @@ export class StatusLine {
 
   constructor(private readonly callbacks: ViewerCallbacks) {}
 
-  /** Shows `text` (the owner hears of it only when it changed). */
-  set(text: string): void {
+  /**
+   * Shows `text` (the owner hears of it only when it changed); `announce`: also for the live
+   * region (actions and loads; not the running walk and solver figures).
+   */
+  set(text: string, announce = true): void {
+    if (announce) this.callbacks.onAnnounce?.(text);
     if (text === this.text) return;
     this.text = text;
     this.callbacks.onStatus?.(text);
@@ -43,7 +47,7 @@ export class StatusLine {
     const headingDegrees = Math.round((s.heading * 180) / Math.PI);
     const dip = Math.max(0, s.maxDip);
     if (s.steps === this.steps && s.phase === this.phase && queued === this.queued && headingDegrees === this.headingDegrees && dip === this.dip) return;
-    this.set(`step ${s.steps} · ${s.phase}${queued ? ' (+1 queued)' : ''} · heading ${headingDegrees}° · head dip ${(dip * 1000).toFixed(2)} mm`);
+    this.set(`step ${s.steps} · ${s.phase}${queued ? ' (+1 queued)' : ''} · heading ${headingDegrees}° · head dip ${(dip * 1000).toFixed(2)} mm`, false);
     this.steps = s.steps;
     this.phase = s.phase;
     this.queued = queued;
@@ -54,7 +58,7 @@ export class StatusLine {
   /** The last interactive solve (each solve is a new result; an idle rig repeats the last). */
   solve(s: SolveResult): void {
     if (s === this.lastSolve) return;
-    this.set(`solver: ${s.status === 'maxSteps' ? 'moving' : s.status} · error ${(s.error * 1000).toFixed(1)} mm · ${s.steps} steps`);
+    this.set(`solver: ${s.status === 'maxSteps' ? 'moving' : s.status} · error ${(s.error * 1000).toFixed(1)} mm · ${s.steps} steps`, false);
     this.lastSolve = s;
   }
 }

@@ -21,6 +21,7 @@ import type { CharacterLook } from './character-look.js';
 import { FrameTimer, type FrameTimes } from './frame-times.js';
 import { headJoint, jointExtent, jointPosition } from './joints.js';
 import { KeyActions } from './key-actions.js';
+import { KeyboardPosing } from './keyboard-posing.js';
 import { MetaballLook } from './metaball-look.js';
 import { SkinnedLook } from './skinned-look.js';
 import { animationGlb, type AnimationExportOptions } from './animation-export.js';
@@ -69,6 +70,8 @@ export class Viewer {
   private readonly cameraRig: CameraRig;
   private readonly posing: PointerPosing;
   private readonly keys: KeyActions;
+  /** Keyboard posing ([ ] select, arrows and PageUp/PageDown move, Enter pins). */
+  readonly keyPosing: KeyboardPosing;
   /** The metaball body, the look of characters from Skeg files. */
   private readonly metaballLook: MetaballLook;
   /** The current character's look: the metaball body, or an imported file's skinned meshes. */
@@ -93,6 +96,7 @@ export class Viewer {
     this.statusLine = new StatusLine(callbacks);
     this.cameraRig = new CameraRig(this.stage);
     this.posing = new PointerPosing(this.canvas, this.stage.camera, this.skeleton, this, this.statusLine, callbacks);
+    this.keyPosing = new KeyboardPosing(this, this.posing, this.stage.camera, this.statusLine);
     this.keys = new KeyActions(this, this.cameraRig);
     // Skeg characters look like their metaball body; an imported glTF brings its own look.
     this.metaballLook = new MetaballLook(callbacks);
@@ -331,6 +335,11 @@ export class Viewer {
   setInteractive(on: boolean): void {
     this.cameraRig.enabled = on;
     this.posing.enabled = on;
+  }
+
+  /** Reduced motion (prefers-reduced-motion): no camera easing (orbit damping, follow drift). */
+  set reducedMotion(on: boolean) {
+    this.cameraRig.reducedMotion = on;
   }
 
   /** Frames the character (or the empty stage). */

@@ -1,0 +1,102 @@
+// The compact toolbar: every action a keyboard gives, for fingers (phones, tablets) and
+// pointers without modifier keys: posing mode, one step, continuous walk, turn, next character,
+// help. Pins and the root are on a joint's long-press menu (joint-menu.ts). Used by the app and
+// the element; its styles are a string the owner adopts (document or shadow root).
+
+import type { ViewerSettings } from '../viewer/settings.js';
+import type { KeyAction } from '../controls/keys.js';
+
+/** What the toolbar drives (a Viewer). */
+export interface ToolbarHost {
+  readonly settings: ViewerSettings;
+  readonly callbacks: { onError?(message: string): void };
+  applySettings(patch: Partial<ViewerSettings>): void;
+  step(): void;
+  act(action: KeyAction): void;
+}
+
+export interface ToolbarOptions {
+  /** Next character (the owner knows the list and how to load). */
+  onNextCharacter(): void;
+  /** The help (absent: no help button). */
+  onHelp?(): void;
+  /** false: the buttons take no tab stop (the element: its keys do the same, one tab stop). */
+  focusable?: boolean;
+}
+
+export interface Toolbar {
+  readonly element: HTMLElement;
+  /** Shows the settings' state (mode, continuous walk) on the toggle buttons. */
+  refresh(): void;
+}
+
+export const TOOLBAR_CSS = `
+.skeg-toolbar { display: flex; flex-wrap: wrap; justify-content: center; gap: 4px; padding: 4px; border-radius: 12px; background: #141922d9; box-shadow: 0 2px 10px #0006; }
+.skeg-toolbar[hidden] { display: none; }
+.skeg-toolbar button { min-width: 40px; min-height: 40px; padding: 0 9px; border: 1px solid #ffffff2e; border-radius: 9px; background: #262d3b; color: #f2f5fa; font: 600 14px/1 system-ui, sans-serif; touch-action: manipulation; cursor: pointer; }
+.skeg-toolbar button[aria-pressed="true"] { background: #2f6ea8; border-color: #8cc8ff; }
+.skeg-toolbar button:focus-visible { outline: 2px solid #8cc8ff; outline-offset: 1px; }
+.skeg-toolbar button:active { background: #3a4558; }
+`;
+
+interface ButtonSpec {
+  text: string;
+  label: string;
+  run(host: ToolbarHost, options: ToolbarOptions): void;
+  /** A toggle: its pressed state from the settings. */
+  pressed?(s: ViewerSettings): boolean;
+}
+
+/** The walk's buttons switch to walk mode first, as the keys' walk would need. */
+function walking(host: ToolbarHost): void {
+  if (host.settings.mode !== 'walk') host.applySettings({ mode: 'walk' });
+}
+
+const BUTTONS: ButtonSpec[] = [
+  { text: 'Pose', label: 'Pose: interactive mode (drag joints)', run: (h) => h.applySettings({ mode: h.settings.mode === 'walk' ? 'interactive' : 'walk' }), pressed: (s) => s.mode === 'interactive' },
+  { text: 'Step', label: 'Step: one walk step', run: (h) => h.step() },
+  { text: 'Go', label: 'Go: walk continuously', run: (h) => { walking(h); h.applySettings({ autoWalk: !h.settings.autoWalk }); }, pressed: (s) => s.mode === 'walk' && s.autoWalk },
+  { text: '↶', label: 'Turn left 15°', run: (h) => { walking(h); h.act('turnLeft'); } },
+  { text: '↷', label: 'Turn right 15°', run: (h) => { walking(h); h.act('turnRight'); } },
+  { text: 'Next', label: 'Next character', run: (_, o) => o.onNextCharacter() },
+];
+const HELP: ButtonSpec = { text: '?', label: 'Help: keys and gestures', run: (_, o) => o.onHelp?.() };
+
+/** Builds the toolbar (role="toolbar"); the caller places `element`. */
+export function createToolbar(host: ToolbarHost, options: ToolbarOptions): Toolbar {
+  const element = document.createElement('div');
+  element.className = 'skeg-toolbar';
+  element.setAttribute('role', 'toolbar');
+  element.setAttribute('aria-label', 'Viewer actions');
+  const toggles: [HTMLButtonElement, ButtonSpec][] = [];
+  for (const spec of options.onHelp ? [...BUTTONS, HELP] : BUTTONS) {
+    const button = document.createElement('button');
+    button.type = 'button';
+    button.textContent = spec.text;
+    button.setAttribute('aria-label', spec.label);
+    button.title = spec.label;
+    if (options.focusable === false) button.tabIndex = -1;
+    button.addEventListener('click', () => {
+      try {
+        spec.run(host, options);
+      } catch (e) {
+        host.callbacks.onError?.(e instanceof Error ? e.message : String(e));
+      }
+      refresh();
+    });
+    if (spec.pressed) toggles.push([button, spec]);
+    element.append(button);
+  }
+  const refresh = () => {
+    for (const [button, spec] of toggles) button.setAttribute('aria-pressed', String(spec.pressed!(host.settings)));
+  };
+  refresh();
+  return { element, refresh };
+}
+
+/** Adopts `css` into a document or shadow root (constructed sheets: no inline style for a CSP). */
+export function adoptStyles(root: Document | ShadowRoot, css: string): void {
+  const sheet = new CSSStyleSheet();
+  sheet.replaceSync(css);
+  root.adoptedStyleSheets = [...root.adoptedStyleSheets, sheet];
+}

@@ -8,6 +8,7 @@ import {
 } from '../src/index.js';
 
 export interface AccessOptions {
+  /** The viewer's container (the page's main landmark). */
   stage: HTMLElement;
   onNextCharacter(): void;
   onHelp(): void;
@@ -21,6 +22,14 @@ export interface Access {
   showJointMenu(joint: string, x: number, y: number, pinned: boolean): void;
 }
 
+/** Puts the settings panel (lil-gui, placed on the body) in a landmark of its own. */
+export function panelLandmark(panel: HTMLElement): void {
+  const aside = document.createElement('aside');
+  aside.setAttribute('aria-label', 'Settings');
+  panel.replaceWith(aside);
+  aside.append(panel);
+}
+
 /** Adds the toolbar, the joint menu and the live region to the page around `viewer`. */
 export function setupAccess(viewer: Viewer, options: AccessOptions): Access {
   adoptStyles(document, TOOLBAR_CSS + JOINT_MENU_CSS);
@@ -28,7 +37,7 @@ export function setupAccess(viewer: Viewer, options: AccessOptions): Access {
   document.body.append(announcer.element);
   const toolbar = createToolbar(viewer, { onNextCharacter: options.onNextCharacter, onHelp: options.onHelp });
   toolbar.element.id = 'toolbar';
-  document.body.append(toolbar.element);
+  options.stage.append(toolbar.element); // inside the main landmark, with the canvas
   const menu = createJointMenu({ togglePin: (j) => viewer.togglePin(j), setRoot: (j) => viewer.setRoot(j), onError: viewer.callbacks.onError });
   options.stage.append(menu.element);
   new TouchGestures(viewer.stage, 'none'); // the app's canvas is the page: it takes every gesture

@@ -7,7 +7,7 @@ import {
   type ViewerSettings,
 } from '../src/index.js';
 import { createIoActions, type IoActions } from './io-actions.js';
-import { setupAccess, type Access } from './access.js';
+import { panelLandmark, setupAccess, type Access } from './access.js';
 
 const stageEl = document.getElementById('stage')!;
 const fpsEl = document.getElementById('fps')!;
@@ -103,6 +103,7 @@ async function main(): Promise<void> {
     onChange: syncUrl,
     onHelp: () => help.toggle(),
   });
+  panelLandmark(panel.gui.domElement);
 
   if (initial.src) {
     // A file named by the link (a character or a rigged glTF); a built-in when it fails.

@@ -22,7 +22,7 @@ export class ElementTouchUi {
   readonly menu: JointMenu;
   private readonly gestures: TouchGestures;
 
-  constructor(private readonly host: HTMLElement, root: ShadowRoot, private readonly viewer: Viewer, onError: (message: string) => void) {
+  constructor(private readonly host: HTMLElement, root: ShadowRoot, viewer: Viewer, onError: (message: string) => void) {
     if (!styled.has(root)) {
       adoptStyles(root, TOOLBAR_CSS + JOINT_MENU_CSS + PLACEMENT_CSS);
       styled.add(root);
@@ -61,7 +61,8 @@ export class ElementTouchUi {
 
   /** The next built-in character, through the `character` attribute (so it reflects). */
   private nextCharacter(): void {
-    const current = this.viewer.character?.name ?? this.host.getAttribute('character') ?? '';
+    // The attribute holds the built-in's key ("noseguy"); a character's own name may differ.
+    const current = this.host.hasAttribute('src') ? '' : (this.host.getAttribute('character') ?? 'penguin');
     const i = CHARACTER_NAMES.indexOf(current as (typeof CHARACTER_NAMES)[number]);
     this.host.removeAttribute('src');
     this.host.setAttribute('character', CHARACTER_NAMES[(i + 1) % CHARACTER_NAMES.length]!);

@@ -9,7 +9,7 @@ function row(label: string, description: string, mode?: string): string {
 
 /** Builds the help panel (hidden until `toggle()`); the caller places it. */
 export function createHelp(): { element: HTMLElement; toggle(show?: boolean): void; visible(): boolean } {
-  const element = document.createElement('aside');
+  const element = document.createElement('div'); // role="dialog" is not allowed on an <aside>
   element.className = 'skeg-help';
   element.setAttribute('role', 'dialog');
   element.setAttribute('aria-label', 'Keys and mouse');
@@ -25,7 +25,7 @@ export function createHelp(): { element: HTMLElement; toggle(show?: boolean): vo
   close.className = 'skeg-help-close';
   close.textContent = 'Close';
   close.addEventListener('click', () => (element.hidden = true));
-  element.append(close);
+  element.prepend(close);
   return {
     element,
     toggle(show?: boolean) {

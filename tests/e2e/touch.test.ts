@@ -69,7 +69,9 @@ describe('touch on a phone (the app at 390×844)', () => {
     // Drag: the flipper follows the finger 50 px to the side.
     const before = await position(page, 'flipperL');
     const [x, y] = await jointAt(page, 'flipperL');
-    await slide(page, cdp, [[x, y]], [[x + 50, y - 30]]);
+    // Moves of 15 px (past the long press's 8 px at once: the events of a busy page come
+    // slowly), then frames for the IK to reach the finger before it lifts.
+    await slide(page, cdp, [[x, y]], [[x + 52, y - 30]], 4, (k) => (k > 1 ? frames(page, k) : Promise.resolve()));
     await frames(page, 20);
     const after = await position(page, 'flipperL');
     expect(gap(before, after)).toBeGreaterThan(0.04);
@@ -144,6 +146,7 @@ describe('touch on a phone (the app at 390×844)', () => {
     await slide(page, cdp, [[340, 560], [340, 620]], [[340, 440], [340, 740]]);
     await frames(page, 10);
     const near = await cameraDistance(page);
+    console.log(`pinch: camera distance ${far.toFixed(3)} → ${near.toFixed(3)} m`);
     expect(near).toBeLessThan(far * 0.7);
 
     const target = () => page.evaluate(() => window.skeg!.viewer.stage.controls.target.toArray());
@@ -176,6 +179,7 @@ describe('touch on a page with embedded viewers (examples/embed.html at 390×844
     const x = box.x + 20;
     await slide(page, cdp, [[x, box.y + box.height - 20]], [[x, box.y + 40]], 10, async () => undefined);
     await expect.poll(scrollY).toBeGreaterThan(100);
+    console.log(`swipe over a viewer: scrollY 0 → ${await scrollY()}`);
 
     // The interactive viewer (nose guy): a finger on its hand drags the hand, the page stays.
     const right = page.locator('#right');
@@ -190,7 +194,7 @@ describe('touch on a page with embedded viewers (examples/embed.html at 390×844
     const y0 = await scrollY();
     const before = await handPos();
     const [hx, hy] = [rbox.x + hand[0], rbox.y + hand[1]];
-    await slide(page, cdp, [[hx, hy]], [[hx, hy - 60]], 8, (k) => elementFrames(page, 'right', k));
+    await slide(page, cdp, [[hx, hy]], [[hx, hy - 60]], 4, (k) => (k > 1 ? elementFrames(page, 'right', k) : Promise.resolve()));
     expect(await scrollY()).toBe(y0);
     expect(gap(before, await handPos())).toBeGreaterThan(0.03);
     expect(app.browser.errors).toEqual([]);

@@ -188,8 +188,8 @@ export class PointerPosing {
     if (!c) return false;
     const name = c.rig.jointNames[j]!;
     if (c.rig.root !== name) {
+      this.plantFeet(c, name); // before reading the joint: it reuses the same scratch vector
       const p = jointPosition(c, j, _p);
-      this.plantFeet(c, name);
       this.dragGoal = c.rig.setGoal(name, [p.x, p.y, p.z], { chain: this.host.settings.chainLength });
     }
     this.dragged = name;

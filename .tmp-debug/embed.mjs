@@ -1,0 +1,25 @@
+import { chromium } from 'playwright-core';
+const b = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--headless=new','--no-sandbox','--use-angle=swiftshader','--enable-unsafe-swiftshader'] });
+const ctx = await b.newContext({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true, deviceScaleFactor: 1 });
+const page = await ctx.newPage();
+page.on('console', m => console.log('console', m.text()));
+await page.goto(process.argv[2] + 'examples/embed.html');
+await page.waitForFunction(() => ['left', 'right'].every((id) => document.getElementById(id)?.viewerInstance?.frames > 2), null, { timeout: 60000 });
+const cdp = await ctx.newCDPSession(page);
+const touch = (type, pts) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: pts.map(([x, y], id) => ({ x, y, id })) });
+await page.locator('#right').scrollIntoViewIfNeeded();
+const rbox = await page.locator('#right').boundingBox();
+const hand = await page.evaluate(() => document.getElementById('right').viewerInstance.jointScreenPosition('handR'));
+const pos = () => page.evaluate(() => { const rig = document.getElementById('right').character.rig; const j = rig.jointIndex('handR'); return Array.from(rig.positions().slice(3*j, 3*j+3)).map(x => +x.toFixed(3)); });
+console.log('box', JSON.stringify(rbox), hand, await pos(), await page.evaluate(() => scrollY));
+await page.evaluate(() => { const c = document.getElementById('right').shadowRoot.querySelector('canvas'); for (const t of ['pointerdown','pointermove','pointerup','pointercancel','touchstart']) c.addEventListener(t, e => console.log(performance.now().toFixed(0), t, e.clientX ?? '', e.clientY ?? '', e.defaultPrevented, c.style.touchAction), true); });
+await page.evaluate(() => { let n = 0; document.addEventListener('skeg-drag', e => { console.log(performance.now().toFixed(0), 'drag', e.detail.joint, e.detail.target.map(x => x.toFixed(3))); }); });
+const [hx, hy] = [rbox.x + hand[0], rbox.y + hand[1]];
+await touch('touchStart', [[hx, hy]]);
+for (let k = 1; k <= 8; k++) await touch('touchMove', [[hx, hy - 60 * k / 8]]);
+for (let i = 0; i < 6; i++) { await page.waitForTimeout(300); console.log('t', await pos(), await page.evaluate(() => { const c = document.getElementById('right').character; return [c.rig.goalCount, c.rig.root]; })); }
+console.log('held', await pos(), await page.evaluate(() => document.getElementById('right').viewerInstance.status));
+await touch('touchEnd', []);
+await page.waitForTimeout(300);
+console.log('after', await pos(), await page.evaluate(() => [scrollY, document.getElementById('right').shadowRoot.querySelector('.skeg-joint-menu').hidden, performance.now()]));
+await b.close();

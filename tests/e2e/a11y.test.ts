@@ -3,24 +3,15 @@
 // has a role and a name that names its character, one tab stop that Tab leaves again, keyboard
 // posing that moves a joint by the expected amount and pins it, a polite live region, and
 // prefers-reduced-motion (no auto-walk, no camera easing) unless `motion="full"`.
-import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
 import AxeBuilder from '@axe-core/playwright';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { useApp } from '../support/app-page.js';
+import { describe, expect, it } from 'vitest';
+import { useApp, useRepoSite } from '../support/app-page.js';
 import { OUTPUT_DIR } from '../support/browser.js';
-import { serveStatic, type StaticServer } from '../support/static-server.js';
 
 const app = useApp('/a11y/', [960, 640]);
-const REPO = fileURLToPath(new URL('../..', import.meta.url));
-let site: StaticServer;
-beforeAll(async () => {
-  site = await serveStatic(REPO, '/site/');
-});
-afterAll(async () => {
-  await site?.close();
-});
+const site = useRepoSite('/site/');
 
 /** axe's violations as short lines (rule, impact, the first nodes), for a readable failure. */
 async function violations(page: Page): Promise<string[]> {

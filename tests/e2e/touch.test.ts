@@ -3,23 +3,14 @@
 // a finger drags a joint, a long press opens its menu (pin, make root), the toolbar walks and
 // switches mode, a pinch zooms, two fingers pan, one finger orbits; on the example page a
 // vertical swipe over an embedded viewer scrolls the page, unless the finger is on a joint.
-import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
 import type { CDPSession, Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { useApp, waitFrames as frames } from '../support/app-page.js';
+import { describe, expect, it } from 'vitest';
+import { useApp, useRepoSite, waitFrames as frames } from '../support/app-page.js';
 import { OUTPUT_DIR } from '../support/browser.js';
-import { serveStatic, type StaticServer } from '../support/static-server.js';
 
 const app = useApp('/touch/', [390, 844], { mobile: true });
-const REPO = fileURLToPath(new URL('../..', import.meta.url));
-let site: StaticServer;
-beforeAll(async () => {
-  site = await serveStatic(REPO, '/site/');
-});
-afterAll(async () => {
-  await site?.close();
-});
+const site = useRepoSite('/site/');
 
 type Point = [number, number];
 

@@ -62,3 +62,25 @@ export async function waitFrames(page: Page, n: number): Promise<void> {
   const start = await page.evaluate(() => window.skeg!.viewer.frames);
   await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, start + n, { timeout: 60_000 });
 }
+
+const REPO = fileURLToPath(new URL('../..', import.meta.url));
+
+/**
+ * Serves the repository folder (the example page and dist-lib/) under `prefix` between this
+ * test file's hooks; `url` is its base, ending in '/'.
+ */
+export function useRepoSite(prefix: string): { readonly url: string } {
+  let server: StaticServer | undefined;
+  beforeAll(async () => {
+    server = await serveStatic(REPO, prefix);
+  });
+  afterAll(async () => {
+    await server?.close();
+  });
+  return {
+    get url() {
+      if (!server) throw new Error('the site is not up: use it inside a test');
+      return server.url;
+    },
+  };
+}

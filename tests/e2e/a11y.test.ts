@@ -38,6 +38,9 @@ describe('axe-core', () => {
     expect(await violations(page)).toEqual([]);
     await page.keyboard.press('Slash');
     expect(await page.locator('.skeg-help').isVisible()).toBe(true);
+    // The help is made from the key table: keyboard posing is in it.
+    const help = await page.locator('.skeg-help').textContent();
+    for (const words of ['select the next joint', 'PageUp', 'pin / unpin the selected joint', 'long press a joint']) expect(help).toContain(words);
     expect(await violations(page)).toEqual([]);
     await page.close();
 

@@ -115,6 +115,8 @@ async function main(): Promise<void> {
 
   const onKey = (e: KeyboardEvent, down: boolean) => {
     if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
+    // Enter and Space on a focused button press the button (toolbar, panel), nothing else.
+    if (e.target instanceof HTMLButtonElement && (e.code === 'Enter' || e.code === 'NumpadEnter' || e.code === 'Space')) return;
     if (down && !e.repeat && (e.code === 'Slash' || e.code === 'KeyH') && !e.ctrlKey && !e.metaKey && !e.altKey) {
       help.toggle();
       e.preventDefault();

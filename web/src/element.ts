@@ -13,7 +13,7 @@ import { ElementTouchUi } from './element/touch-ui.js';
 const STYLE = `
 :host { display: block; position: relative; width: 400px; height: 320px; contain: content; outline: none; overflow: hidden; border-radius: inherit; }
 :host([hidden]) { display: none; }
-:host(:focus-visible) { box-shadow: 0 0 0 2px #6cc4ff; }
+:host(:focus-visible) { outline: 2px solid #2f8fd8; outline-offset: 2px; } /* an outline: a page's box-shadow on the element would hide a shadow ring */
 .stage { position: absolute; inset: 0; }
 .stage canvas { outline: none; }
 .status { position: absolute; left: 8px; bottom: 6px; font: 12px/1.3 system-ui, sans-serif; color: #e8ecf3; text-shadow: 0 1px 2px #000b; pointer-events: none; opacity: 0.85; }

@@ -115,7 +115,7 @@ describe('<skeg-viewer> for the keyboard and screen readers', () => {
     const moved = Math.hypot(...after.map((a, i) => a - before[i]!));
     console.log(`keyboard posing: handR moved ${(moved * 1000).toFixed(1)} mm, ${(miss * 1000).toFixed(2)} mm from the expected point`);
     expect(moved).toBeGreaterThan(0.06);
-    expect(miss).toBeLessThan(0.003);
+    expect(miss).toBeLessThan(0.001);
 
     await page.keyboard.press('Enter');
     const pins = () => page.evaluate(() => {

@@ -109,6 +109,7 @@ describe('<skeg-viewer> for the keyboard and screen readers', () => {
     await page.keyboard.press('PageUp');
     await elementFrames(page, 'right', 40);
     const after = await hand();
+    await page.locator('#right').screenshot({ path: join(OUTPUT_DIR, 'a11y-selected-joint.png') });
     const step = 0.02; // NUDGE_STEP: 3 to the right, 1 away from the camera
     const expected = before.map((b, i) => b + 3 * step * r[i]! + step * f[i]!);
     const miss = Math.hypot(...after.map((a, i) => a - expected[i]!));

@@ -49,6 +49,7 @@ export class JointDrag {
   enabled = true;
   private readonly target = new Vector3();
   private pressTimer = 0;
+  private pressFrame = 0;
   /** When the finger of a possible long press landed (event time, ms). */
   private pressStart = 0;
   private readonly pressAt: [number, number] = [0, 0];
@@ -107,13 +108,21 @@ export class JointDrag {
       this.pressAt[0] = x;
       this.pressAt[1] = y;
       this.pressStart = e.timeStamp;
-      this.pressTimer = window.setTimeout(() => this.longPress(joint, e.pointerId), LONG_PRESS_MS);
+      const id = e.pointerId;
+      // Decided at the next frame: moves held back by a busy frame are dispatched before its
+      // callbacks, so a finger that moved in time is a drag, not a long press.
+      this.pressTimer = window.setTimeout(() => {
+        this.pressFrame = requestAnimationFrame(() => {
+          this.pressFrame = 0;
+          if (this.pressTimer) this.longPress(joint, id);
+        });
+      }, LONG_PRESS_MS);
     }
   };
 
   /** A finger still on its joint: the drag ends (nothing moved) and the owner opens its menu. */
   private longPress(joint: number, pointerId: number): void {
-    this.pressTimer = 0;
+    this.cancelPress();
     if (this.dragging !== joint) return;
     this.dragging = -1;
     this.canvas.releasePointerCapture?.(pointerId);
@@ -123,7 +132,9 @@ export class JointDrag {
 
   private cancelPress(): void {
     if (this.pressTimer) clearTimeout(this.pressTimer);
+    if (this.pressFrame) cancelAnimationFrame(this.pressFrame);
     this.pressTimer = 0;
+    this.pressFrame = 0;
   }
 
   /** A finger that landed on a joint drags it: the page must not scroll under it. */

@@ -4,7 +4,7 @@
 import { fileURLToPath } from 'node:url';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll } from 'vitest';
-import { launch, type Browser } from './browser.js';
+import { launch, type Browser, type LaunchOptions } from './browser.js';
 import { serveStatic, type StaticServer } from './static-server.js';
 
 const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
@@ -21,12 +21,12 @@ export interface AppUnderTest {
  * Serves dist/ under `prefix` and launches Chromium in this file's `beforeAll`, closing both in
  * its `afterAll`. Call at the top level of a test file; `size` is the default page size.
  */
-export function useApp(prefix: string, [width, height]: [number, number] = [720, 480]): AppUnderTest {
+export function useApp(prefix: string, [width, height]: [number, number] = [720, 480], launchOptions: LaunchOptions = {}): AppUnderTest {
   let server: StaticServer | undefined;
   let browser: Browser | undefined;
   beforeAll(async () => {
     server = await serveStatic(DIST, prefix);
-    browser = await launch();
+    browser = await launch(launchOptions);
   });
   afterAll(async () => {
     await browser?.close();
@@ -61,4 +61,26 @@ async function openApp(browser: Browser, server: StaticServer, query = '', width
 export async function waitFrames(page: Page, n: number): Promise<void> {
   const start = await page.evaluate(() => window.skeg!.viewer.frames);
   await page.waitForFunction((target) => window.skeg!.viewer.frames >= target, start + n, { timeout: 60_000 });
+}
+
+const REPO = fileURLToPath(new URL('../..', import.meta.url));
+
+/**
+ * Serves the repository folder (the example page and dist-lib/) under `prefix` between this
+ * test file's hooks; `url` is its base, ending in '/'.
+ */
+export function useRepoSite(prefix: string): { readonly url: string } {
+  let server: StaticServer | undefined;
+  beforeAll(async () => {
+    server = await serveStatic(REPO, prefix);
+  });
+  afterAll(async () => {
+    await server?.close();
+  });
+  return {
+    get url() {
+      if (!server) throw new Error('the site is not up: use it inside a test');
+      return server.url;
+    },
+  };
 }

@@ -8,6 +8,7 @@ import {
 } from '../src/index.js';
 import { createIoActions, type IoActions } from './io-actions.js';
 import { createSessionActions, type SessionActions } from './session-actions.js';
+import { panelLandmark, setupAccess, type Access } from './access.js';
 
 const stageEl = document.getElementById('stage')!;
 const fpsEl = document.getElementById('fps')!;
@@ -47,6 +48,7 @@ async function main(): Promise<void> {
   const initial = parseUrlState(location.search);
   let characterName = initial.character;
   const errors: string[] = [];
+  let access: Access | null = null;
   const help = createHelp();
   document.body.appendChild(help.element);
 
@@ -61,9 +63,12 @@ async function main(): Promise<void> {
       showError(message);
     },
     onStatus: (text) => (statusEl.textContent = text),
+    onAnnounce: (text) => access?.say(text),
+    onJointMenu: (joint, x, y, pinned) => access?.showJointMenu(joint, x, y, pinned),
     onSettings: (settings) => {
       syncUrl(settings);
       panel?.refresh();
+      access?.toolbar.refresh();
     },
     onCharacter: (c) => {
       nameEl.textContent = `· ${c.name}`;
@@ -75,6 +80,12 @@ async function main(): Promise<void> {
       panel?.refresh();
     },
   });
+
+  const nextCharacter = () => {
+    const next = CHARACTER_NAMES[(CHARACTER_NAMES.indexOf(characterName as (typeof CHARACTER_NAMES)[number]) + 1) % CHARACTER_NAMES.length]!;
+    void loadCharacter(next).catch(() => undefined);
+  };
+  access = setupAccess(viewer, { stage: stageEl, onNextCharacter: nextCharacter, onHelp: () => help.toggle() });
 
   const loadCharacter = async (name: string) => {
     await viewer.load(name);
@@ -107,6 +118,7 @@ async function main(): Promise<void> {
     onChange: syncUrl,
     onHelp: () => help.toggle(),
   });
+  panelLandmark(panel.gui.domElement);
 
   if (await session.restore(initial)) {
     // A share link or the autosave is shown (session-actions.ts).
@@ -120,14 +132,15 @@ async function main(): Promise<void> {
 
   const onKey = (e: KeyboardEvent, down: boolean) => {
     if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
+    // Enter and Space on a focused button press the button (toolbar, panel), nothing else.
+    if (e.target instanceof HTMLButtonElement && (e.code === 'Enter' || e.code === 'NumpadEnter' || e.code === 'Space')) return;
     if (down && !e.repeat && (e.code === 'Slash' || e.code === 'KeyH') && !e.ctrlKey && !e.metaKey && !e.altKey) {
       help.toggle();
       e.preventDefault();
       return;
     }
     if (down && !e.repeat && e.code === 'KeyN' && !e.ctrlKey && !e.metaKey && !e.altKey) {
-      const next = CHARACTER_NAMES[(CHARACTER_NAMES.indexOf(characterName as (typeof CHARACTER_NAMES)[number]) + 1) % CHARACTER_NAMES.length]!;
-      void loadCharacter(next).catch(() => undefined);
+      nextCharacter();
       e.preventDefault();
       return;
     }

@@ -13,11 +13,13 @@ import { backgroundOf, themed } from './element/theme.js';
 
 export type { SkegReadyDetail, SkegStepDetail, SkegDragDetail, SkegDragEdgeDetail, SkegErrorDetail, SkegViewerEventMap } from './element/events.js';
 export type { ReflectedProperties } from './element/attributes.js';
+import { ElementA11y } from './element/a11y.js';
+import { ElementTouchUi } from './element/touch-ui.js';
 
 const STYLE = `
 :host { display: block; position: relative; width: 400px; height: 320px; contain: content; outline: none; overflow: hidden; border-radius: inherit; }
 :host([hidden]) { display: none; }
-:host(:focus-visible) { box-shadow: 0 0 0 2px ${themed('--skeg-focus-ring')}; }
+:host(:focus-visible) { outline: 2px solid ${themed('--skeg-focus-ring')}; outline-offset: 2px; } /* an outline: a page's box-shadow on the element would hide a shadow ring */
 .stage { position: absolute; inset: 0; }
 .stage canvas { outline: none; }
 .status { position: absolute; left: 8px; bottom: 6px; font: ${themed('--skeg-status-font')}; color: ${themed('--skeg-status-color')}; text-shadow: 0 1px 2px #000b; pointer-events: none; opacity: 0.85; }
@@ -42,7 +44,7 @@ const ElementBase = (typeof HTMLElement === 'undefined' ? class {} : HTMLElement
  * background="#fff">`. See README, "Embedding".
  */
 export class SkegViewerElement extends ElementBase {
-  static readonly observedAttributes = ['character', 'src', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background'];
+  static readonly observedAttributes = ['character', 'src', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background', 'alt', 'toolbar', 'touch-action', 'motion'];
 
   private viewer: Viewer | null = null;
   private readonly root: ShadowRoot;
@@ -53,6 +55,8 @@ export class SkegViewerElement extends ElementBase {
   private visible = true;
   private loading: Promise<void> = Promise.resolve();
   private generation = 0;
+  private a11y: ElementA11y | null = null;
+  private touchUi: ElementTouchUi | null = null;
 
   constructor() {
     super();
@@ -115,7 +119,11 @@ export class SkegViewerElement extends ElementBase {
           onDragEnd: (joint) => this.emit('skeg-drag-end', { joint }),
           onError: (message) => this.showError(message),
           onStatus: (text) => (this.statusEl.textContent = text),
+          onAnnounce: (text) => this.a11y?.announcer.say(text),
+          onJointMenu: (joint, x, y, pinned) => this.touchUi?.showMenu(joint, x, y, pinned),
+          onSettings: () => this.touchUi?.toolbar.refresh(),
         }, backgroundOf(this));
+        this.attachFeatures(this.viewer);
         this.applyControls();
         this.viewer.paused = !this.visible;
         this.viewer.start();
@@ -132,6 +140,10 @@ export class SkegViewerElement extends ElementBase {
     this.removeEventListener('pointerdown', this.onPointerDown);
     this.visibility?.disconnect();
     this.visibility = null;
+    this.touchUi?.dispose();
+    this.touchUi = null;
+    this.a11y?.dispose();
+    this.a11y = null;
     this.viewer?.dispose();
     this.viewer = null;
   }
@@ -158,6 +170,9 @@ export class SkegViewerElement extends ElementBase {
       case 'background':
         v.stage.setBackground(backgroundOf(this));
         break;
+      default: // alt, toolbar, touch-action, motion
+        this.applyFeatures();
+        if (name === 'motion') v.applySettings({ autoWalk: this.autoWalking() });
     }
   }
 
@@ -196,7 +211,27 @@ export class SkegViewerElement extends ElementBase {
   // ---- internals ----
 
   private autoWalking(): boolean {
+    // Reduced motion: no walk starts by itself unless `motion="full"` asks for it.
+    if (this.a11y?.reducedMotion()) return false;
     return boolAttr(this.getAttribute('auto-walk'), false) || boolAttr(this.getAttribute('autoplay'), false);
+  }
+
+  /** Accessibility (role, name, live region, one tab stop) and touch (toolbar, long press). */
+  private attachFeatures(v: Viewer): void {
+    this.a11y = new ElementA11y(this, this.root);
+    this.a11y.focusOnHost(v.canvas);
+    this.touchUi = new ElementTouchUi(this, this.root, v, (message) => this.showError(message));
+    this.applyFeatures();
+    v.applySettings({ autoWalk: this.autoWalking() });
+  }
+
+  private applyFeatures(): void {
+    const v = this.viewer;
+    if (!v || !this.a11y || !this.touchUi) return;
+    const problem = this.touchUi.applyAttributes();
+    if (problem) this.showError(problem);
+    this.a11y.describe(v.character?.name ?? this.getAttribute('character'), boolAttr(this.getAttribute('controls'), true));
+    v.reducedMotion = this.a11y.reducedMotion();
   }
 
   private settingsFromAttributes(): Partial<ViewerSettings> {
@@ -215,6 +250,7 @@ export class SkegViewerElement extends ElementBase {
   private applyControls(): void {
     const on = boolAttr(this.getAttribute('controls'), true);
     this.viewer?.setInteractive(on);
+    this.applyFeatures();
   }
 
   private async loadCharacter(): Promise<void> {
@@ -227,6 +263,7 @@ export class SkegViewerElement extends ElementBase {
       .load(source, document.baseURI)
       .then(() => {
         if (generation === this.generation) this.errorEl.hidden = true;
+        this.applyFeatures(); // the name says which character
         this.emit('skeg-ready', { character: v.character?.name ?? '' });
       })
       .catch(() => {

@@ -40,3 +40,9 @@ export { ViewerHistory, captureState, type KeyframeStore } from './session/viewe
 export { sessionToJson, sessionFromJson, SESSION_FORMAT, SESSION_VERSION } from './session/session-file.js';
 export { Autosave, isPristine, AUTOSAVE_KEY, type AutosaveOptions, type AutosaveRead } from './session/autosave.js';
 export { shareLink, shareHash, sharedPayload, readShared, SHARE_PARAM, MAX_LINK_CHARS } from './session/share.js';
+export { createToolbar, adoptStyles, TOOLBAR_CSS, type Toolbar, type ToolbarHost, type ToolbarOptions } from './ui/toolbar.js';
+export { createJointMenu, JOINT_MENU_CSS, type JointMenu, type JointMenuActions } from './ui/joint-menu.js';
+export { createAnnouncer, type Announcer } from './ui/announcer.js';
+export { prefersReducedMotion, coarsePointer } from './ui/reduced-motion.js';
+export { TouchGestures, TOUCH_ACTIONS, type TouchActionValue } from './viewer/touch-gestures.js';
+export { KeyboardPosing, NUDGE_STEP } from './viewer/keyboard-posing.js';

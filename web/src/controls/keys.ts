@@ -6,7 +6,10 @@ export type KeyAction =
   | 'zoomIn' | 'zoomOut' | 'mode' | 'nextCharacter' | 'body' | 'skeleton' | 'wireframe' | 'reset' | 'help'
   | 'record' | 'saveKeyframe' | 'playKeyframes' | 'exportAnimation'
   | 'deleteJoint' | 'mirror' | 'capsules' | 'ballSmaller' | 'ballBigger' | 'markFeet' | 'markHead' | 'markFront'
-  | 'undo' | 'redo';
+  | 'undo' | 'redo'
+
+  | 'selectPrevious' | 'selectNext' | 'nudgeLeft' | 'nudgeRight' | 'nudgeUp' | 'nudgeDown' | 'nudgeNear' | 'nudgeFar'
+  | 'pinSelected' | 'deselect';
 
 export interface KeyBinding {
   action: KeyAction;
@@ -54,6 +57,16 @@ export const KEY_BINDINGS: KeyBinding[] = [
   { action: 'markFeet', codes: ['KeyT'], label: 'T', description: 'mark the selected joint and its twin as the feet (for the walk)', mode: 'build' },
   { action: 'markHead', codes: ['KeyY'], label: 'Y', description: 'mark the selected joint as the head', mode: 'build' },
   { action: 'markFront', codes: ['KeyU'], label: 'U', description: 'mark the selected joint as the front (nose, beak)', mode: 'build' },
+  { action: 'selectPrevious', codes: ['BracketLeft'], label: '[', description: 'select the previous joint (keyboard posing)', mode: 'interactive' },
+  { action: 'selectNext', codes: ['BracketRight'], label: ']', description: 'select the next joint (keyboard posing)', mode: 'interactive' },
+  { action: 'nudgeLeft', codes: ['ArrowLeft'], label: '←', description: 'move the selected joint left (2 cm, in the screen plane)', mode: 'interactive', repeat: true },
+  { action: 'nudgeRight', codes: ['ArrowRight'], label: '→', description: 'move the selected joint right', mode: 'interactive', repeat: true },
+  { action: 'nudgeUp', codes: ['ArrowUp'], label: '↑', description: 'move the selected joint up', mode: 'interactive', repeat: true },
+  { action: 'nudgeDown', codes: ['ArrowDown'], label: '↓', description: 'move the selected joint down', mode: 'interactive', repeat: true },
+  { action: 'nudgeFar', codes: ['PageUp'], label: 'PageUp', description: 'move the selected joint away from the camera', mode: 'interactive', repeat: true },
+  { action: 'nudgeNear', codes: ['PageDown'], label: 'PageDown', description: 'move the selected joint towards the camera', mode: 'interactive', repeat: true },
+  { action: 'pinSelected', codes: ['Enter', 'NumpadEnter'], label: 'Enter', description: 'pin / unpin the selected joint', mode: 'interactive' },
+  { action: 'deselect', codes: ['Escape'], label: 'Esc', description: 'let go of the selected joint (the pose stays)', mode: 'interactive' },
   { action: 'help', codes: ['Slash', 'KeyH'], label: '? / H', description: 'show or hide this help' },
 ];
 
@@ -68,18 +81,35 @@ export const POINTER_HELP: { label: string; description: string; mode?: KeyBindi
   { label: 'wheel over a ball, or drag the knob of the selected one', description: 'size it', mode: 'build' },
   { label: 'drag elsewhere', description: 'orbit the camera' },
   { label: 'right drag / wheel', description: 'pan / zoom' },
+  { label: 'touch: long press a joint', description: 'its menu: pin / make root', mode: 'interactive' },
+  { label: 'touch: one finger / pinch / two fingers', description: 'orbit (or drag a joint) / zoom / pan' },
+  { label: 'toolbar', description: 'mode, step, walk, turn, character, help without a keyboard' },
 ];
 
-/** Bindings by modifier and code: `KeyR`, `mod:KeyZ`, `shift+mod:KeyZ`. */
-const byCode = new Map<string, KeyBinding>();
-for (const b of KEY_BINDINGS) for (const c of b.codes) byCode.set(b.modifier ? `${b.modifier}:${c}` : c, b);
+/**
+ * Bindings by modifier and code (`KeyR`, `mod:KeyZ`, `shift+mod:KeyZ`). A code may be bound once
+ * per mode (the arrows walk in walk mode and move a joint in interactive mode), so each keeps
+ * its bindings in table order.
+ */
+const byCode = new Map<string, KeyBinding[]>();
+for (const b of KEY_BINDINGS) {
+  for (const c of b.codes) {
+    const key = b.modifier ? `${b.modifier}:${c}` : c;
+    byCode.set(key, [...(byCode.get(key) ?? []), b]);
+  }
+}
 
 /**
- * The binding of a key event, if any: with Ctrl or Cmd held only a binding of that modifier
- * (Shift decides between 'mod' and 'shift+mod'); with Alt held, none.
+ * The binding of a key event in `mode` (any mode's first when absent), if any: with Ctrl or Cmd
+ * held only a binding of that modifier (Shift decides between 'mod' and 'shift+mod'); with Alt
+ * held, none.
  */
-export function bindingFor(e: Pick<KeyboardEvent, 'code' | 'ctrlKey' | 'metaKey' | 'altKey' | 'shiftKey'>): KeyBinding | undefined {
+export function bindingFor(
+  e: Pick<KeyboardEvent, 'code' | 'ctrlKey' | 'metaKey' | 'altKey' | 'shiftKey'>,
+  mode?: KeyBinding['mode'],
+): KeyBinding | undefined {
   if (e.altKey) return undefined;
-  if (e.ctrlKey || e.metaKey) return byCode.get(`${e.shiftKey ? 'shift+mod' : 'mod'}:${e.code}`);
-  return byCode.get(e.code);
+  const bindings = byCode.get(e.ctrlKey || e.metaKey ? `${e.shiftKey ? 'shift+mod' : 'mod'}:${e.code}` : e.code);
+  if (!bindings) return undefined;
+  return mode === undefined ? bindings[0] : bindings.find((b) => !b.mode || b.mode === mode);
 }

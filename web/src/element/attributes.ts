@@ -25,6 +25,12 @@ export interface ReflectedProperties {
   background: string;
   /** `alt`: the accessible name ('' when absent). */
   alt: string;
+  /** `toolbar`: 'on' / 'off' ('' when absent: shown on touch screens). */
+  toolbar: string;
+  /** `touch-action`: 'pan-y' (default: vertical swipes scroll the page), 'pan-x' or 'none'. */
+  touchAction: 'pan-y' | 'pan-x' | 'none';
+  /** `motion`: 'auto' (default: the system's prefers-reduced-motion), 'reduce' or 'full'. */
+  motion: 'auto' | 'reduce' | 'full';
 }
 
 type Spec =
@@ -43,6 +49,9 @@ const SPECS: { readonly [P in keyof ReflectedProperties]: Spec } = {
   controls: { attribute: 'controls', kind: 'flag', fallback: true },
   background: { attribute: 'background', kind: 'string', fallback: '' },
   alt: { attribute: 'alt', kind: 'string', fallback: '' },
+  toolbar: { attribute: 'toolbar', kind: 'string', fallback: '' },
+  touchAction: { attribute: 'touch-action', kind: 'enum', values: ['pan-y', 'pan-x', 'none'], fallback: 'pan-y' },
+  motion: { attribute: 'motion', kind: 'enum', values: ['auto', 'reduce', 'full'], fallback: 'auto' },
 };
 
 /** Attribute name → property name, for every reflected attribute. */

@@ -161,3 +161,11 @@ export class Gait {
     this.raw = null;
   }
 }
+
+/** A walk state for `Gait.readState` to fill (e.g. once per frame, without allocating). */
+export function emptyGaitState(): GaitState {
+  return {
+    phase: 'standing', progress: 0, heading: 0, steps: 0, pending: 0, dropped: 0, walking: false, support: 'left',
+    head: [0, 0, 0], maxDip: 0, maxRailError: 0, rails: { left: [0, 0, 0], right: [0, 0, 0], direction: [0, 0, 1] },
+  };
+}

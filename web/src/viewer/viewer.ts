@@ -8,7 +8,7 @@
 
 import { Vector3 } from 'three';
 import type { Character, CharacterDocument } from '../character.js';
-import type { GaitState } from '../gait.js';
+import { emptyGaitState } from '../gait.js';
 import type { SolveOptions, SolveResult } from '../rig.js';
 import type { KeyAction } from '../controls/keys.js';
 import { SkeletonView } from '../render/skeleton-view.js';
@@ -25,8 +25,8 @@ import { KeyboardPosing } from './keyboard-posing.js';
 import { MetaballLook } from './metaball-look.js';
 import { SkinnedLook } from './skinned-look.js';
 import { animationGlb, type AnimationExportOptions } from './animation-export.js';
-import { loadRiggedGltf, type RiggedGltf } from '../gltf/load.js';
-import { importedCharacter, remapCharacter, type ImportedDocument } from '../gltf/imported-character.js';
+import type { RiggedGltf } from '../gltf/load.js';
+import { ImportedFile } from './imported-file.js';
 import type { HumanoidRoles } from '../gltf/humanoid.js';
 import { PointerPosing } from './pointer-posing.js';
 import { BuildMode } from './build-mode.js';
@@ -44,19 +44,9 @@ export type { FrameTimes } from './frame-times.js';
 export { characterUrl, fetchCharacter } from './character-loader.js';
 
 const MAX_JOINTS = 512;
-/** Imported characters far from a person's size are shown at this height (metres). */
-const FIT_HEIGHT = 1.2;
 
 const _head = new Vector3();
 const _v = new Vector3();
-
-/** A walk state for `Gait.readState` to fill each frame. */
-function gaitStateScratch(): GaitState {
-  return {
-    phase: 'standing', progress: 0, heading: 0, steps: 0, pending: 0, dropped: 0, walking: false, support: 'left',
-    head: [0, 0, 0], maxDip: 0, maxRailError: 0, rails: { left: [0, 0, 0], right: [0, 0, 0], direction: [0, 0, 1] },
-  };
-}
 
 export class Viewer {
   readonly stage: Stage;
@@ -78,6 +68,8 @@ export class Viewer {
   private framing = true;
   /** Keyboard posing ([ ] select, arrows and PageUp/PageDown move, Enter pins). */
   readonly keyPosing: KeyboardPosing;
+  /** An imported glTF's loading, clips and mapping. */
+  private readonly imported: ImportedFile;
   /** The metaball body, the look of characters from Skeg files. */
   private readonly metaballLook: MetaballLook;
   /** The current character's look: the metaball body, or an imported file's skinned meshes. */
@@ -91,7 +83,7 @@ export class Viewer {
   /** Undo / redo (session/viewer-history.ts): a step per drag, root change, reset, load, edit. */
   readonly history: ViewerHistory;
   /** Reused every frame (no allocation in the frame loop). */
-  private readonly walkState = gaitStateScratch();
+  private readonly walkState = emptyGaitState();
   private readonly solveOptions: SolveOptions = { maxSteps: DEFAULT_SETTINGS.solverSteps, tolerance: 1e-4, stepAngle: 0.1 };
   private headJoint = 0;
   private lastSteps = 0;
@@ -112,6 +104,7 @@ export class Viewer {
       },
     });
     this.keyPosing = new KeyboardPosing(this, this.posing, this.stage.camera, this.statusLine);
+    this.imported = new ImportedFile(this, { status: this.statusLine, posing: this.posing, history: this.history, look: () => this.look });
     this.keys = new KeyActions(this, this.cameraRig);
     // Skeg characters look like their metaball body; an imported glTF brings its own look.
     this.metaballLook = new MetaballLook(callbacks);
@@ -158,23 +151,11 @@ export class Viewer {
 
   /**
    * Shows a rigged glTF (the bytes of `fileName`) as the character: its skins become the rig,
-   * its meshes the look (see web/src/gltf/). On error (no skin, a broken file) the current
-   * character stays and the message names the file.
+   * its meshes the look (see web/src/gltf/, imported-file.ts). On error (no skin, a broken file)
+   * the current character stays and the message names the file.
    */
-  async loadGltf(bytes: ArrayBuffer, fileName: string): Promise<Character> {
-    let imported: RiggedGltf;
-    try {
-      imported = await loadRiggedGltf(bytes, fileName, { fitHeight: FIT_HEIGHT });
-    } catch (e) {
-      report(this.callbacks, e);
-      throw e;
-    }
-    const { document, summary } = importedCharacter(imported);
-    const look = new SkinnedLook(imported, this.callbacks);
-    const character = this.setCharacter(document, look);
-    this.statusLine.set(summary);
-    this.history.restart(`import ${fileName}`);
-    return character;
+  loadGltf(bytes: ArrayBuffer, fileName: string): Promise<Character> {
+    return this.imported.load(bytes, fileName);
   }
 
   /**
@@ -186,44 +167,22 @@ export class Viewer {
   }
 
   /** The clips of an imported glTF ([] for other characters), and the one playing or paused (or null). */
-  get clips(): readonly string[] {
-    return this.look instanceof SkinnedLook ? this.look.clipNames : [];
-  }
-  get clip(): { name: string; paused: boolean; time: number } | null {
-    return this.look instanceof SkinnedLook ? this.look.playing : null;
-  }
+  get clips(): readonly string[] { return this.imported.clips; }
+  get clip(): { name: string; paused: boolean; time: number } | null { return this.imported.clip; }
 
   /** Plays an imported file's clip (null stops it); `pause` holds its frame, to pose from. @throws Error for no such clip */
   playClip(name: string | null, pause = false): void {
-    const look = this.look;
-    if (!(look instanceof SkinnedLook)) throw new Error(`${this.requireCharacter().name} has no clips: only an imported glTF brings its own`);
-    if (name === null) {
-      look.stop();
-      return;
-    }
-    if (this.settings.mode !== 'interactive') this.applySettings({ mode: 'interactive' });
-    if (look.playing?.name !== name) {
-      this.posing.end();
-      this.posing.pins.clear();
-      look.play(name, this.requireCharacter());
-      this.posing.applyMobility();
-    }
-    look.pause(pause);
-    this.statusLine.set(`clip ${name}${pause ? ' (paused: drag a joint to pose from here)' : ''}`);
+    this.imported.playClip(name, pause);
   }
 
   /** An imported character's humanoid mapping (role → joint), or null; `setMapping` derives the walk again (remapCharacter, which throws for a joint it does not have). */
-  get mapping(): HumanoidRoles | null { return (this.character?.document as Partial<ImportedDocument> | undefined)?.gltf?.mapping ?? null; }
+  get mapping(): HumanoidRoles | null { return this.imported.mapping; }
   setMapping(roles: HumanoidRoles): void {
-    const { document, summary } = remapCharacter(this.requireCharacter().document as ImportedDocument, roles);
-    this.setCharacter(document, this.look);
-    this.statusLine.set(summary);
+    this.imported.setMapping(roles);
   }
 
   /** The rigged glTF the current character was imported from, or null. */
-  get importedGltf(): RiggedGltf | null {
-    return this.look instanceof SkinnedLook ? this.look.imported : null;
-  }
+  get importedGltf(): RiggedGltf | null { return this.imported.file; }
 
   /**
    * Replaces the character with one built from `doc` (object or JSON text), drawn by `look`

@@ -1,6 +1,6 @@
 // The compact toolbar: every action a keyboard gives, for fingers (phones, tablets) and
 // pointers without modifier keys: posing mode, one step, continuous walk, turn, next character,
-// help. Pins and the root are on a joint's long-press menu (joint-menu.ts). Used by the app and
+// undo and redo, help. Pins and the root are on a joint's long-press menu (joint-menu.ts). Used by the app and
 // the element; its styles are a string the owner adopts (document or shadow root).
 
 import type { ViewerSettings } from '../viewer/settings.js';
@@ -56,9 +56,11 @@ const BUTTONS: ButtonSpec[] = [
   { text: 'Pose', label: 'Pose: interactive mode (drag joints)', run: (h) => h.applySettings({ mode: h.settings.mode === 'walk' ? 'interactive' : 'walk' }), pressed: (s) => s.mode === 'interactive' },
   { text: 'Step', label: 'Step: one walk step', run: (h) => h.step() },
   { text: 'Go', label: 'Go: walk continuously', run: (h) => { walking(h); h.applySettings({ autoWalk: !h.settings.autoWalk }); }, pressed: (s) => s.mode === 'walk' && s.autoWalk },
-  { text: '↶', label: 'Turn left 15°', run: (h) => { walking(h); h.act('turnLeft'); } },
-  { text: '↷', label: 'Turn right 15°', run: (h) => { walking(h); h.act('turnRight'); } },
+  { text: '↰', label: 'Turn left 15°', run: (h) => { walking(h); h.act('turnLeft'); } },
+  { text: '↱', label: 'Turn right 15°', run: (h) => { walking(h); h.act('turnRight'); } },
   { text: 'Next', label: 'Next character', run: (_, o) => o.onNextCharacter() },
+  { text: '↶', label: 'Undo', run: (h) => h.act('undo') },
+  { text: '↷', label: 'Redo', run: (h) => h.act('redo') },
 ];
 const HELP: ButtonSpec = { text: '?', label: 'Help: keys and gestures', run: (_, o) => o.onHelp?.() };
 

@@ -82,9 +82,9 @@ impl std::fmt::Debug for Character {
 impl Character {
     /// The largest character file accepted, in bytes.
     pub const MAX_FILE_BYTES: usize = crate::limits::MAX_CHARACTER_BYTES;
-    /// Vertex capacity of the body mesh (36 bytes each).
+    /// Vertex capacity the body mesh may grow to (36 bytes each; it starts small).
     pub const MAX_VERTICES: usize = crate::limits::DEFAULT_MAX_VERTICES;
-    /// Triangle capacity of the body mesh (12 bytes each).
+    /// Triangle capacity the body mesh may grow to (12 bytes each).
     pub const MAX_TRIANGLES: usize = crate::limits::DEFAULT_MAX_TRIANGLES;
 
     /// Parses and validates a character file (a leading byte-order mark is ignored).
@@ -116,7 +116,7 @@ impl Character {
         };
         let mesh_settings = MeshSettings::new(doc.body.iso, resolution);
         mesh_settings.validate().map_err(|e| CharacterError::Mesh(e.into()))?;
-        let mesh = MeshBuffers::new(Self::MAX_VERTICES, Self::MAX_TRIANGLES).map_err(|e| CharacterError::Buffers(e.into()))?;
+        let mesh = MeshBuffers::growing(Self::MAX_VERTICES, Self::MAX_TRIANGLES).map_err(|e| CharacterError::Buffers(e.into()))?;
         let mut character = Character { name: doc.name, rig, field, binding, gait, mesh_settings, mesher: Mesher::new(), mesh };
         character.place_body();
         Ok(character)

@@ -1,9 +1,9 @@
 //! `MeshBuffers`: the reusable output of the mesher (positions, normals, colours, indices),
-//! allocated once to a documented capacity.
+//! allocated to a documented capacity, either fixed or growing by doubling up to a limit.
 
 use super::error::MeshError;
 
-/// Caller-owned output buffers, sized once and reused every frame.
+/// Caller-owned output buffers, reused every frame.
 ///
 /// Capacity: `max_vertices` vertices (3 f32 each in `positions`, `normals`, `colors`: 36 bytes
 /// per vertex) and `max_triangles` triangles (3 u32 each: 12 bytes). The slices always have
@@ -11,6 +11,12 @@ use super::error::MeshError;
 /// `triangle_count()` triangles are valid. When a mesh does not fit, the mesher stops at the
 /// last complete cell and sets [`MeshBuffers::overflow`]: the output is a valid (partial)
 /// mesh, never corrupt indices.
+///
+/// Buffers made by [`MeshBuffers::growing`] start small and double (both capacities) on
+/// [`MeshBuffers::grow`] up to their limit; `Mesher::polygonize` grows and runs the frame
+/// again when it overflowed, so a body pays for the mesh it makes, not for the limit, and
+/// the hot loop keeps its one capacity test per vertex (no reservation inside it). Once
+/// grown, a steady body allocates nothing.
 ///
 /// A mesh made in parts (see [`crate::mesh::Mesher::begin`]) lies in up to [`MAX_PARTS`]
 /// ranges: part p owns vertices and triangles from [`MeshBuffers::part`]`(p)`, 1/n of the
@@ -26,7 +32,13 @@ pub struct MeshBuffers {
     pub(crate) overflow: bool,
     pub(crate) parts: [PartRange; MAX_PARTS],
     pub(crate) part_count: usize,
+    /// The capacities `grow` may reach (equal to the capacities for fixed buffers).
+    limit_vertices: usize,
+    limit_triangles: usize,
 }
+
+/// Capacities growing buffers start with (vertices; twice as many triangles): 147 KB + 98 KB.
+pub const INITIAL_VERTICES: usize = 1 << 12;
 
 /// Most parts a mesh is made in (threads).
 pub const MAX_PARTS: usize = 4;
@@ -86,22 +98,88 @@ impl MeshBuffers {
     /// # Errors
     /// A capacity of 0 or above [`MeshBuffers::MAX_CAPACITY`].
     pub fn new(max_vertices: usize, max_triangles: usize) -> Result<MeshBuffers, MeshError> {
+        Self::check(max_vertices, max_triangles)?;
+        Ok(Self::sized(max_vertices, max_triangles, max_vertices, max_triangles))
+    }
+
+    /// Buffers that start at [`INITIAL_VERTICES`] vertices and twice as many triangles (or
+    /// the limits, when smaller) and grow by doubling, on [`MeshBuffers::grow`], up to
+    /// `max_vertices` and `max_triangles`.
+    ///
+    /// # Errors
+    /// As [`MeshBuffers::new`].
+    pub fn growing(max_vertices: usize, max_triangles: usize) -> Result<MeshBuffers, MeshError> {
+        Self::check(max_vertices, max_triangles)?;
+        Ok(Self::sized(INITIAL_VERTICES.min(max_vertices), (2 * INITIAL_VERTICES).min(max_triangles), max_vertices, max_triangles))
+    }
+
+    fn check(max_vertices: usize, max_triangles: usize) -> Result<(), MeshError> {
         for (what, n) in [("vertex", max_vertices), ("triangle", max_triangles)] {
             if n == 0 || n > Self::MAX_CAPACITY {
                 return Err(MeshError::Capacity { what, max: Self::MAX_CAPACITY, got: n });
             }
         }
-        Ok(MeshBuffers {
-            positions: vec![0.0; 3 * max_vertices],
-            normals: vec![0.0; 3 * max_vertices],
-            colors: vec![0.0; 3 * max_vertices],
-            indices: vec![0; 3 * max_triangles],
+        Ok(())
+    }
+
+    fn sized(vertices: usize, triangles: usize, limit_vertices: usize, limit_triangles: usize) -> MeshBuffers {
+        MeshBuffers {
+            positions: vec![0.0; 3 * vertices],
+            normals: vec![0.0; 3 * vertices],
+            colors: vec![0.0; 3 * vertices],
+            indices: vec![0; 3 * triangles],
             vertex_count: 0,
             triangle_count: 0,
             overflow: false,
             parts: [PartRange::default(); MAX_PARTS],
             part_count: 1,
-        })
+            limit_vertices,
+            limit_triangles,
+        }
+    }
+
+    /// After a mesh that overflowed: doubles both capacities (each at most its limit); the
+    /// partial mesh stays valid where it was. False, and nothing changed, when the mesh
+    /// fitted or the buffers are at their limits: the overflow then stands.
+    pub fn grow(&mut self) -> bool {
+        if !self.overflow {
+            return false;
+        }
+        let v = (2 * self.max_vertices()).min(self.limit_vertices);
+        let t = (2 * self.max_triangles()).min(self.limit_triangles);
+        self.reserve(v, t)
+    }
+
+    /// Makes room for at least `vertices` and `triangles` (each at most its limit; never
+    /// shrinks; the mesh made stays). True when a capacity changed.
+    pub fn reserve(&mut self, vertices: usize, triangles: usize) -> bool {
+        let v = vertices.min(self.limit_vertices).max(self.max_vertices());
+        let t = triangles.min(self.limit_triangles).max(self.max_triangles());
+        if v == self.max_vertices() && t == self.max_triangles() {
+            return false;
+        }
+        for b in [&mut self.positions, &mut self.normals, &mut self.colors] {
+            b.reserve_exact(3 * v - b.len());
+            b.resize(3 * v, 0.0);
+        }
+        self.indices.reserve_exact(3 * t - self.indices.len());
+        self.indices.resize(3 * t, 0);
+        true
+    }
+
+    /// The vertex capacity [`MeshBuffers::grow`] may reach.
+    pub fn limit_vertices(&self) -> usize {
+        self.limit_vertices
+    }
+
+    /// The triangle capacity [`MeshBuffers::grow`] may reach.
+    pub fn limit_triangles(&self) -> usize {
+        self.limit_triangles
+    }
+
+    /// Bytes held by the four buffers (their capacity, not the mesh made).
+    pub fn bytes(&self) -> usize {
+        4 * (self.positions.capacity() + self.normals.capacity() + self.colors.capacity() + self.indices.capacity())
     }
 
     /// Empties the mesh (keeps the allocation).
@@ -157,10 +235,12 @@ impl MeshBuffers {
         self.parts[p]
     }
 
+    /// The vertex capacity now (it grows with [`MeshBuffers::grow`]).
     pub fn max_vertices(&self) -> usize {
         self.positions.len() / 3
     }
 
+    /// The triangle capacity now.
     pub fn max_triangles(&self) -> usize {
         self.indices.len() / 3
     }

@@ -127,12 +127,20 @@ impl Mesher {
     /// # Errors
     /// Invalid settings, or a grid larger than [`super::MAX_CELLS_PER_AXIS`] along an axis
     /// (use a larger cell size). `out` is then empty.
+    /// Growing buffers (see [`MeshBuffers::growing`]) that overflow are doubled and the
+    /// frame runs again, until it fits or the buffers reach their limit: the mesh is the one
+    /// buffers of the limit's size would hold.
     pub fn polygonize(&mut self, field: &Field, settings: &MeshSettings, out: &mut MeshBuffers) -> Result<MeshStats, MeshError> {
-        self.begin(field, settings, out, 1)?;
-        for job in self.jobs(field, out) {
-            job.run();
+        loop {
+            self.begin(field, settings, out, 1)?;
+            for job in self.jobs(field, out) {
+                job.run();
+            }
+            let stats = self.finish(out);
+            if !out.grow() {
+                return Ok(stats);
+            }
         }
-        Ok(self.finish(out))
     }
 
     /// Plans a frame to be made in up to `parts` (1 ..= [`MAX_PARTS`]) slabs: resets `out`,
@@ -145,6 +153,12 @@ impl Mesher {
     /// # Errors
     /// As [`Mesher::polygonize`]; `out` is then empty.
     pub fn begin(&mut self, field: &Field, settings: &MeshSettings, out: &mut MeshBuffers, parts: usize) -> Result<usize, MeshError> {
+        if parts > 1 {
+            // Each slab gets 1/n of the buffers and slabs are only about equal: growing
+            // buffers keep 50 % headroom over the last frame, so parts rarely overflow.
+            let (v, t) = (out.vertex_count(), out.triangle_count());
+            out.reserve(v + v / 2, t + t / 2);
+        }
         out.reset();
         let frame = &mut self.frame;
         frame.plan = None;

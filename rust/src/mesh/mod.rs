@@ -36,7 +36,7 @@ mod vertices;
 
 /// The 4-lane type the evaluators are written against (it lives with the field's kernels).
 pub use crate::field::lanes;
-pub use buffers::{MeshBuffers, PartRange, MAX_PARTS};
+pub use buffers::{MeshBuffers, PartRange, INITIAL_VERTICES, MAX_PARTS};
 pub use error::MeshError;
 pub use mesher::{Job, Mesher};
 

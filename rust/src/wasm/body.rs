@@ -1,6 +1,7 @@
 //! `RawBody`: the metaball body for JavaScript (web/src/body.ts). It owns the field, the
-//! optional rig binding, the mesher's scratch and the output buffers (allocated once at
-//! construction); JS reads positions, normals, colours and indices through views.
+//! optional rig binding, the mesher's scratch and the output buffers (small at construction,
+//! doubled when a mesh overflows, up to the limits given); JS reads positions, normals,
+//! colours and indices through views (rebuilt when the buffers move).
 //!
 //! Per frame: write the pose into the pose buffers (or call `place` with arrays), then
 //! `polygonize`; both allocate nothing once warm.
@@ -47,7 +48,7 @@ impl RawBody {
             pose_positions: Vec::new(),
             pose_rotations: Vec::new(),
             mesher: Mesher::new(),
-            out: MeshBuffers::new(mv, mt).map_err(to_js)?,
+            out: MeshBuffers::growing(mv, mt).map_err(to_js)?,
             iso: 0.5,
             cell_size: None,
             resolution: 64,
@@ -92,8 +93,9 @@ impl RawBody {
 
 #[wasm_bindgen]
 impl RawBody {
-    /// An empty body with one group ("default") and room for `max_vertices` vertices and
-    /// `max_triangles` triangles (0: the defaults of `crate::limits`, 131 072 and 262 144).
+    /// An empty body with one group ("default") whose buffers grow up to `max_vertices`
+    /// vertices and `max_triangles` triangles (0: the defaults of `crate::limits`, 131 072
+    /// and 262 144); they start at 4 096 and 8 192 (or the limits, when smaller).
     ///
     /// # Errors
     /// A capacity above 16 777 216.
@@ -325,14 +327,34 @@ impl RawBody {
         self.out.overflow()
     }
 
+    /// The vertex capacity now (the views' length / 3); it doubles when a mesh overflows.
     #[wasm_bindgen(getter, js_name = maxVertices)]
     pub fn max_vertices(&self) -> u32 {
         self.out.max_vertices() as u32
     }
 
+    /// The triangle capacity now (the index view's length / 3).
     #[wasm_bindgen(getter, js_name = maxTriangles)]
     pub fn max_triangles(&self) -> u32 {
         self.out.max_triangles() as u32
+    }
+
+    /// The vertex capacity the buffers may grow to (the constructor's `max_vertices`).
+    #[wasm_bindgen(getter, js_name = vertexLimit)]
+    pub fn vertex_limit(&self) -> u32 {
+        self.out.limit_vertices() as u32
+    }
+
+    /// The triangle capacity the buffers may grow to.
+    #[wasm_bindgen(getter, js_name = triangleLimit)]
+    pub fn triangle_limit(&self) -> u32 {
+        self.out.limit_triangles() as u32
+    }
+
+    /// Bytes held by the mesh buffers now (positions, normals, colours, indices).
+    #[wasm_bindgen(getter, js_name = bufferBytes)]
+    pub fn buffer_bytes(&self) -> u32 {
+        self.out.bytes() as u32
     }
 
     /// The default iso value (document or 0.5).

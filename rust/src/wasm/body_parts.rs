@@ -72,7 +72,8 @@ impl RawBody {
     }
 
     /// Ends a frame started by `polygonizeBegin` once every part has run: welds the slabs
-    /// and returns the triangle count.
+    /// and returns the triangle count. A frame that overflowed grows the buffers (up to their
+    /// limits) and stays cut short: run it again for the whole mesh.
     ///
     /// # Errors
     /// No frame started, or a part that has not run.
@@ -87,6 +88,9 @@ impl RawBody {
         }
         self.started = false;
         self.stats = self.mesher.finish(&mut self.out);
+        // Growing buffers double for the next frame; this one stays cut short (`overflow`):
+        // the caller runs it again when `maxVertices` or `maxTriangles` changed.
+        self.out.grow();
         Ok(self.stats.triangles as u32)
     }
 

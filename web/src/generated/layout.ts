@@ -138,8 +138,8 @@ export const SOLVE_STATUS = {
 export const LIMITS = {
   /** The largest character file accepted, in bytes of JSON text (8 MiB). */
   MAX_CHARACTER_BYTES: 8388608,
-  /** Vertex capacity of a body's mesh unless asked otherwise: 131 072 (36 bytes each, 4.5 MiB). */
+  /** Vertex capacity a body's mesh may grow to unless asked otherwise: 131 072 (36 bytes each, 4.5 MiB). */
   DEFAULT_MAX_VERTICES: 131072,
-  /** Triangle capacity of a body's mesh unless asked otherwise: 262 144 (12 bytes each, 3 MiB). */
+  /** Triangle capacity a body's mesh may grow to unless asked otherwise: 262 144 (12 bytes each, 3 MiB). */
   DEFAULT_MAX_TRIANGLES: 262144,
 } as const;

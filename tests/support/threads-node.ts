@@ -27,6 +27,7 @@ export interface ThreadedRawBody {
   normalsPtr(): number;
   readonly maxVertices: number;
   readonly maxTriangles: number;
+  readonly overflow: boolean;
   free(): void;
 }
 
@@ -121,6 +122,16 @@ export class MeshPool {
    * slabs until none is left.
    */
   mesh(body: ThreadedRawBody, iso: number, cellSize: number, resolution: number): number {
+    // A frame that overflowed grew the buffers (polygonizeFinish): run it again, as the
+    // one-thread polygonize does, until it fits or the buffers stop growing.
+    for (;;) {
+      const capacity = body.maxVertices + body.maxTriangles;
+      const triangles = this.meshOnce(body, iso, cellSize, resolution);
+      if (!body.overflow || body.maxVertices + body.maxTriangles === capacity) return triangles;
+    }
+  }
+
+  private meshOnce(body: ThreadedRawBody, iso: number, cellSize: number, resolution: number): number {
     const ctrl = this.ctrl;
     const k = this.workers.length;
     const seq: number[] = [];

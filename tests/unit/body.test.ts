@@ -93,16 +93,26 @@ describe('Body through WASM', () => {
 
   it('returns full-capacity views that are reused across frames', () => {
     const body = new Body({ maxVertices: 20_000, maxTriangles: 40_000 });
-    expect(body.positions().length).toBe(60_000);
-    expect(body.indices().length).toBe(120_000);
+    // The buffers start at 4096 vertices and 8192 triangles: the views are that long.
+    expect(body.positions().length).toBe(3 * 4096);
+    expect(body.indices().length).toBe(3 * 8192);
+    const frames = (check: boolean) => {
+      for (let f = 0; f < 5; f++) {
+        body.clear();
+        body.addBall(Math.sin(f), 0, 0, 1, { radius: 0.5 });
+        body.addBall(0, 0.3, 0, 1, { radius: 0.4, kernel: 'inverseSquare' });
+        body.polygonize({ resolution: 48 });
+        if (check) expect(topology(body).badEdges).toBe(0);
+      }
+    };
+    frames(false);
+    // Grown to fit the largest of these frames: the views follow the buffers' capacity.
+    expect(body.maxVertices).toBeGreaterThan(4096);
+    expect(body.maxVertices).toBeLessThanOrEqual(20_000);
+    expect(body.positions().length).toBe(3 * body.maxVertices);
+    expect(body.indices().length).toBe(3 * body.maxTriangles);
     const first = body.positions();
-    for (let f = 0; f < 5; f++) {
-      body.clear();
-      body.addBall(Math.sin(f), 0, 0, 1, { radius: 0.5 });
-      body.addBall(0, 0.3, 0, 1, { radius: 0.4, kernel: 'inverseSquare' });
-      body.polygonize({ resolution: 48 });
-      expect(topology(body).badEdges).toBe(0);
-    }
+    frames(true);
     expect(body.positions()).toBe(first);
     body.dispose();
   });

@@ -62,11 +62,12 @@ describe('the module reports the layouts TypeScript reads', () => {
   });
 
   it('the shared limits: default capacities and the file size', () => {
-    const raw = new RawBody(0, 0); // 0: the Rust side's defaults
-    expect([raw.maxVertices, raw.maxTriangles]).toEqual([LIMITS.DEFAULT_MAX_VERTICES, LIMITS.DEFAULT_MAX_TRIANGLES]);
+    const raw = new RawBody(0, 0); // 0: the Rust side's defaults, the limits the buffers grow to
+    expect([raw.vertexLimit, raw.triangleLimit]).toEqual([LIMITS.DEFAULT_MAX_VERTICES, LIMITS.DEFAULT_MAX_TRIANGLES]);
+    expect([raw.maxVertices, raw.maxTriangles]).toEqual([4096, 8192]); // they start small
     raw.free();
     const body = new Body();
-    expect([body.maxVertices, body.maxTriangles]).toEqual([131_072, 262_144]);
+    expect(body.limits).toEqual({ vertices: 131_072, triangles: 262_144 });
     body.dispose();
     expect(MAX_CHARACTER_BYTES).toBe(8 << 20);
     const big = `{"name": "x", "pad": "${' '.repeat(LIMITS.MAX_CHARACTER_BYTES)}"}`;

@@ -73,7 +73,8 @@ describe('soak through WASM', () => {
         maxRadius = Math.max(maxRadius, Math.hypot(head[0], head[2]));
         if (!p.every(Number.isFinite)) throw new Error(`press ${n}: a joint position is not finite`);
       }
-      if (n % 1000 === 0) c.polygonize();
+      // Meshed from the first press: the mesh buffers grow to the body's size then, as in a viewer.
+      if (n % 1000 === 0 || n === 1) c.polygonize();
       if (n === 200) bytesAfterWarmUp = wasmMemory().buffer.byteLength;
     }
     const s = c.state()!;
@@ -156,8 +157,9 @@ describe('soak through WASM', () => {
     }
     c?.dispose();
     console.log(`character switches: WASM memory after 100, 200, … 600: ${bytes.join(', ')} bytes`);
-    // The allocator settles within a few hundred builds (fragmentation around the 7.5 MB of
-    // mesh buffers per character; measured flat from 300 to 1 500 builds), then no growth.
+    // The allocator settles within a few hundred builds (fragmentation around each
+    // character's mesh buffers, which grow from 4096 vertices as it meshes; measured flat from
+    // 300 to 1 500 builds with the old fixed 7.5 MB), then no growth.
     expect(bytes.slice(2)).toEqual([bytes[2], bytes[2], bytes[2], bytes[2]]);
   });
 });

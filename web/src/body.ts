@@ -1,6 +1,7 @@
 // The metaball body: sources (balls, capsules) in blend groups, polygonised in WASM by sparse
-// marching cubes into buffers allocated once; positions, normals, colours and indices are
-// read as views over WASM memory (no copy).
+// marching cubes into buffers that start small and double when a mesh does not fit (up to
+// the limits); positions, normals, colours and indices are read as views over WASM memory
+// (no copy; rebuilt when the buffers move).
 
 import { RawBody } from '../../rust/pkg/skeg.js';
 import { GRID_STATS, LIMITS } from './generated/layout.js';
@@ -15,9 +16,9 @@ const KERNEL_CODES: Record<KernelName, number> = { polynomial: 0, inverseSquare:
 export type ColorLike = string | readonly [number, number, number];
 
 export interface BodyOptions {
-  /** Vertex capacity (default `LIMITS.DEFAULT_MAX_VERTICES`, 131 072; 36 bytes each). */
+  /** Vertex capacity the buffers may grow to (default `LIMITS.DEFAULT_MAX_VERTICES`, 131 072; 36 bytes each; they start at 4 096). */
   maxVertices?: number;
-  /** Triangle capacity (default `LIMITS.DEFAULT_MAX_TRIANGLES`, 262 144; 12 bytes each). */
+  /** Triangle capacity the buffers may grow to (default `LIMITS.DEFAULT_MAX_TRIANGLES`, 262 144; 12 bytes each; they start at 8 192). */
   maxTriangles?: number;
 }
 
@@ -268,12 +269,25 @@ export class Body {
     return this.live().overflow;
   }
 
+  /** The vertex capacity now (the views hold 3 × this); it doubles when a mesh does not fit. */
   get maxVertices(): number {
     return this.live().maxVertices;
   }
 
+  /** The triangle capacity now. */
   get maxTriangles(): number {
     return this.live().maxTriangles;
+  }
+
+  /** The capacities the buffers may grow to (the options' `maxVertices`, `maxTriangles`). */
+  get limits(): { vertices: number; triangles: number } {
+    const r = this.live();
+    return { vertices: r.vertexLimit, triangles: r.triangleLimit };
+  }
+
+  /** Bytes of WASM memory held by the mesh buffers now. */
+  get bufferBytes(): number {
+    return this.live().bufferBytes;
   }
 
   get sourceCount(): number {

@@ -1,12 +1,16 @@
-// <skeg-viewer>: the viewer as a custom element for any page. Sized by its box, paused when
-// off-screen, keys only while focused (two viewers never both walk), DOM events for steps,
-// drags and errors, and everything (WASM objects, WebGL context, listeners) released on
-// disconnect. Styles are constructed stylesheets, so a strict CSP needs no 'unsafe-inline'.
+// <skeg-viewer>: the viewer as a custom element for any page. Sized by its box, started near
+// the viewport (loading="lazy", with a poster or placeholder until then), drawn by the page's
+// one shared renderer (any number of viewers), paused when off-screen, keys only while
+// focused (two viewers never both walk), DOM events for steps, drags and errors, and
+// everything (WASM objects, GPU resources, listeners) released on disconnect. Styles are
+// constructed stylesheets, so a strict CSP needs no 'unsafe-inline'.
 
 import { init, isReady, wasmMemory } from './wasm.js';
 import { Viewer } from './viewer/viewer.js';
 import type { ViewerMode, ViewerSettings } from './viewer/settings.js';
 import type { Character } from './character.js';
+import { LazyStart, loadingMode } from './element/lazy-start.js';
+import { Placeholder, PLACEHOLDER_STYLE } from './element/placeholder.js';
 
 const STYLE = `
 :host { display: block; position: relative; width: 400px; height: 320px; contain: content; outline: none; overflow: hidden; border-radius: inherit; }
@@ -17,7 +21,7 @@ const STYLE = `
 .status { position: absolute; left: 8px; bottom: 6px; font: 12px/1.3 system-ui, sans-serif; color: #e8ecf3; text-shadow: 0 1px 2px #000b; pointer-events: none; opacity: 0.85; }
 .error { position: absolute; left: 8px; right: 8px; top: 8px; padding: 6px 9px; border-radius: 6px; background: #5a1d24e6; color: #ffe3e3; font: 12px/1.35 system-ui, sans-serif; }
 .error[hidden], .status[hidden] { display: none; }
-`;
+${PLACEHOLDER_STYLE}`;
 
 let sheet: CSSStyleSheet | null = null;
 function styleSheet(): CSSStyleSheet {
@@ -55,7 +59,7 @@ const ElementBase = (typeof HTMLElement === 'undefined' ? class {} : HTMLElement
  * background="#fff">`. See README, "Embedding".
  */
 export class SkegViewerElement extends ElementBase {
-  static readonly observedAttributes = ['character', 'src', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background'];
+  static readonly observedAttributes = ['character', 'src', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background', 'loading', 'poster'];
 
   private viewer: Viewer | null = null;
   private readonly root: ShadowRoot;
@@ -66,6 +70,8 @@ export class SkegViewerElement extends ElementBase {
   private visible = true;
   private loading: Promise<void> = Promise.resolve();
   private generation = 0;
+  private readonly placeholder = new Placeholder();
+  private starter: LazyStart | null = null;
 
   constructor() {
     super();
@@ -79,7 +85,7 @@ export class SkegViewerElement extends ElementBase {
     this.errorEl.className = 'error';
     this.errorEl.setAttribute('role', 'alert');
     this.errorEl.hidden = true;
-    this.root.append(this.stageEl, this.statusEl, this.errorEl);
+    this.root.append(this.stageEl, this.placeholder.element, this.statusEl, this.errorEl);
   }
 
   /** Bytes of the shared WASM memory (0 before it loads): for leak checks and diagnostics. */
@@ -97,7 +103,20 @@ export class SkegViewerElement extends ElementBase {
     return this.viewer?.character ?? null;
   }
 
-  /** Resolves when the current character load has finished (successfully or not). */
+  /** True once the viewer has started (a lazy one: when it came near the viewport). */
+  get started(): boolean {
+    return this.starter?.done ?? false;
+  }
+
+  /** True while the WebGL context is lost (the canvas keeps its last frame until it is restored). */
+  get contextLost(): boolean {
+    return this.viewer?.stage.surface.contextLost ?? false;
+  }
+
+  /**
+   * Resolves when the current character load has finished (successfully or not); for a lazy
+   * viewer not started yet, once it has started and loaded.
+   */
   get ready(): Promise<void> {
     return this.loading;
   }
@@ -115,7 +134,17 @@ export class SkegViewerElement extends ElementBase {
       if (this.viewer) this.viewer.paused = !this.visible;
     });
     this.visibility.observe(this);
-    this.loading = init()
+    this.placeholder.show(this.getAttribute('poster'), this.getAttribute('character'), this.getAttribute('src'));
+    const mode = loadingMode(this.getAttribute('loading'));
+    if (mode === null) this.showError(`loading must be "lazy" or "eager", got "${this.getAttribute('loading')}"`);
+    let started!: () => void;
+    this.loading = new Promise<void>((resolve) => (started = resolve)).then(() => this.start(generation));
+    this.starter = new LazyStart(this, mode ?? 'lazy', started);
+  }
+
+  /** Loads WASM (once per page) and makes the viewer (`connectedCallback`, when near the viewport). */
+  private start(generation: number): Promise<void> {
+    return init()
       .then(() => {
         if (generation !== this.generation || !this.isConnected) return;
         this.viewer = new Viewer(this.stageEl, this.settingsFromAttributes(), {
@@ -123,7 +152,7 @@ export class SkegViewerElement extends ElementBase {
           onDrag: (joint, target) => this.emit<SkegDragDetail>('skeg-drag', { joint, target }),
           onError: (message) => this.showError(message),
           onStatus: (text) => (this.statusEl.textContent = text),
-        }, this.getAttribute('background') ?? undefined);
+        }, this.getAttribute('background') ?? undefined, { shared: true });
         this.applyControls();
         this.viewer.paused = !this.visible;
         this.viewer.start();
@@ -140,11 +169,15 @@ export class SkegViewerElement extends ElementBase {
     this.removeEventListener('pointerdown', this.onPointerDown);
     this.visibility?.disconnect();
     this.visibility = null;
+    this.starter?.dispose();
+    this.starter = null;
     this.viewer?.dispose();
     this.viewer = null;
   }
 
   attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+    if (name === 'loading' && loadingMode(value) === 'eager') this.starter?.now();
+    if (name === 'poster' && this.placeholder.shown) this.placeholder.show(value, this.getAttribute('character'), this.getAttribute('src'));
     const v = this.viewer;
     if (!v || old === value) return;
     switch (name) {
@@ -239,6 +272,9 @@ export class SkegViewerElement extends ElementBase {
       })
       .catch(() => {
         /* reported through onError → skeg-error; the previous character stays */
+      })
+      .finally(() => {
+        if (generation === this.generation) this.placeholder.hide();
       });
     this.loading = load;
     await load;

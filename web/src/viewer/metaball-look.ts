@@ -1,6 +1,7 @@
 // The metaball look: the character's body polygonised by WASM each frame and copied into a
-// fixed-capacity, vertex-coloured mesh sized once per character (DynamicMesh). A failed frame
-// keeps the last good mesh and is reported once per new message.
+// vertex-coloured mesh (DynamicMesh) that starts at the body's buffers' size and grows with
+// them, up to the body's limits. A failed frame keeps the last good mesh and is reported once
+// per new message.
 
 import { Group, Mesh, MeshStandardMaterial } from 'three';
 import type { Character } from '../character.js';
@@ -24,15 +25,14 @@ export class MetaballLook implements CharacterLook {
     this.errors = new FrameErrors(callbacks);
   }
 
-  /** Sizes the mesh for the character's body (kept when the capacity is the same). */
+  /** Sizes the mesh for the character's body (kept, with its growth, when the limits are the same). */
   attach(character: Character): void {
-    const v = character.body.maxVertices;
-    const t = character.body.maxTriangles;
+    const body = character.body;
+    const { vertices: v, triangles: t } = body.limits;
     if (this.mesh && this.mesh.maxVertices === v && this.mesh.maxTriangles === t) return;
     if (this.meshObject) this.object.remove(this.meshObject);
     this.mesh?.dispose();
-    this.mesh = new DynamicMesh(v, t);
-    this.mesh.geometry.setAttribute('color', this.mesh.colorAttribute());
+    this.mesh = new DynamicMesh(v, t, body.maxVertices, body.maxTriangles, true);
     this.meshObject = new Mesh(this.mesh.geometry, this.material);
     this.meshObject.castShadow = true;
     this.meshObject.receiveShadow = true;
@@ -59,6 +59,11 @@ export class MetaballLook implements CharacterLook {
       this.errors.fail(`${errorMessage(e)}; the viewer keeps the last good frame`);
       return 0;
     }
+  }
+
+  /** The mesh's attributes (null before a character): their capacity and bytes. */
+  get dynamicMesh(): DynamicMesh | null {
+    return this.mesh;
   }
 
   dispose(): void {

@@ -1,20 +1,28 @@
-// The three.js stage of a viewer: renderer, scene, camera, soft lights with a shadowed floor,
-// OrbitControls, and a canvas that follows its container's size (ResizeObserver).
+// The three.js stage of a viewer: scene, camera, soft lights with a shadowed floor,
+// OrbitControls, and a canvas that follows its container's size (ResizeObserver). It draws
+// through a RenderSurface: its own WebGL canvas (the app), or a 2D canvas fed by the page's
+// shared renderer (`shared`: embedded viewers, any number of them on a page).
 
 import {
-  ACESFilmicToneMapping, Color, DirectionalLight, Fog, GridHelper, HemisphereLight, LineBasicMaterial, Mesh, MeshStandardMaterial,
-  PCFShadowMap, PerspectiveCamera, PlaneGeometry, Scene, SRGBColorSpace, WebGLRenderer,
+  Color, DirectionalLight, Fog, GridHelper, HemisphereLight, LineBasicMaterial, Mesh, MeshStandardMaterial,
+  PerspectiveCamera, PlaneGeometry, Scene, type WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { SharedSurface } from '../render/shared-renderer.js';
+import { OwnSurface, type RenderSurface } from '../render/surface.js';
 
 export interface StageOptions {
   background?: string;
   shadows?: boolean;
+  /** Draw with the page's one shared renderer (no WebGL context of its own). */
+  shared?: boolean;
+  /** Told when the WebGL context is lost (true) and restored (false). */
+  onContextChange?: (lost: boolean) => void;
 }
 
-/** Everything drawn around the character; `dispose()` releases the WebGL context. */
+/** Everything drawn around the character; `dispose()` releases its GPU resources (and its own context). */
 export class Stage {
-  readonly renderer: WebGLRenderer;
+  readonly surface: RenderSurface;
   readonly scene = new Scene();
   readonly camera = new PerspectiveCamera(40, 1, 0.02, 200);
   readonly controls: OrbitControls;
@@ -24,16 +32,10 @@ export class Stage {
   private readonly observer: ResizeObserver;
 
   constructor(readonly container: HTMLElement, options: StageOptions = {}) {
-    this.renderer = new WebGLRenderer({ antialias: true, preserveDrawingBuffer: true, powerPreference: 'high-performance' });
-    this.renderer.setPixelRatio(Math.min(globalThis.devicePixelRatio ?? 1, 2));
-    this.renderer.outputColorSpace = SRGBColorSpace;
-    this.renderer.toneMapping = ACESFilmicToneMapping;
-    this.renderer.toneMappingExposure = 1.05;
-    this.renderer.shadowMap.enabled = options.shadows ?? true;
-    // three r186 removed PCFSoftShadowMap (it fell back to this with a warning); PCF now
-    // samples a rotated Vogel disk, as soft as the old soft type was.
-    this.renderer.shadowMap.type = PCFShadowMap;
-    const canvas = this.renderer.domElement;
+    this.surface = options.shared ? new SharedSurface() : new OwnSurface();
+    this.surface.onContextChange = options.onContextChange ?? null;
+    this.sun.castShadow = options.shadows ?? true;
+    const canvas = this.surface.canvas;
     canvas.style.display = 'block';
     canvas.style.width = '100%';
     canvas.style.height = '100%';
@@ -54,7 +56,6 @@ export class Stage {
 
     this.scene.add(new HemisphereLight(0xdfe8ff, 0x3a3128, 1.15));
     this.sun.position.set(2.5, 4.5, 2.0);
-    this.sun.castShadow = true;
     this.sun.shadow.mapSize.set(1024, 1024);
     this.sun.shadow.camera.left = -2;
     this.sun.shadow.camera.right = 2;
@@ -98,7 +99,7 @@ export class Stage {
   resize(): void {
     const w = Math.max(1, this.container.clientWidth);
     const h = Math.max(1, this.container.clientHeight);
-    this.renderer.setSize(w, h, false);
+    this.surface.setSize(w, h);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
   }
@@ -109,9 +110,19 @@ export class Stage {
     this.sun.target.position.set(x, 0, z);
   }
 
+  /** The renderer that draws this stage (the page's shared one for a shared stage). */
+  get renderer(): WebGLRenderer {
+    return this.surface.renderer;
+  }
+
+  /** The canvas on the page. */
+  get canvas(): HTMLCanvasElement {
+    return this.surface.canvas;
+  }
+
   render(): void {
     this.controls.update();
-    this.renderer.render(this.scene, this.camera);
+    this.surface.render(this.scene, this.camera);
   }
 
   dispose(): void {
@@ -120,8 +131,8 @@ export class Stage {
     this.floor.geometry.dispose();
     (this.floor.material as MeshStandardMaterial).dispose();
     this.grid.dispose();
-    this.renderer.dispose();
-    this.renderer.forceContextLoss();
-    this.renderer.domElement.remove();
+    this.sun.dispose(); // its shadow map, which a shared renderer would otherwise keep
+    this.surface.dispose();
+    this.surface.canvas.remove();
   }
 }

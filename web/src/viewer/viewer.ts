@@ -28,7 +28,7 @@ import { loadRiggedGltf, type RiggedGltf } from '../gltf/load.js';
 import { importedCharacter } from '../gltf/imported-character.js';
 import { PointerPosing } from './pointer-posing.js';
 import { DEFAULT_SETTINGS, type ViewerMode, type ViewerSettings } from './settings.js';
-import { Stage } from './stage.js';
+import { Stage, type StageOptions } from './stage.js';
 import { StatusLine } from './status-line.js';
 import { WalkRails } from './walk-rails.js';
 
@@ -86,9 +86,9 @@ export class Viewer {
   private lastSteps = 0;
   private disposed = false;
 
-  constructor(container: HTMLElement, settings: Partial<ViewerSettings> = {}, readonly callbacks: ViewerCallbacks = {}, background?: string) {
+  constructor(container: HTMLElement, settings: Partial<ViewerSettings> = {}, readonly callbacks: ViewerCallbacks = {}, background?: string, stage: StageOptions = {}) {
     this.settings = { ...DEFAULT_SETTINGS, ...settings };
-    this.stage = new Stage(container, { background });
+    this.stage = new Stage(container, { ...stage, background });
     this.loader = new CharacterLoader(callbacks);
     this.statusLine = new StatusLine(callbacks);
     this.cameraRig = new CameraRig(this.stage);
@@ -103,7 +103,7 @@ export class Viewer {
 
   /** The canvas (focusable: keys go to it when the owner wires them). */
   get canvas(): HTMLCanvasElement {
-    return this.stage.renderer.domElement;
+    return this.stage.canvas;
   }
 
   /** The status line's text. */
@@ -411,14 +411,14 @@ export class Viewer {
 
   /** Runs `update` from requestAnimationFrame until `stop()`. */
   start(): void {
-    this.stage.renderer.setAnimationLoop((now) => {
+    this.stage.surface.setAnimationLoop((now) => {
       const dt = this.timer.tick(now);
       if (!this.paused) this.update(dt);
     });
   }
 
   stop(): void {
-    this.stage.renderer.setAnimationLoop(null);
+    this.stage.surface.setAnimationLoop(null);
     this.timer.stop();
   }
 

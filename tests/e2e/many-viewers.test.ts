@@ -1,0 +1,214 @@
+// Many <skeg-viewer> elements on one page (dist-lib/standalone, real headless Chromium):
+// 24 lazy viewers on examples/many.html start only near the viewport (placeholder, no WASM
+// before), each draws when scrolled to, none goes blank (one shared WebGL renderer, while
+// Chromium keeps at most 16 contexts); 24 viewers on screen at once all draw; a lost context
+// is recovered; and the memory of 1 vs 24 viewers is measured (WASM memory, JS heap through
+// CDP, mesh buffer and attribute bytes).
+import { writeFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
+import { serveStatic, type StaticServer } from '../support/static-server.js';
+
+const REPO = fileURLToPath(new URL('../..', import.meta.url));
+let server: StaticServer;
+let browser: Browser;
+
+beforeAll(async () => {
+  server = await serveStatic(REPO, '/site/');
+  browser = await launch();
+});
+
+afterAll(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+const ids = Array.from({ length: 24 }, (_, i) => `v${i}`);
+
+/** Fraction of an element's on-screen pixels (a screenshot clip) that differ from its background. */
+async function drawnOnScreen(page: Page, id: string): Promise<number> {
+  const box = (await page.locator(`#${id}`).boundingBox())!;
+  const png = await page.screenshot({ clip: { x: box.x + 2, y: box.y + 2, width: box.width - 4, height: box.height - 4 } });
+  return page.evaluate(async ({ b64, id }) => {
+    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+    const off = new OffscreenCanvas(bitmap.width, bitmap.height);
+    const ctx = off.getContext('2d')!;
+    ctx.drawImage(bitmap, 0, 0);
+    const d = ctx.getImageData(0, 0, bitmap.width, bitmap.height).data;
+    // The element's background attribute, as sRGB bytes.
+    const bg = (document.getElementById(id)!.getAttribute('background') ?? '#1d2330').slice(1);
+    const [r, g, b] = [0, 2, 4].map((k) => parseInt(bg.slice(k, k + 2), 16));
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i]! - r!) + Math.abs(d[i + 1]! - g!) + Math.abs(d[i + 2]! - b!) > 60) n++;
+    return n / (d.length / 4);
+  }, { b64: png.toString('base64'), id });
+}
+
+/** Waits until viewer `id` has its character and has drawn `frames` more frames. */
+async function waitDrawn(page: Page, id: string, frames = 3): Promise<void> {
+  await page.waitForFunction(({ id, frames }) => {
+    const el = document.getElementById(id) as any;
+    const v = el?.viewerInstance;
+    if (!v?.character) return false;
+    el.__from ??= v.frames;
+    return v.frames - el.__from >= frames;
+  }, { id, frames }, { timeout: 120_000, polling: 100 });
+  await page.evaluate((id) => delete (document.getElementById(id) as any).__from, id);
+}
+
+const state = (page: Page) => page.evaluate((ids) => ids.map((id) => {
+  const el = document.getElementById(id) as any;
+  const r = el.getBoundingClientRect();
+  const ph = el.shadowRoot.querySelector('.placeholder');
+  return { id, top: r.top, started: el.started as boolean, viewer: el.viewerInstance !== null, placeholder: !ph.hidden, label: ph.textContent as string };
+}), ids);
+
+describe('many <skeg-viewer> on a page', () => {
+  it('starts lazy viewers only near the viewport; each draws when scrolled to; none goes blank', async () => {
+    const page = await browser.newPage(960, 640);
+    const wasmRequests: string[] = [];
+    page.on('request', (r) => { if (r.url().endsWith('.wasm')) wasmRequests.push(r.url()); });
+    await page.goto(server.url + 'examples/many.html', { waitUntil: 'load' });
+    await waitDrawn(page, 'v0');
+    let s = await state(page);
+    const far = s.filter((v) => v.top > 640 + 300 + 50);
+    expect(far.length).toBeGreaterThan(12);
+    for (const v of far) {
+      expect(v, v.id).toMatchObject({ started: false, viewer: false, placeholder: true });
+    }
+    expect(far.find((v) => v.id === 'v4')?.label ?? 'barbapapa').toBe('barbapapa');
+    expect(wasmRequests.length).toBe(1);
+    // The poster image instead of the name.
+    expect(await page.evaluate(() => (document.getElementById('v23') as any).shadowRoot.querySelector('.placeholder img').getAttribute('src'))).toContain('favicon.svg');
+    await page.screenshot({ path: join(OUTPUT_DIR, 'many-top.png') });
+
+    for (let row = 0; row < 8; row++) {
+      const id = `v${3 * row}`;
+      await page.evaluate((id) => document.getElementById(id)!.scrollIntoView({ block: 'center' }), id);
+      for (const k of [0, 1, 2]) {
+        const vid = `v${3 * row + k}`;
+        await waitDrawn(page, vid);
+        const f = await drawnOnScreen(page, vid);
+        expect(f, `${vid} draws`).toBeGreaterThan(0.03);
+      }
+      if (row === 4) await page.screenshot({ path: join(OUTPUT_DIR, 'many-middle.png') });
+    }
+    s = await state(page);
+    expect(s.every((v) => v.started && v.viewer && !v.placeholder)).toBe(true);
+    // Back at the top: the first viewers still draw (no context was dropped), through one renderer.
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await waitDrawn(page, 'v0');
+    expect(await drawnOnScreen(page, 'v0')).toBeGreaterThan(0.03);
+    const shared = await page.evaluate((ids) => {
+      const renderers = new Set(ids.map((id) => (document.getElementById(id) as any).viewerInstance.stage.renderer));
+      const [r] = [...renderers] as any[];
+      return { renderers: renderers.size, lost: r.getContext().isContextLost() };
+    }, ids);
+    expect(shared).toEqual({ renderers: 1, lost: false });
+    expect(wasmRequests.length).toBe(1);
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('draws 24 viewers on screen at once and recovers from a lost WebGL context', async () => {
+    const page = await openGrid(24);
+    for (const id of ids) expect(await drawnOnScreen(page, id), `${id} draws`).toBeGreaterThan(0.03);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'many-at-once.png') });
+
+    // Lose the shared context (WEBGL_lose_context), mark every canvas, restore: they draw again.
+    await page.evaluate(() => {
+      const gl = (document.getElementById('v0') as any).viewerInstance.stage.renderer.getContext() as WebGL2RenderingContext;
+      (window as any).loseExt = gl.getExtension('WEBGL_lose_context');
+      (window as any).loseExt.loseContext();
+    });
+    await page.waitForFunction(() => (document.getElementById('v5') as any).contextLost === true);
+    await page.evaluate(() => {
+      for (const el of document.querySelectorAll('skeg-viewer')) {
+        const c = (el as any).shadowRoot.querySelector('canvas') as HTMLCanvasElement;
+        const ctx = c.getContext('2d')!;
+        ctx.fillStyle = '#ff00ff';
+        ctx.fillRect(0, 0, c.width, c.height);
+      }
+    });
+    // While lost, frames go on (IK, mesh) but nothing is drawn: the marks stay.
+    await waitDrawn(page, 'v5', 2);
+    expect(await magentaFraction(page, 'v5')).toBeGreaterThan(0.95);
+    await page.evaluate(() => (window as any).loseExt.restoreContext());
+    await page.waitForFunction(() => (document.getElementById('v5') as any).contextLost === false);
+    for (const id of ['v0', 'v5', 'v11', 'v23']) {
+      await waitDrawn(page, id);
+      expect(await magentaFraction(page, id), `${id} drew after the restore`).toBeLessThan(0.01);
+      expect(await drawnOnScreen(page, id), `${id} draws`).toBeGreaterThan(0.03);
+    }
+    await page.screenshot({ path: join(OUTPUT_DIR, 'many-restored.png') });
+    expect(browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('measures the memory of 1 and of 24 viewers', async () => {
+    const one = await measure(1);
+    const many = await measure(24);
+    const perViewer = {
+      wasm: (many.wasm - one.wasm) / 23,
+      heap: (many.heap - one.heap) / 23,
+      meshBuffers: many.meshBuffers / 24,
+      attributes: many.attributes / 24,
+    };
+    console.log(`memory: 1 viewer: WASM ${one.wasm} B, JS heap ${one.heap} B, mesh buffers ${one.meshBuffers} B, attributes ${one.attributes} B; 24 viewers: WASM ${many.wasm} B, JS heap ${many.heap} B; per extra viewer: WASM ${(perViewer.wasm / 1e6).toFixed(2)} MB, JS heap ${(perViewer.heap / 1e6).toFixed(2)} MB, mesh buffers ${(perViewer.meshBuffers / 1e6).toFixed(2)} MB, attributes ${(perViewer.attributes / 1e6).toFixed(2)} MB`);
+    writeFileSync(join(OUTPUT_DIR, 'many-viewers-memory.json'), JSON.stringify({ one, many, perViewer }, null, 2));
+    // Sized to need: well under the 7.5 MB of mesh buffers (plus as much again in attributes) each viewer held before.
+    expect(perViewer.meshBuffers).toBeLessThan(1.5e6);
+    expect(perViewer.attributes).toBeLessThan(1.5e6);
+    expect(perViewer.wasm).toBeLessThan(3e6);
+    expect(perViewer.heap).toBeLessThan(8e6);
+  });
+});
+
+/** A page with `n` eager viewers, all on screen (6 a row), once each has drawn. */
+async function openGrid(n: number): Promise<Page> {
+  const cells = Array.from({ length: n }, (_, i) => `<skeg-viewer id="v${i}" loading="eager" character="${['penguin', 'barbapapa', 'noseguy'][i % 3]}" resolution="32" background="${['#dfe7f1', '#efe4d8', '#e3efe0', '#ece3f0'][i % 4]}"></skeg-viewer>`).join('\n');
+  const html = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>grid</title><link rel="icon" href="../public/favicon.svg">
+<style>body{margin:8px;background:#faf8f3} .g{display:grid;grid-template-columns:repeat(6,150px);gap:6px} skeg-viewer{width:150px;height:150px}</style>
+<script type="module" src="../dist-lib/standalone/skeg-viewer.js"></script></head><body><div class="g">${cells}</div></body></html>`;
+  writeFileSync(join(OUTPUT_DIR, `many-grid-${n}.html`), html);
+  const page = await browser.newPage(960, 640);
+  await page.goto(server.url + `test-output/many-grid-${n}.html`, { waitUntil: 'load' });
+  for (let i = 0; i < n; i++) await waitDrawn(page, `v${i}`);
+  return page;
+}
+
+/** Fraction of viewer `id`'s canvas that is the magenta mark. */
+function magentaFraction(page: Page, id: string): Promise<number> {
+  return page.evaluate((id) => {
+    const c = (document.getElementById(id) as any).shadowRoot.querySelector('canvas') as HTMLCanvasElement;
+    const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i]! > 240 && d[i + 1]! < 15 && d[i + 2]! > 240) n++;
+    return n / (d.length / 4);
+  }, id);
+}
+
+/** WASM memory, JS heap after a GC (CDP), mesh buffer and attribute bytes of `n` viewers, once all have drawn. */
+async function measure(n: number): Promise<{ wasm: number; heap: number; meshBuffers: number; attributes: number }> {
+  const page = await openGrid(n);
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('HeapProfiler.collectGarbage');
+  const heap = (await cdp.send('Runtime.getHeapUsage')).usedSize;
+  const sizes = await page.evaluate((n) => {
+    let meshBuffers = 0;
+    let attributes = 0;
+    for (let i = 0; i < n; i++) {
+      const v = (document.getElementById(`v${i}`) as any).viewerInstance;
+      meshBuffers += v.character.body.bufferBytes;
+      attributes += v.metaballLook.dynamicMesh.bytes;
+    }
+    return { wasm: (customElements.get('skeg-viewer') as any).wasmMemoryBytes as number, meshBuffers, attributes };
+  }, n);
+  await cdp.detach();
+  await page.close();
+  return { heap, ...sizes };
+}

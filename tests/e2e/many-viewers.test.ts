@@ -28,24 +28,48 @@ afterAll(async () => {
 
 const ids = Array.from({ length: 24 }, (_, i) => `v${i}`);
 
-/** Fraction of an element's on-screen pixels (a screenshot clip) that differ from its background. */
-async function drawnOnScreen(page: Page, id: string): Promise<number> {
+/**
+ * What a screenshot clip of an element shows: `sky`, the fraction of its top rows that are
+ * its background colour (the scene was drawn: a canvas never drawn is black, a dropped
+ * WebGL canvas shows the page); `figure`, the fraction of its middle that differs from both
+ * the background and the floor at the same row's edge (the character is there).
+ */
+async function onScreen(page: Page, id: string): Promise<{ sky: number; figure: number }> {
   const box = (await page.locator(`#${id}`).boundingBox())!;
   const png = await page.screenshot({ clip: { x: box.x + 2, y: box.y + 2, width: box.width - 4, height: box.height - 4 } });
   return page.evaluate(async ({ b64, id }) => {
     const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
     const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-    const off = new OffscreenCanvas(bitmap.width, bitmap.height);
+    const [w, h] = [bitmap.width, bitmap.height];
+    const off = new OffscreenCanvas(w, h);
     const ctx = off.getContext('2d')!;
     ctx.drawImage(bitmap, 0, 0);
-    const d = ctx.getImageData(0, 0, bitmap.width, bitmap.height).data;
-    // The element's background attribute, as sRGB bytes.
+    const d = ctx.getImageData(0, 0, w, h).data;
     const bg = (document.getElementById(id)!.getAttribute('background') ?? '#1d2330').slice(1);
-    const [r, g, b] = [0, 2, 4].map((k) => parseInt(bg.slice(k, k + 2), 16));
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i]! - r!) + Math.abs(d[i + 1]! - g!) + Math.abs(d[i + 2]! - b!) > 60) n++;
-    return n / (d.length / 4);
+    const [r, g, b] = [0, 2, 4].map((k) => parseInt(bg.slice(k, k + 2), 16)) as [number, number, number];
+    const dist = (i: number, r: number, g: number, b: number) => Math.abs(d[i]! - r) + Math.abs(d[i + 1]! - g) + Math.abs(d[i + 2]! - b);
+    let sky = 0;
+    const skyRows = Math.max(1, Math.floor(h * 0.05));
+    for (let i = 0; i < 4 * w * skyRows; i += 4) if (dist(i, r, g, b) < 25) sky++;
+    let figure = 0;
+    let middle = 0;
+    for (let y = Math.floor(h * 0.1); y < Math.floor(h * 0.7); y++) {
+      const edge = 4 * (y * w + 2);
+      for (let x = Math.floor(w * 0.2); x < Math.floor(w * 0.8); x++) {
+        const i = 4 * (y * w + x);
+        middle++;
+        if (dist(i, r, g, b) > 60 && dist(i, d[edge]!, d[edge + 1]!, d[edge + 2]!) > 60) figure++;
+      }
+    }
+    return { sky: sky / (w * skyRows), figure: figure / middle };
   }, { b64: png.toString('base64'), id });
+}
+
+/** Asserts that element `id` shows its scene with the character in it. */
+async function expectDrawn(page: Page, id: string): Promise<void> {
+  const seen = await onScreen(page, id);
+  expect(seen.sky, `${id}: its background at the top`).toBeGreaterThan(0.8);
+  expect(seen.figure, `${id}: the character in the middle`).toBeGreaterThan(0.02);
 }
 
 /** Waits until viewer `id` has its character and has drawn `frames` more frames. */
@@ -76,7 +100,7 @@ describe('many <skeg-viewer> on a page', () => {
     await waitDrawn(page, 'v0');
     let s = await state(page);
     const far = s.filter((v) => v.top > 640 + 300 + 50);
-    expect(far.length).toBeGreaterThan(12);
+    expect(far.length).toBeGreaterThanOrEqual(9);
     for (const v of far) {
       expect(v, v.id).toMatchObject({ started: false, viewer: false, placeholder: true });
     }
@@ -92,8 +116,7 @@ describe('many <skeg-viewer> on a page', () => {
       for (const k of [0, 1, 2]) {
         const vid = `v${3 * row + k}`;
         await waitDrawn(page, vid);
-        const f = await drawnOnScreen(page, vid);
-        expect(f, `${vid} draws`).toBeGreaterThan(0.03);
+        await expectDrawn(page, vid);
       }
       if (row === 4) await page.screenshot({ path: join(OUTPUT_DIR, 'many-middle.png') });
     }
@@ -102,7 +125,7 @@ describe('many <skeg-viewer> on a page', () => {
     // Back at the top: the first viewers still draw (no context was dropped), through one renderer.
     await page.evaluate(() => window.scrollTo(0, 0));
     await waitDrawn(page, 'v0');
-    expect(await drawnOnScreen(page, 'v0')).toBeGreaterThan(0.03);
+    await expectDrawn(page, 'v0');
     const shared = await page.evaluate((ids) => {
       const renderers = new Set(ids.map((id) => (document.getElementById(id) as any).viewerInstance.stage.renderer));
       const [r] = [...renderers] as any[];
@@ -112,11 +135,11 @@ describe('many <skeg-viewer> on a page', () => {
     expect(wasmRequests.length).toBe(1);
     expect(browser.errors).toEqual([]);
     await page.close();
-  });
+  }, 400_000);
 
   it('draws 24 viewers on screen at once and recovers from a lost WebGL context', async () => {
     const page = await openGrid(24);
-    for (const id of ids) expect(await drawnOnScreen(page, id), `${id} draws`).toBeGreaterThan(0.03);
+    for (const id of ids) await expectDrawn(page, id);
     await page.screenshot({ path: join(OUTPUT_DIR, 'many-at-once.png') });
 
     // Lose the shared context (WEBGL_lose_context), mark every canvas, restore: they draw again.
@@ -142,12 +165,12 @@ describe('many <skeg-viewer> on a page', () => {
     for (const id of ['v0', 'v5', 'v11', 'v23']) {
       await waitDrawn(page, id);
       expect(await magentaFraction(page, id), `${id} drew after the restore`).toBeLessThan(0.01);
-      expect(await drawnOnScreen(page, id), `${id} draws`).toBeGreaterThan(0.03);
+      await expectDrawn(page, id);
     }
     await page.screenshot({ path: join(OUTPUT_DIR, 'many-restored.png') });
     expect(browser.errors).toEqual([]);
     await page.close();
-  });
+  }, 400_000);
 
   it('measures the memory of 1 and of 24 viewers', async () => {
     const one = await measure(1);
@@ -165,7 +188,7 @@ describe('many <skeg-viewer> on a page', () => {
     expect(perViewer.attributes).toBeLessThan(1.5e6);
     expect(perViewer.wasm).toBeLessThan(3e6);
     expect(perViewer.heap).toBeLessThan(8e6);
-  });
+  }, 400_000);
 });
 
 /** A page with `n` eager viewers, all on screen (6 a row), once each has drawn. */

@@ -1,6 +1,6 @@
 // `npm run bench`: runs every bench/*.bench.ts (alphabetical), prints each section and writes
 // them all to BENCHMARKS.md. A bench module's default export returns { title, markdown }.
-import { readdirSync, writeFileSync } from 'node:fs';
+import { readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { cpus } from 'node:os';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
@@ -47,7 +47,9 @@ const LIBRARIES = `
 const machine = `${cpus().length} × ${cpus()[0]?.model ?? 'unknown CPU'}, Node ${process.version}`;
 const header = `# Benchmarks\n\nWritten by \`npm run bench\` on ${new Date().toISOString().slice(0, 10)} (${machine}).\nSingle-threaded unless a column says \`2 threads\`; WASM is the release build (simd128), the threaded build for the 2-thread columns. Each anchor runs in the same Node process on the same inputs.\n`;
 if (only.length === 0) {
-  writeFileSync(new URL('../BENCHMARKS.md', import.meta.url), header + sections.map((s) => `\n## ${s.title}\n\n${s.markdown}\n`).join('') + LIBRARIES);
+  // bench/memory.md: figures a browser test measures (per-viewer memory), kept across bench runs.
+  const measuredByTests = readFileSync(new URL('./memory.md', import.meta.url), 'utf8');
+  writeFileSync(new URL('../BENCHMARKS.md', import.meta.url), header + sections.map((s) => `\n## ${s.title}\n\n${s.markdown}\n`).join('') + LIBRARIES + measuredByTests);
   console.log('\nwrote BENCHMARKS.md');
 } else {
   console.log('\n(partial run: BENCHMARKS.md not written)');

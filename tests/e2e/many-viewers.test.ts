@@ -191,15 +191,17 @@ describe('many <skeg-viewer> on a page', () => {
   }, 400_000);
 });
 
-/** A page with `n` eager viewers, all on screen (6 a row), once each has drawn. */
-async function openGrid(n: number): Promise<Page> {
-  const cells = Array.from({ length: n }, (_, i) => `<skeg-viewer id="v${i}" loading="eager" character="${['penguin', 'barbapapa', 'noseguy'][i % 3]}" resolution="32" background="${['#dfe7f1', '#efe4d8', '#e3efe0', '#ece3f0'][i % 4]}"></skeg-viewer>`).join('\n');
+/** A page with `n` eager viewers, all on screen (6 a row), once each has drawn; `resolution` '' for the files' own cell sizes. */
+async function openGrid(n: number, resolution = '32'): Promise<Page> {
+  const res = resolution ? ` resolution="${resolution}"` : '';
+  const cells = Array.from({ length: n }, (_, i) => `<skeg-viewer id="v${i}" loading="eager" character="${['penguin', 'barbapapa', 'noseguy'][i % 3]}"${res} background="${['#dfe7f1', '#efe4d8', '#e3efe0', '#ece3f0'][i % 4]}"></skeg-viewer>`).join('\n');
   const html = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>grid</title><link rel="icon" href="../public/favicon.svg">
 <style>body{margin:8px;background:#faf8f3} .g{display:grid;grid-template-columns:repeat(6,150px);gap:6px} skeg-viewer{width:150px;height:150px}</style>
 <script type="module" src="../dist-lib/standalone/skeg-viewer.js"></script></head><body><div class="g">${cells}</div></body></html>`;
-  writeFileSync(join(OUTPUT_DIR, `many-grid-${n}.html`), html);
+  const file = `many-grid-${n}${resolution ? '' : '-default'}.html`;
+  writeFileSync(join(OUTPUT_DIR, file), html);
   const page = await browser.newPage(960, 640);
-  await page.goto(server.url + `test-output/many-grid-${n}.html`, { waitUntil: 'load' });
+  await page.goto(server.url + `test-output/${file}`, { waitUntil: 'load' });
   for (let i = 0; i < n; i++) await waitDrawn(page, `v${i}`);
   return page;
 }
@@ -215,9 +217,9 @@ function magentaFraction(page: Page, id: string): Promise<number> {
   }, id);
 }
 
-/** WASM memory, JS heap after a GC (CDP), mesh buffer and attribute bytes of `n` viewers, once all have drawn. */
+/** WASM memory, JS heap after a GC (CDP), mesh buffer and attribute bytes of `n` viewers (the files' own resolutions), once all have drawn. */
 async function measure(n: number): Promise<{ wasm: number; heap: number; meshBuffers: number; attributes: number }> {
-  const page = await openGrid(n);
+  const page = await openGrid(n, '');
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('HeapProfiler.collectGarbage');
   const heap = (await cdp.send('Runtime.getHeapUsage')).usedSize;

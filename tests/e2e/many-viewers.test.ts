@@ -109,6 +109,8 @@ describe('many <skeg-viewer> on a page', () => {
     // The poster image instead of the name.
     expect(await page.evaluate(() => (document.getElementById('v23') as any).shadowRoot.querySelector('.placeholder img').getAttribute('src'))).toContain('favicon.svg');
     await page.screenshot({ path: join(OUTPUT_DIR, 'many-top.png') });
+    // The placeholders further down (seen here before the taller viewport starts those viewers).
+    await page.screenshot({ path: join(OUTPUT_DIR, 'many-placeholders.png'), fullPage: true });
 
     for (let row = 0; row < 8; row++) {
       const id = `v${3 * row}`;

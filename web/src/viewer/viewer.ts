@@ -4,7 +4,7 @@
 // (character-loader, pointer-posing, key-actions, camera-rig, status-line, the character's
 // look, walk-rails, frame-times), and the Viewer owns the character, the settings and the
 // frame. Per frame: one IK call (gait tick or solve), one mesh call (place + polygonise),
-// copies into fixed-capacity attributes, one render; nothing allocated.
+// copies into attributes (grown only when a mesh needs more), one render; nothing allocated.
 
 import { Vector3 } from 'three';
 import type { Character, CharacterDocument } from '../character.js';

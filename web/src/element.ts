@@ -266,7 +266,8 @@ export class SkegViewerElement extends ElementBase {
         /* reported through onError → skeg-error; the previous character stays */
       })
       .finally(() => {
-        if (generation === this.generation) this.placeholder.hide();
+        const loadedAt = v.frames;
+        this.placeholder.hideWhen(() => v.frames > loadedAt, () => generation === this.generation);
       });
     this.loaded = load;
     await load;

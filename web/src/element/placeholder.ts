@@ -44,6 +44,20 @@ export class Placeholder {
     this.element.hidden = true;
   }
 
+  /**
+   * Hides the placeholder on the first animation frame where `drawn()` holds (the viewer has
+   * drawn its character: a viewer loaded off-screen is paused and its canvas still empty), or
+   * stops checking once `alive()` fails.
+   */
+  hideWhen(drawn: () => boolean, alive: () => boolean): void {
+    const check = () => {
+      if (!alive()) return;
+      if (drawn()) this.hide();
+      else requestAnimationFrame(check);
+    };
+    check();
+  }
+
   get shown(): boolean {
     return !this.element.hidden;
   }
@@ -53,6 +67,6 @@ export class Placeholder {
 export const PLACEHOLDER_STYLE = `
 .placeholder { position: absolute; inset: 0; display: flex; align-items: center; justify-content: center; background: linear-gradient(160deg, #2a3142, #1d2330); color: #c9d2e3; font: 500 14px/1.3 system-ui, sans-serif; letter-spacing: 0.02em; text-transform: capitalize; }
 .placeholder[hidden] { display: none; }
-.placeholder img { position: absolute; inset: 0; width: 100%; height: 100%; object-fit: cover; }
+.placeholder img { position: absolute; inset: 0; width: 100%; height: 100%; object-fit: contain; }
 .placeholder img[hidden] { display: none; }
 `;

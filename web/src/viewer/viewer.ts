@@ -27,10 +27,12 @@ import { animationGlb, type AnimationExportOptions } from './animation-export.js
 import { loadRiggedGltf, type RiggedGltf } from '../gltf/load.js';
 import { importedCharacter } from '../gltf/imported-character.js';
 import { PointerPosing } from './pointer-posing.js';
+import { BuildMode } from './build-mode.js';
 import { DEFAULT_SETTINGS, type ViewerMode, type ViewerSettings } from './settings.js';
 import { Stage, type StageOptions } from './stage.js';
 import { StatusLine } from './status-line.js';
 import { WalkRails } from './walk-rails.js';
+import { ViewerHistory } from '../session/viewer-history.js';
 
 // The viewer's vocabulary, named here for the public entry (web/src/index.ts).
 export { CHARACTER_NAMES } from '../characters.js';
@@ -69,6 +71,9 @@ export class Viewer {
   private readonly cameraRig: CameraRig;
   private readonly posing: PointerPosing;
   private readonly keys: KeyActions;
+  /** Build mode: growing the character out of balls. */
+  readonly build: BuildMode;
+  private framing = true;
   /** The metaball body, the look of characters from Skeg files. */
   private readonly metaballLook: MetaballLook;
   /** The current character's look: the metaball body, or an imported file's skinned meshes. */
@@ -79,6 +84,8 @@ export class Viewer {
   /** The last 10 s of the character's motion, for "export the last seconds". */
   readonly recording = new PoseRecorder(10, 30);
   private readonly ikErrors: FrameErrors;
+  /** Undo / redo (session/viewer-history.ts): a step per drag, root change, reset, load, edit. */
+  readonly history: ViewerHistory;
   /** Reused every frame (no allocation in the frame loop). */
   private readonly walkState = gaitStateScratch();
   private readonly solveOptions: SolveOptions = { maxSteps: DEFAULT_SETTINGS.solverSteps, tolerance: 1e-4, stepAngle: 0.1 };
@@ -92,13 +99,20 @@ export class Viewer {
     this.loader = new CharacterLoader(callbacks);
     this.statusLine = new StatusLine(callbacks);
     this.cameraRig = new CameraRig(this.stage);
-    this.posing = new PointerPosing(this.canvas, this.stage.camera, this.skeleton, this, this.statusLine, callbacks);
+    this.history = new ViewerHistory(this, callbacks);
+    this.posing = new PointerPosing(this.canvas, this.stage.camera, this.skeleton, this, this.statusLine, this.history.posingCallbacks);
+    this.build = new BuildMode(this.canvas, this.stage.camera, this, this.skeleton, this.statusLine, callbacks, {
+      onEdit: (label) => {
+        this.commitEdit(label);
+        callbacks.onBuildEdit?.(label);
+      },
+    });
     this.keys = new KeyActions(this, this.cameraRig);
     // Skeg characters look like their metaball body; an imported glTF brings its own look.
     this.metaballLook = new MetaballLook(callbacks);
     this.look = this.metaballLook;
     this.ikErrors = new FrameErrors(callbacks);
-    this.stage.scene.add(this.skeleton.group, this.rails.object, this.look.object);
+    this.stage.scene.add(this.skeleton.group, this.rails.object, this.look.object, this.build.object);
   }
 
   /** The canvas (focusable: keys go to it when the owner wires them). */
@@ -132,7 +146,9 @@ export class Viewer {
       const bytes = await this.loader.fetchBytes(url);
       return this.loadGltf(bytes, decodeURIComponent(url.pathname.replace(/^.*\//, '')) || url.href);
     }
-    return this.setCharacter(await this.loader.fetch(nameOrUrl, base));
+    const character = this.setCharacter(await this.loader.fetch(nameOrUrl, base));
+    this.history.commit(`load ${character.name}`);
+    return character;
   }
 
   /**
@@ -152,6 +168,7 @@ export class Viewer {
     const look = new SkinnedLook(imported, this.callbacks);
     const character = this.setCharacter(document, look);
     this.statusLine.set(summary);
+    this.history.restart(`import ${fileName}`);
     return character;
   }
 
@@ -220,7 +237,8 @@ export class Viewer {
     this.look.attach(character);
     this.applySolverSettings();
     this.posing.attach();
-    this.resetCamera();
+    this.build.attach();
+    if (this.framing) this.resetCamera();
     this.keys.syncWalking();
     this.update(0);
     this.statusLine.loaded(character, this.settings.mode);
@@ -228,10 +246,28 @@ export class Viewer {
     return character;
   }
 
+  /** A builder edit: `setCharacter(doc)` with the camera left where it is. */
+  rebuild(doc: CharacterDocument | string): Character {
+    this.framing = false;
+    try {
+      return this.setCharacter(doc);
+    } finally {
+      this.framing = true;
+    }
+  }
+
   /** Rebuilds the character from its file (rest pose), keeping settings. */
   reset(): void {
     if (this.character) this.setCharacter(this.character.document);
+    this.history.commit('reset');
   }
+
+  /** Undo / redo (every mode; false when there is none); `commitEdit`: an edit (builder, import, keyframe) as one step. */
+  undo(): boolean { return this.history.undo(); }
+  redo(): boolean { return this.history.redo(); }
+  get canUndo(): boolean { return this.history.canUndo; }
+  get canRedo(): boolean { return this.history.canRedo; }
+  commitEdit(label: string): boolean { return this.history.commit(label); }
 
   // ---- settings ----
 
@@ -270,9 +306,10 @@ export class Viewer {
     if (!c) return;
     this.posing.end();
     this.keys.forgetHeld();
-    if (mode === 'walk') {
-      // The walk starts from the rest pose, standing on its rails.
+    if (mode === 'walk' || mode === 'build') {
+      // The walk starts from the rest pose, standing on its rails; building edits the rest pose.
       this.setCharacter(c.document);
+      this.build.showHint();
     } else {
       c.gait?.setWalking(false);
       c.gait?.finish();
@@ -331,6 +368,7 @@ export class Viewer {
   setInteractive(on: boolean): void {
     this.cameraRig.enabled = on;
     this.posing.enabled = on;
+    this.build.enabled = on;
   }
 
   /** Frames the character (or the empty stage). */
@@ -360,8 +398,8 @@ export class Viewer {
     const t1 = performance.now();
     const triangles = this.look.update(c, this.settings);
     const t2 = performance.now();
-    // Interactive mode always shows the skeleton: its joints are what the user drags.
-    const skeleton = this.settings.showSkeleton || this.settings.mode === 'interactive';
+    // Interactive and build modes always show the skeleton: its joints are what the user drags.
+    const skeleton = this.settings.showSkeleton || this.settings.mode !== 'walk';
     this.skeleton.group.visible = skeleton;
     if (skeleton) this.skeleton.update(c.rig.positions(), c.rig.bones());
     this.updateWalk(c);
@@ -436,6 +474,7 @@ export class Viewer {
     this.disposed = true;
     this.stop();
     this.posing.dispose();
+    this.build.dispose();
     this.character?.dispose();
     this.character = null;
     this.skeleton.dispose();

@@ -134,6 +134,7 @@ export class SkegViewerElement extends ElementBase {
 
   /** Loads WASM (once per page) and makes the viewer (`connectedCallback`, when near the viewport). */
   private start(generation: number): Promise<void> {
+    if (generation !== this.generation) return Promise.resolve(); // disconnected before it started
     return init()
       .then(() => {
         if (generation !== this.generation || !this.isConnected) return;
@@ -161,7 +162,7 @@ export class SkegViewerElement extends ElementBase {
     this.removeEventListener('pointerdown', this.onPointerDown);
     this.visibility?.disconnect();
     this.visibility = null;
-    this.starter?.dispose();
+    this.starter?.now(); // settles `ready` of a viewer that never started (start() sees the new generation)
     this.starter = null;
     this.viewer?.dispose();
     this.viewer = null;

@@ -106,6 +106,17 @@ describe('many <skeg-viewer> on a page', () => {
     }
     expect(far.find((v) => v.id === 'v4')?.label ?? 'barbapapa').toBe('barbapapa');
     expect(wasmRequests.length).toBe(1);
+    // Removed before it started: its ready promise settles, nothing loads; put back, it is lazy again.
+    const removed = await page.evaluate(async () => {
+      const el = document.getElementById('v22') as any;
+      const figure = el.parentElement as HTMLElement;
+      const ready = el.ready as Promise<void>;
+      el.remove();
+      const outcome = await Promise.race([ready.then(() => 'settled'), new Promise((r) => setTimeout(() => r('pending'), 5000))]);
+      figure.prepend(el);
+      return { outcome, started: el.started, viewer: el.viewerInstance !== null };
+    });
+    expect(removed).toEqual({ outcome: 'settled', started: false, viewer: false });
     // The poster image instead of the name.
     expect(await page.evaluate(() => (document.getElementById('v23') as any).shadowRoot.querySelector('.placeholder img').getAttribute('src'))).toContain('favicon.svg');
     await page.screenshot({ path: join(OUTPUT_DIR, 'many-top.png') });

@@ -1,12 +1,16 @@
-// <skeg-viewer>: the viewer as a custom element for any page. Sized by its box, paused when
-// off-screen, keys only while focused (two viewers never both walk), DOM events for steps,
-// drags and errors, and everything (WASM objects, WebGL context, listeners) released on
-// disconnect. Styles are constructed stylesheets, so a strict CSP needs no 'unsafe-inline'.
+// <skeg-viewer>: the viewer as a custom element for any page. Sized by its box, started near
+// the viewport (loading="lazy", with a poster or placeholder until then), drawn by the page's
+// one shared renderer (any number of viewers), paused when off-screen, keys only while
+// focused (two viewers never both walk), DOM events for steps, drags and errors, and
+// everything (WASM objects, GPU resources, listeners) released on disconnect. Styles are
+// constructed stylesheets, so a strict CSP needs no 'unsafe-inline'.
 
 import { init, isReady, wasmMemory } from './wasm.js';
 import { Viewer } from './viewer/viewer.js';
 import type { ViewerMode, ViewerSettings } from './viewer/settings.js';
 import type { Character } from './character.js';
+import { LazyStart, loadingMode } from './element/lazy-start.js';
+import { Placeholder, PLACEHOLDER_STYLE } from './element/placeholder.js';
 import { boolAttr, installAttributeProperties, upgradeProperties, type ReflectedProperties } from './element/attributes.js';
 import { skegEvent, type SkegViewerEventMap, type SkegEventDetail } from './element/events.js';
 import { backgroundOf, themed } from './element/theme.js';
@@ -25,7 +29,7 @@ const STYLE = `
 .status { position: absolute; left: 8px; bottom: 6px; font: ${themed('--skeg-status-font')}; color: ${themed('--skeg-status-color')}; text-shadow: 0 1px 2px #000b; pointer-events: none; opacity: 0.85; }
 .error { position: absolute; left: 8px; right: 8px; top: 8px; padding: 6px 9px; border-radius: 6px; background: ${themed('--skeg-error-background')}; color: ${themed('--skeg-error-color')}; font: 12px/1.35 system-ui, sans-serif; }
 .error[hidden], .status[hidden] { display: none; }
-`;
+${PLACEHOLDER_STYLE}`;
 
 let sheet: CSSStyleSheet | null = null;
 function styleSheet(): CSSStyleSheet {
@@ -44,7 +48,7 @@ const ElementBase = (typeof HTMLElement === 'undefined' ? class {} : HTMLElement
  * background="#fff">`. See README, "Embedding".
  */
 export class SkegViewerElement extends ElementBase {
-  static readonly observedAttributes = ['character', 'src', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background', 'alt', 'toolbar', 'touch-action', 'motion'];
+  static readonly observedAttributes = ['character', 'src', 'mode', 'resolution', 'autoplay', 'auto-walk', 'controls', 'background', 'alt', 'toolbar', 'touch-action', 'motion', 'loading', 'poster'];
 
   private viewer: Viewer | null = null;
   private readonly root: ShadowRoot;
@@ -53,10 +57,12 @@ export class SkegViewerElement extends ElementBase {
   private readonly errorEl: HTMLDivElement;
   private visibility: IntersectionObserver | null = null;
   private visible = true;
-  private loading: Promise<void> = Promise.resolve();
+  private loaded: Promise<void> = Promise.resolve();
   private generation = 0;
   private a11y: ElementA11y | null = null;
   private touchUi: ElementTouchUi | null = null;
+  private readonly placeholder = new Placeholder();
+  private starter: LazyStart | null = null;
 
   constructor() {
     super();
@@ -72,7 +78,7 @@ export class SkegViewerElement extends ElementBase {
     this.errorEl.part.add('error');
     this.errorEl.setAttribute('role', 'alert');
     this.errorEl.hidden = true;
-    this.root.append(this.stageEl, this.statusEl, this.errorEl);
+    this.root.append(this.stageEl, this.placeholder.element, this.statusEl, this.errorEl);
   }
 
   /** Bytes of the shared WASM memory (0 before it loads): for leak checks and diagnostics. */
@@ -90,9 +96,22 @@ export class SkegViewerElement extends ElementBase {
     return this.viewer?.character ?? null;
   }
 
-  /** Resolves when the current character load has finished (successfully or not). */
+  /** True once the viewer has started (a lazy one: when it came near the viewport). */
+  get started(): boolean {
+    return this.starter?.done ?? false;
+  }
+
+  /** True while the WebGL context is lost (the canvas keeps its last frame until it is restored). */
+  get contextLost(): boolean {
+    return this.viewer?.stage.surface.contextLost ?? false;
+  }
+
+  /**
+   * Resolves when the current character load has finished (successfully or not); for a lazy
+   * viewer not started yet, once it has started and loaded.
+   */
   get ready(): Promise<void> {
-    return this.loading;
+    return this.loaded;
   }
 
   connectedCallback(): void {
@@ -109,7 +128,18 @@ export class SkegViewerElement extends ElementBase {
       if (this.viewer) this.viewer.paused = !this.visible;
     });
     this.visibility.observe(this);
-    this.loading = init()
+    this.placeholder.show(this.getAttribute('poster'), this.getAttribute('character'), this.getAttribute('src'));
+    const mode = loadingMode(this.getAttribute('loading'));
+    if (mode === null) this.showError(`loading must be "lazy" or "eager", got "${this.getAttribute('loading')}"`);
+    let started!: () => void;
+    this.loaded = new Promise<void>((resolve) => (started = resolve)).then(() => this.start(generation));
+    this.starter = new LazyStart(this, mode ?? 'lazy', started);
+  }
+
+  /** Loads WASM (once per page) and makes the viewer (`connectedCallback`, when near the viewport). */
+  private start(generation: number): Promise<void> {
+    if (generation !== this.generation) return Promise.resolve(); // disconnected before it started
+    return init()
       .then(() => {
         if (generation !== this.generation || !this.isConnected) return;
         this.viewer = new Viewer(this.stageEl, this.settingsFromAttributes(), {
@@ -122,7 +152,7 @@ export class SkegViewerElement extends ElementBase {
           onAnnounce: (text) => this.a11y?.announcer.say(text),
           onJointMenu: (joint, x, y, pinned) => this.touchUi?.showMenu(joint, x, y, pinned),
           onSettings: () => this.touchUi?.toolbar.refresh(),
-        }, backgroundOf(this));
+        }, backgroundOf(this), { shared: true });
         this.attachFeatures(this.viewer);
         this.applyControls();
         this.viewer.paused = !this.visible;
@@ -144,11 +174,15 @@ export class SkegViewerElement extends ElementBase {
     this.touchUi = null;
     this.a11y?.dispose();
     this.a11y = null;
+    this.starter?.now(); // settles `ready` of a viewer that never started (start() sees the new generation)
+    this.starter = null;
     this.viewer?.dispose();
     this.viewer = null;
   }
 
   attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+    if (name === 'loading' && loadingMode(value) === 'eager') this.starter?.now();
+    if (name === 'poster' && this.placeholder.shown) this.placeholder.show(value, this.getAttribute('character'), this.getAttribute('src'));
     const v = this.viewer;
     if (!v || old === value) return;
     switch (name) {
@@ -268,8 +302,12 @@ export class SkegViewerElement extends ElementBase {
       })
       .catch(() => {
         /* reported through onError → skeg-error; the previous character stays */
+      })
+      .finally(() => {
+        const loadedAt = v.frames;
+        this.placeholder.hideWhen(() => v.frames > loadedAt, () => generation === this.generation);
       });
-    this.loading = load;
+    this.loaded = load;
     await load;
   }
 

@@ -31,6 +31,10 @@ export interface ReflectedProperties {
   touchAction: 'pan-y' | 'pan-x' | 'none';
   /** `motion`: 'auto' (default: the system's prefers-reduced-motion), 'reduce' or 'full'. */
   motion: 'auto' | 'reduce' | 'full';
+  /** `loading`: 'lazy' (also for a missing or unknown value: start near the viewport) or 'eager'. */
+  loading: 'lazy' | 'eager';
+  /** `poster`: an image URL shown until the viewer has loaded ('' when absent: the name placeholder). */
+  poster: string;
 }
 
 type Spec =
@@ -52,6 +56,8 @@ const SPECS: { readonly [P in keyof ReflectedProperties]: Spec } = {
   toolbar: { attribute: 'toolbar', kind: 'string', fallback: '' },
   touchAction: { attribute: 'touch-action', kind: 'enum', values: ['pan-y', 'pan-x', 'none'], fallback: 'pan-y' },
   motion: { attribute: 'motion', kind: 'enum', values: ['auto', 'reduce', 'full'], fallback: 'auto' },
+  loading: { attribute: 'loading', kind: 'enum', values: ['lazy', 'eager'], fallback: 'lazy' },
+  poster: { attribute: 'poster', kind: 'string', fallback: '' },
 };
 
 /** Attribute name → property name, for every reflected attribute. */

@@ -4,7 +4,7 @@
 // (character-loader, pointer-posing, key-actions, camera-rig, status-line, the character's
 // look, walk-rails, frame-times), and the Viewer owns the character, the settings and the
 // frame. Per frame: one IK call (gait tick or solve), one mesh call (place + polygonise),
-// copies into fixed-capacity attributes, one render; nothing allocated.
+// copies into attributes (grown only when a mesh needs more), one render; nothing allocated.
 
 import { Vector3 } from 'three';
 import type { Character, CharacterDocument } from '../character.js';
@@ -31,7 +31,7 @@ import type { HumanoidRoles } from '../gltf/humanoid.js';
 import { PointerPosing } from './pointer-posing.js';
 import { BuildMode } from './build-mode.js';
 import { DEFAULT_SETTINGS, type ViewerMode, type ViewerSettings } from './settings.js';
-import { Stage } from './stage.js';
+import { Stage, type StageOptions } from './stage.js';
 import { StatusLine } from './status-line.js';
 import { WalkRails } from './walk-rails.js';
 import { ViewerHistory } from '../session/viewer-history.js';
@@ -89,9 +89,9 @@ export class Viewer {
   private lastSteps = 0;
   private disposed = false;
 
-  constructor(container: HTMLElement, settings: Partial<ViewerSettings> = {}, readonly callbacks: ViewerCallbacks = {}, background?: string) {
+  constructor(container: HTMLElement, settings: Partial<ViewerSettings> = {}, readonly callbacks: ViewerCallbacks = {}, background?: string, stage: StageOptions = {}) {
     this.settings = { ...DEFAULT_SETTINGS, ...settings };
-    this.stage = new Stage(container, { background });
+    this.stage = new Stage(container, { ...stage, background });
     this.loader = new CharacterLoader(callbacks);
     this.statusLine = new StatusLine(callbacks);
     this.cameraRig = new CameraRig(this.stage);
@@ -115,7 +115,7 @@ export class Viewer {
 
   /** The canvas (focusable: keys go to it when the owner wires them). */
   get canvas(): HTMLCanvasElement {
-    return this.stage.renderer.domElement;
+    return this.stage.canvas;
   }
 
   /** The status line's text. */
@@ -428,14 +428,14 @@ export class Viewer {
 
   /** Runs `update` from requestAnimationFrame until `stop()`. */
   start(): void {
-    this.stage.renderer.setAnimationLoop((now) => {
+    this.stage.surface.setAnimationLoop((now) => {
       const dt = this.timer.tick(now);
       if (!this.paused) this.update(dt);
     });
   }
 
   stop(): void {
-    this.stage.renderer.setAnimationLoop(null);
+    this.stage.surface.setAnimationLoop(null);
     this.timer.stop();
   }
 

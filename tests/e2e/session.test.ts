@@ -152,7 +152,11 @@ describe('the session', () => {
 
     // A corrupt entry and a foreign one: a message, the built-in penguin, no crash.
     for (const [entry, message] of [['{"format": "skeg-session", "version": 1, "character": {"name": "x"', 'it is not JSON'], ['{"format": "notes", "text": "hello"}', 'it is not a Skeg session'], ['{"format": "skeg-session", "version": 1, "character": {"name": "x", "skeleton": {"joints": [], "bones": []}, "body": {"sources": []}}, "pose": {"root": "a", "rootPosition": [0, 0, 0], "rotations": []}}', 'the saved session was ignored']] as const) {
-      await page.evaluate((e) => localStorage.setItem('skeg.session', e), entry);
+      // Written while no autosave is pending (else the reload's pagehide would write over it).
+      await page.evaluate((e) => {
+        window.skeg!.session.autosave.flush();
+        localStorage.setItem('skeg.session', e);
+      }, entry);
       const errors = app.browser.errors.length;
       await page.reload({ waitUntil: 'load' });
       await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
@@ -247,6 +251,9 @@ describe('the session', () => {
   it('300 drags keep the last 200 steps, within the history byte budget', { timeout: 600_000 }, async () => {
     // The body hidden: 300 drags of frames that mesh nothing.
     const page = await openFresh('?mode=interactive&body=0', 480, 320);
+    // 300 drags walk the flippers about the small page: keep the panel and the toolbar from
+    // coming between the mouse and the canvas (their own tests are elsewhere).
+    await page.addStyleTag({ content: '.lil-gui, #toolbar { display: none !important; }' });
     const start = await historyFigures(page);
     expect(start.undo).toBe(0);
     for (let i = 0; i < 300; i++) await dragJoint(page, i % 2 === 0 ? 'flipperL' : 'flipperR', i % 4 < 2 ? 25 : -25, i % 4 < 2 ? -20 : 20, 1);

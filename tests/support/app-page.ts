@@ -52,6 +52,14 @@ export function useApp(prefix: string, [width, height]: [number, number] = [720,
 /** Opens the app at `query` and waits until it has drawn a few frames. */
 async function openApp(browser: Browser, server: StaticServer, query = '', width = 720, height = 480): Promise<Page> {
   const page = await browser.newPage(width, height);
+  // Each page a test opens starts as in a fresh profile, without the autosave an earlier page
+  // of the same file left (web/src/session/autosave.ts); a reload of this page keeps its own.
+  await page.addInitScript(() => {
+    if (sessionStorage.getItem('skeg-test-page') === null) {
+      sessionStorage.setItem('skeg-test-page', '1');
+      localStorage.removeItem('skeg.session');
+    }
+  });
   await page.goto(server.url + query, { waitUntil: 'load' });
   await page.waitForFunction(() => window.skeg?.ready === true && window.skeg.viewer.frames > 2, null, { timeout: 30_000 });
   return page;

@@ -34,6 +34,8 @@ export const TOOLBAR_CSS = `
 .skeg-toolbar { display: flex; flex-wrap: wrap; justify-content: center; gap: 4px; padding: 4px; border-radius: 12px; background: #141922d9; box-shadow: 0 2px 10px #0006; }
 .skeg-toolbar[hidden] { display: none; }
 .skeg-toolbar button { min-width: 40px; min-height: 40px; padding: 0 9px; border: 1px solid #ffffff2e; border-radius: 9px; background: #262d3b; color: #f2f5fa; font: 600 14px/1 system-ui, sans-serif; touch-action: manipulation; cursor: pointer; }
+/* A phone's width holds the nine buttons in one row (40 px tall, at least 32 px wide). */
+@media (max-width: 480px) { .skeg-toolbar { gap: 3px; } .skeg-toolbar button { min-width: 32px; padding: 0 5px; font-size: 12px; } }
 .skeg-toolbar button[aria-pressed="true"] { background: #2f6ea8; border-color: #8cc8ff; }
 .skeg-toolbar button:focus-visible { outline: 2px solid #8cc8ff; outline-offset: 1px; }
 .skeg-toolbar button:active { background: #3a4558; }

@@ -13,7 +13,7 @@ const DIST = fileURLToPath(new URL('../../dist', import.meta.url));
 export interface AppUnderTest {
   readonly browser: Browser;
   readonly server: StaticServer;
-  /** Opens the app at `query` in a new page and waits until it has drawn a few frames. */
+  /** Opens the app at `query` in a new page (closing the one an earlier `open` left) and waits until it has drawn a few frames. */
   open(query?: string, width?: number, height?: number): Promise<Page>;
 }
 
@@ -24,6 +24,7 @@ export interface AppUnderTest {
 export function useApp(prefix: string, [width, height]: [number, number] = [720, 480], launchOptions: LaunchOptions = {}): AppUnderTest {
   let server: StaticServer | undefined;
   let browser: Browser | undefined;
+  const opened = new Set<Page>();
   beforeAll(async () => {
     server = await serveStatic(DIST, prefix);
     browser = await launch(launchOptions);
@@ -43,8 +44,15 @@ export function useApp(prefix: string, [width, height]: [number, number] = [720,
     get server() {
       return up(server, 'server');
     },
-    open(query = '', w = width, h = height) {
-      return openApp(up(browser, 'browser'), up(server, 'server'), query, w, h);
+    async open(query = '', w = width, h = height) {
+      // One app page at a time: a page an earlier test left open would go on autosaving (its
+      // debounced writes race this page's start), so it is closed first (its last write then
+      // lands before this page clears the autosave).
+      for (const page of opened) if (!page.isClosed()) await page.close();
+      opened.clear();
+      const page = await openApp(up(browser, 'browser'), up(server, 'server'), query, w, h);
+      opened.add(page);
+      return page;
     },
   };
 }

@@ -1,4 +1,4 @@
-// The key table with the builder's keys: no key means two things in one mode, every builder
+// The key table with the builder's keys: no key (with its modifier) means two things in one mode, every builder
 // action is bound in build mode only, and the help (made from the table) lists them.
 import { describe, expect, it } from 'vitest';
 import { KEY_BINDINGS, POINTER_HELP } from '../../web/src/controls/keys.js';
@@ -10,8 +10,10 @@ describe('the key table with build mode', () => {
     const seen = new Map<string, string>();
     for (const b of KEY_BINDINGS.filter((k) => k.mode === undefined || k.mode === mode)) {
       for (const code of b.codes) {
-        expect(seen.get(code), `${code} is bound to ${seen.get(code)} and ${b.action}`).toBeUndefined();
-        seen.set(code, b.action);
+        // A key with Ctrl/Cmd (undo, redo) is another key than without it.
+        const key = b.modifier ? `${b.modifier}+${code}` : code;
+        expect(seen.get(key), `${key} is bound to ${seen.get(key)} and ${b.action}`).toBeUndefined();
+        seen.set(key, b.action);
       }
     }
   });

@@ -79,7 +79,7 @@ describe('the app under abuse', () => {
     await page.close();
   });
 
-  it('switches character 100 times and keeps drawing, WASM memory within 8 MB of its size after 9 switches', async () => {
+  it('switches character 100 times and keeps drawing, WASM memory within 1 MB of its size after 9 switches', async () => {
     const page = await open();
     const result = await page.evaluate(async () => {
       const skeg = window.skeg!;
@@ -94,9 +94,9 @@ describe('the app under abuse', () => {
     });
     console.log(`100 switches: WASM memory ${result.afterFirstRound} bytes after 9, ${result.end} after 100`);
     expect(result.name).toBe('penguin'); // the 100th is names[99 % 3]
-    // Measured: 20.8 MB after 9 switches, 24.1 MB after 100 (allocator growth, not per-switch
-    // linear: bounded here, see README "Guarantees").
-    expect(result.end - result.afterFirstRound).toBeLessThan(8 << 20);
+    // Measured with the growing mesh buffers: 2.42 MB after 9 switches, 2.69 MB after 100
+    // (allocator growth, not per-switch linear; 20.8 → 24.1 MB with the former fixed buffers).
+    expect(result.end - result.afterFirstRound).toBeLessThan(1 << 20);
     expect(result.errors).toBe(0);
     await frames(page, 5);
     expect(await worstBone(page)).toBeLessThan(1e-5);

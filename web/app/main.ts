@@ -3,7 +3,7 @@
 // Settings and mode live in the URL. Imports only the public library entry.
 
 import {
-  CHARACTER_NAMES, Viewer, createHelp, createPanel, formatUrlState, init, parseUrlState, version,
+  BUILT_IN_CHARACTERS, CHARACTER_NAMES, Viewer, createHelp, createPanel, formatUrlState, init, parseUrlState, version,
   type ViewerSettings,
 } from '../src/index.js';
 import { createIoActions, type IoActions } from './io-actions.js';
@@ -72,6 +72,8 @@ async function main(): Promise<void> {
     },
     onCharacter: (c) => {
       nameEl.textContent = `· ${c.name}`;
+      // The panel names a built-in by its key ('noseguy' for "nose guy"), anything else by its own name.
+      panel?.setCharacter(CHARACTER_NAMES.find((k) => BUILT_IN_CHARACTERS[k].name === c.name) ?? c.name);
       // The viewer has made the character's look by now: an imported glTF lists its clips.
       queueMicrotask(() => panel?.setClips(viewer.clips));
     },

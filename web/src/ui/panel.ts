@@ -3,7 +3,7 @@
 // folders. Changes go to the viewer and, through `onChange`, to the URL.
 
 import GUI from 'lil-gui';
-import { CHARACTER_NAMES } from '../characters.js';
+import { CHARACTER_NAMES, isBuiltIn } from '../characters.js';
 import { mappingFolder } from './mapping-folder.js';
 import type { ViewerSettings } from '../viewer/settings.js';
 import type { Viewer } from '../viewer/viewer.js';
@@ -60,7 +60,10 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     viewer.applySettings(patch);
     options.onChange(viewer.settings);
   };
-  gui.add(model, 'character', [...CHARACTER_NAMES]).name('character').onChange((v: string) => options.onCharacter(v));
+  // The built-ins, and the loaded character's own name when it is none of them (a file, a build).
+  const characterList = gui.add(model, 'character', [...CHARACTER_NAMES]).name('character').onChange((v: string) => {
+    if (isBuiltIn(v)) options.onCharacter(v);
+  });
   gui.add(model, 'mode', { walk: 'walk', interactive: 'interactive', build: 'build' }).name('mode').onChange((v: ViewerSettings['mode']) => push({ mode: v }));
   const build = addBuildFolder(gui, viewer);
   const body = gui.addFolder('Body');
@@ -149,6 +152,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     },
     setCharacter(name: string) {
       model.character = name;
+      characterList.options(isBuiltIn(name) ? [...CHARACTER_NAMES] : [...CHARACTER_NAMES, name]);
       gui.controllersRecursive().forEach((c) => c.updateDisplay());
     },
     setClips,

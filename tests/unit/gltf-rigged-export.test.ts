@@ -1,8 +1,7 @@
 // Imported files made by others, posed in Skeg and written back with the pose as a clip: the
 // result passes glTF-Validator with nothing to report (RobotExpressive.glb's own faults fixed),
 // keeps the file's clips, and three.js plays the new clip with every joint where Skeg put it.
-import { readFileSync } from 'node:fs';
-import { AnimationMixer, LoopOnce, Vector3, type Object3D, type SkinnedMesh } from 'three';
+import type { Vector3 } from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Rig } from '../../web/src/rig.js';
@@ -12,29 +11,17 @@ import { mapHumanoid, poseRoot } from '../../web/src/gltf/humanoid.js';
 import { riggedGlb, type RiggedExportReport } from '../../web/src/io/rigged-gltf.js';
 import { validateGltf } from '../support/gltf-check.js';
 import { loadSkeg } from '../support/wasm-node.js';
-import { quietly } from '../support/gltf-assets.js';
+import { assetBytes, quietly } from '../support/gltf-assets.js';
+import { skinnedWorld, worstJointError } from '../support/gltf-playback.js';
 
 const FPS = 30;
 const FRAMES = 12;
-
-
-function skinnedWorld(root: Object3D): Vector3[] {
-  const out: Vector3[] = [];
-  root.updateMatrixWorld(true);
-  root.traverse((o) => {
-    const mesh = o as SkinnedMesh;
-    if (!mesh.isSkinnedMesh) return;
-    const count = mesh.geometry.getAttribute('position').count;
-    for (let i = 0; i < count; i += 7) out.push(mesh.getVertexPosition(i, new Vector3()).applyMatrix4(mesh.matrixWorld));
-  });
-  return out;
-}
 
 beforeAll(loadSkeg);
 
 describe.each([['Fox.glb', 'b_LeftHand_011'], ['RobotExpressive.glb', 'Palm2.L']])('%s posed and written back', (file, dragged) => {
   it('validates with 0 errors and 0 warnings, keeps its clips, and three.js plays the pose clip on Skeg\'s joints', async () => {
-    const bytes = new Uint8Array(readFileSync(new URL(`../../../shared/assets/${file}`, import.meta.url)));
+    const bytes = new Uint8Array(assetBytes(file));
     const imported = await quietly(() => loadRiggedGltf(bytes.slice().buffer, file));
     const root = poseRoot(imported.rig.skeleton, mapHumanoid(imported.rig.skeleton));
     const rig = Rig.fromJSON({ ...imported.rig.skeleton, root });
@@ -65,22 +52,7 @@ describe.each([['Fox.glb', 'b_LeftHand_011'], ['RobotExpressive.glb', 'Palm2.L']
 
     const out = await quietly(() => new GLTFLoader().parseAsync(glb.slice().buffer, ''));
     expect(out.animations.map((a) => a.name)).toEqual([...imported.gltf.animations.map((a) => a.name), 'Skeg pose']);
-    const byIndex = new Map<number, Object3D>();
-    out.scene.traverse((o) => { const i = out.parser.associations.get(o)?.nodes; if (i !== undefined && !byIndex.has(i)) byIndex.set(i, o); });
-    const mixer = new AnimationMixer(out.scene);
-    mixer.clipAction(out.animations.at(-1)!).setLoop(LoopOnce, 1).play().clampWhenFinished = true;
-    const w = new Vector3();
-    let worst = 0;
-    for (let f = 0; f < FRAMES; f++) {
-      mixer.setTime(f / FPS);
-      out.scene.updateMatrixWorld(true);
-      for (const [j, joint] of imported.rig.joints.entries()) {
-        const index = joint.identities[0]!.index;
-        byIndex.get(index)!.getWorldPosition(w);
-        const p = joints[f]!;
-        worst = Math.max(worst, Math.hypot(w.x - p[3 * j]!, w.y - p[3 * j + 1]!, w.z - p[3 * j + 2]!));
-      }
-    }
+    const worst = worstJointError(out, 'Skeg pose', imported.rig, joints, FPS);
     // The skin at the last frame, in the written file, where it was in the imported one.
     const skin = skinnedWorld(out.scene);
     expect(skin.length).toBe(firstSkin.length);

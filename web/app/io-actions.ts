@@ -101,10 +101,9 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     return bytes;
   }
 
-  /** The last 10 s of what the character did (dragged, walked) as an animated .glb; downloaded. */
+  /** The last 10 s of what the character did (dragged, walked, played) as an animated .glb (an imported file: its own, with the clip added); downloaded. */
   async function exportRecording(): Promise<Uint8Array> {
     const c = character();
-    if (viewer.importedGltf) throw new Error('the recording of an imported glTF is not exported yet: use export animated .glb (its current pose)');
     const { bytes, note } = await viewer.exportAnimation({ recording: viewer.recording.clip() });
     const name = exportFileName(c.name, 'glb', 'recording');
     download(new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' }), name);

@@ -223,12 +223,16 @@ export class SkegViewerElement extends ElementBase {
   }
 
   /**
-   * The character as an animated, skinned glTF (.glb) Blob: an imported file with the current
-   * pose as a clip; else the walk (`steps`, default 8), or the current pose for a character
-   * that cannot walk. Rejects with the message when the character cannot be exported.
+   * The character as an animated, skinned glTF (.glb) Blob: with `recording`, the last 10 s of
+   * what it did as the clip (an imported file keeps its own meshes, skins and clips); else an
+   * imported file with the current pose as a clip; else the walk (`steps`, default 8), or the
+   * current pose for a character that cannot walk. Rejects with the message when the character
+   * cannot be exported (or nothing was recorded yet).
    */
-  async exportAnimation(options: { steps?: number; fps?: number; keyframes?: readonly Float32Array[] } = {}): Promise<Blob> {
-    const { bytes } = await this.requireViewer().exportAnimation(options);
+  async exportAnimation(options: { steps?: number; fps?: number; keyframes?: readonly Float32Array[]; recording?: boolean } = {}): Promise<Blob> {
+    const viewer = this.requireViewer();
+    const { recording, ...rest } = options;
+    const { bytes } = await viewer.exportAnimation(recording ? { ...rest, recording: viewer.recording.clip() } : rest);
     return new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' });
   }
 

@@ -165,6 +165,25 @@ export class SkinPoser {
     }
   }
 
+  /** The joint nodes' local transforms now (x, y, z, then x, y, z, w per node), for `restore`. */
+  snapshot(): Float64Array {
+    const out = new Float64Array(7 * this.restLocal.length);
+    for (const [k, { node }] of this.restLocal.entries()) {
+      node.position.toArray(out, 7 * k);
+      node.quaternion.toArray(out, 7 * k + 3);
+    }
+    return out;
+  }
+
+  /** Puts the joint nodes back as `snapshot()` found them. */
+  restore(saved: Float64Array): void {
+    for (const [k, { node }] of this.restLocal.entries()) {
+      node.position.fromArray(saved, 7 * k);
+      node.quaternion.fromArray(saved, 7 * k + 3);
+    }
+    this.top.updateMatrixWorld(true);
+  }
+
   /** Puts every joint node back at its rest local transform. */
   reset(): void {
     for (const r of this.restLocal) {

@@ -1,6 +1,7 @@
 // What the viewer exports as an animated glTF (the app's File menu and G key, the element's
-// `exportAnimation()`): an imported file with the current pose added as a clip; a Skeg
-// character with its saved keyframes played by IK, else its walk, else the current pose.
+// `exportAnimation()`): an imported file with the recording (when asked) or else the current
+// pose added as a clip; a Skeg character with the recording, else its saved keyframes played by
+// IK, else its walk, else the current pose.
 
 import type { Character } from '../character.js';
 import { exportCharacter, type ExportMotion } from '../io/character-export.js';
@@ -25,6 +26,11 @@ export interface AnimationExportOptions {
 /** The .glb bytes and a line saying what they hold. @throws Error with the part's message */
 export async function animationGlb(character: Character, look: CharacterLook, options: AnimationExportOptions = {}): Promise<{ bytes: Uint8Array; note: string }> {
   if (look instanceof SkinnedLook) {
+    if (options.recording) {
+      const clip = look.recordingClip(character, options.recording);
+      const bytes = await riggedGlb(look.imported.source, [clip]);
+      return { bytes, note: `${look.imported.fileName} with ${recorded(options.recording)} as the clip '${clip.name}', ${options.recording.roots.length / 3} frames` };
+    }
     const bytes = await riggedGlb(look.imported.source, [look.poseClip('Skeg pose')]);
     return { bytes, note: `${look.imported.fileName} with the current pose as the clip 'Skeg pose'` };
   }
@@ -43,6 +49,11 @@ export async function animationGlb(character: Character, look: CharacterLook, op
     motion = { kind: 'pose', pose: { rotations: Float32Array.from(rig.boneRotations()), root: [p[3 * root]!, p[3 * root + 1]!, p[3 * root + 2]!] } };
   }
   const result = await exportCharacter(doc, motion, { fps: options.fps });
-  const what = motion.kind === 'clip' ? `the last ${(options.recording!.roots.length / 3 / options.recording!.fps).toFixed(1)} s` : motion.kind === 'keyframes' ? `${options.keyframes!.length} keyframes` : motion.kind === 'walk' ? `a walk of ${motion.steps} steps` : 'the current pose';
+  const what = motion.kind === 'clip' ? recorded(options.recording!) : motion.kind === 'keyframes' ? `${options.keyframes!.length} keyframes` : motion.kind === 'walk' ? `a walk of ${motion.steps} steps` : 'the current pose';
   return { bytes: result.data as Uint8Array, note: `${character.name}: ${what}, ${result.clip.roots.length / 3} frames, a skinned body of ${result.vertices} vertices` };
+}
+
+/** "the last 4.2 s" of a recording. */
+function recorded(clip: ExportClip): string {
+  return `the last ${(clip.roots.length / 3 / clip.fps).toFixed(1)} s`;
 }

@@ -11,6 +11,8 @@ import type { RiggedGltf } from '../gltf/load.js';
 import { SkinPoser } from '../gltf/skin-pose.js';
 import { mapHumanoid, poseRoot } from '../gltf/humanoid.js';
 import type { NodeClip } from '../io/rigged-gltf.js';
+import type { ExportClip } from '../io/node-plan.js';
+import { recordedNodeClip } from '../gltf/recorded-clip.js';
 import { errorMessage, FrameErrors, type ViewerCallbacks } from './callbacks.js';
 import type { CharacterLook } from './character-look.js';
 import { characterFront } from '../gltf/hinge-limits.js';
@@ -218,6 +220,15 @@ export class SkinnedLook implements CharacterLook {
     const rotations = new Float32Array(4 * nodes.length);
     this.poser.capture(translations, rotations, 0);
     return { name, fps: 30, nodes, translations, rotations };
+  }
+
+  /**
+   * The viewer's recording of `character` (built on this file's rig) as a clip of the file's
+   * joint nodes (for `riggedGlb`); the pose drawn now stays as it is.
+   * @throws Error for an empty recording or one made on another character
+   */
+  recordingClip(character: Character, clip: ExportClip, name = clip.name): NodeClip {
+    return recordedNodeClip(this.poser, character.document.skeleton, clip, name);
   }
 
   /** Puts the file's nodes back at rest; the meshes and textures stay the file's (the owner may show it again). */

@@ -11,9 +11,10 @@ import { validateGltf } from '../support/gltf-check.js';
 import { describe, expect, it } from 'vitest';
 import { OUTPUT_DIR } from '../support/browser.js';
 import { useApp, waitFrames as frames } from '../support/app-page.js';
+import { ASSETS } from '../support/gltf-assets.js';
 
 const app = useApp('/gltf/', [720, 480]);
-const asset = (name: string) => readFileSync(new URL(`../../../shared/assets/${name}`, import.meta.url));
+const asset = (name: string) => readFileSync(new URL(name, ASSETS));
 
 async function importGlb(page: Page, name: string, buffer: Buffer): Promise<void> {
   await page.setInputFiles('#import-file', { name, mimeType: 'model/gltf-binary', buffer });
@@ -59,7 +60,7 @@ async function readBack(bytes: Buffer): Promise<{ clips: string[]; skinned: numb
 }
 
 describe('animated export from the app (G)', () => {
-  it('the penguin walks into a skinned, animated .glb; a posed RobotExpressive.glb goes back out with its pose as a clip; both validate', async () => {
+  it('the penguin walks into a skinned, animated .glb; a posed RobotExpressive.glb goes back out with its pose as a clip, then with its recording; all validate', async () => {
     const page = await app.open('?mode=walk');
     await page.locator('canvas').focus();
     const penguin = await downloaded(page, () => page.keyboard.press('KeyG'));
@@ -93,6 +94,18 @@ describe('animated export from the app (G)', () => {
     expect(back.clips.at(-1)).toBe('Skeg pose');
     expect(back.clips).toHaveLength(15);
     expect(back.skinned).toBe(4);
+
+    // The palm dragged on for 20 frames, then the File menu's recording export: the file itself with the last seconds as a clip.
+    await page.evaluate(() => window.skeg!.viewer.character!.rig.setGoal('Palm2.L', [0.45, 0.9, 0.3]));
+    await frames(page, 20);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'gltf-robot-recorded.png') });
+    const take = await downloaded(page, () => page.evaluate(() => window.skeg!.io.exportRecording()));
+    expect(take.name).toMatch(/^skeg-robotexpressive-recording-\d{4}-\d{2}-\d{2}-\d{6}\.glb$/);
+    expect((await validateGltf(new Uint8Array(take.bytes))).messages).toEqual([]);
+    const taken = await readBack(take.bytes);
+    expect(taken.clips).toEqual([...back.clips.slice(0, -1), 'last 10 s']);
+    expect(taken.skinned).toBe(4);
+    expect(await page.locator('#status').textContent()).toMatch(/saved skeg-robotexpressive-recording-.*: RobotExpressive\.glb with the last \d+\.\d s as the clip 'last 10 s', \d+ frames/);
     expect(app.browser.errors).toEqual([]);
   });
 });

@@ -148,7 +148,7 @@ describe('<skeg-viewer>', () => {
     await page.close();
   });
 
-  it('loads a character by its src attribute and exports it as an animated .glb Blob that validates', async () => {
+  it('loads a character by its src attribute and exports it (its walk, its recording) as animated .glb Blobs that validate', async () => {
     const page = await openExample(plain);
     const name = await page.evaluate(
       () =>
@@ -167,6 +167,12 @@ describe('<skeg-viewer>', () => {
     const report = await validateGltf(Uint8Array.from(bytes.data));
     expect(report.messages).toEqual([]);
     expect(report.errors + report.warnings).toBe(0);
+    // `recording: true`: the last seconds it did (here it stood) as the clip, which validates too.
+    const take = await page.evaluate(async () => Array.from(new Uint8Array(await ((await (document.getElementById('right') as any).exportAnimation({ recording: true })) as Blob).arrayBuffer())));
+    const glb = Uint8Array.from(take);
+    expect((await validateGltf(glb)).messages).toEqual([]);
+    // The JSON chunk: its length at byte 12, its text from byte 20.
+    expect(new TextDecoder().decode(glb.subarray(20, 20 + new DataView(glb.buffer).getUint32(12, true)))).toContain('"name":"last 10 s"');
     expect(browser.errors).toEqual([]);
     await page.close();
   });

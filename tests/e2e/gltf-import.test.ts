@@ -212,6 +212,13 @@ describe('rigged glTF import', () => {
     await page.waitForFunction((k) => window.skeg!.io.errors.length > k, errorsBefore, { timeout: 30_000 });
     expect(await page.locator('#error').textContent()).toContain('triangle.gltf: it has no skinned mesh (no glTF skin): there is no skeleton to pose');
     expect(await page.evaluate(() => window.skeg!.viewer.character!.name)).toBe('Fox');
+
+    // The panel's character menu names the file's character, not the last built-in; a built-in
+    // loaded after it takes the menu back to the three.
+    const characterMenu = () => page.locator('.lil-controller', { has: page.locator('.lil-name', { hasText: /^character$/ }) }).locator('select').evaluate((s: HTMLSelectElement) => ({ shown: s.options[s.selectedIndex]?.textContent, options: Array.from(s.options).map((o) => o.textContent) }));
+    expect(await characterMenu()).toEqual({ shown: 'Fox', options: ['penguin', 'barbapapa', 'noseguy', 'Fox'] });
+    await page.evaluate(() => window.skeg!.loadCharacter('noseguy'));
+    expect(await characterMenu()).toEqual({ shown: 'noseguy', options: ['penguin', 'barbapapa', 'noseguy'] });
   });
 });
 

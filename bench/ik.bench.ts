@@ -60,6 +60,39 @@ function body(): Tree {
   return { name: 'branched body (20 bones, 4 goals)', parents, offsets, goals: [lhand, rhand, lfoot, rfoot] };
 }
 
+/** Two legs from a fixed hip: pelvis, thigh, shin, foot each; goals on the ankles. Knees are joints 3 and 7. */
+function legs(): Tree & { knees: number[] } {
+  const parents = [-1];
+  const offsets: V3[] = [[0, 1, 0]];
+  const knees: number[] = [];
+  const goals: number[] = [];
+  for (const side of [1, -1]) {
+    const chain: V3[] = [[0.1 * side, 0, 0], [0, -0.45, 0], [0, -0.45, 0], [0, -0.05, 0.12]];
+    let j = 0;
+    for (const [k, o] of chain.entries()) {
+      parents.push(j);
+      offsets.push(o);
+      j = parents.length - 1;
+      if (k === 1) knees.push(j);
+      if (k === 2) goals.push(j);
+    }
+  }
+  return { name: 'two legs, hinged knees (8 bones, 2 goals)', parents, offsets, goals, knees };
+}
+
+/** Targets for the legs: each hip joint turns ≤ 0.8 rad about a random axis, each knee bends 0.05 … 2.2 rad about x (its hinge), nothing else turns. */
+function legTargets(tree: Tree & { knees: number[] }, count: number, seed: number): V3[][] {
+  const rand = rng(seed);
+  const out: V3[][] = [];
+  const hips = tree.knees.map((k) => tree.parents[k]);
+  for (let t = 0; t < count; t++) {
+    const ax = axes(tree.parents.length, rand);
+    const angles = tree.parents.map((_, j) => (hips.includes(j) ? 0.8 * rand() : tree.knees.includes(j) ? 0.05 + 2.15 * rand() : 0));
+    out.push(pose(tree, (j) => (tree.knees.includes(j) ? new Vector3(1, 0, 0) : ax[j]), (j) => angles[j]));
+  }
+  return out;
+}
+
 /** Where the tree's goal joints are when joint j turns by `angle(j)` about `axis(j)` (each joint turns its children). */
 function pose(tree: Tree, axis: (j: number) => Vector3, angle: (j: number) => number): V3[] {
   const n = tree.parents.length;
@@ -128,20 +161,20 @@ function measure(sets: V3[][], solve: (t: V3[]) => number): Result {
 
 /** Our rig; `steps` collects the iterations of each solve. */
 /** The tree as a skeleton document (joints `j0`…). */
-function docOf(tree: Tree): SkeletonDocument {
+function docOf(tree: Tree, limits: Record<number, SkeletonDocument['joints'][number]['limit']> = {}): SkeletonDocument {
   const rest: V3[] = [];
   tree.parents.forEach((p, j) => {
     const o = tree.offsets[j];
     rest.push(p < 0 ? [...o] : [rest[p][0] + o[0], rest[p][1] + o[1], rest[p][2] + o[2]]);
   });
   return {
-    joints: rest.map((position, j) => ({ name: `j${j}`, position })),
+    joints: rest.map((position, j) => ({ name: `j${j}`, position, ...(limits[j] ? { limit: limits[j] } : {}) })),
     bones: tree.parents.flatMap((p, j) => (p < 0 ? [] : [[`j${p}`, `j${j}`] as const])),
   };
 }
 
-function ours(tree: Tree, steps: number[]): (t: V3[]) => number {
-  const rig = Rig.fromJSON(docOf(tree));
+function ours(tree: Tree, steps: number[], doc = docOf(tree)): (t: V3[]) => number {
+  const rig = Rig.fromJSON(doc);
   const names = tree.goals.map((g) => `j${g}`);
   const p = rig.positions();
   return (t) => {
@@ -303,9 +336,28 @@ export default async function run(): Promise<BenchSection> {
     dragRows.push([tree.name, frames, us(s.median), us(s.p95), worst.toFixed(3), (e.median * 1000).toFixed(2), (e.p95 * 1000).toFixed(2)]);
     rig.dispose();
   }
+  // Hinged knees: the solver steps freely and projects each knee onto its hinge after the step
+  // (it is not hinge-aware). The legs start straight, on the edge of the hinge's range.
+  const hingeRows: (string | number)[][] = [];
+  const legTree = legs();
+  const legSets = legTargets(legTree, TARGETS, 11);
+  const hinge = { hinge: { axis: [1, 0, 0] as [number, number, number], min: 0, max: 2.6 } };
+  for (const [name, doc] of [
+    ['free knees (no limit)', docOf(legTree)],
+    ['hinged knees, 0 … 2.6 rad', docOf(legTree, Object.fromEntries(legTree.knees.map((k) => [k, hinge])))],
+  ] as const) {
+    const steps: number[] = [];
+    const r = measure(legSets, ours(legTree, steps, doc));
+    const s = summarize(r.times);
+    const st = summarize(steps.slice(WARMUP));
+    hingeRows.push([legTree.name, name, `${((100 * r.ok) / legSets.length).toFixed(1)} %`, us(s.median), us(s.p95), st.median, st.p95, Math.max(...steps.slice(WARMUP))]);
+    console.log(`${legTree.name} / ${name}: ${r.ok}/${legSets.length}, median ${us(s.median)} µs, iterations ${st.median} / ${st.p95}`);
+  }
   const markdown =
     table(['skeleton', 'solver', 'success (≤ 1 mm)', 'median µs', 'p95 µs', 'median error mm', 'median vs Skeg'], rows) + '\n\n' + notes.join('\n\n') +
     '\n\nDragging: `step()` once per frame (default 0.1 rad step angle) while the goals follow a smoothly moving pose of the skeleton (joints swinging ±0.5 rad, 0.01 rad per frame); time per step, the largest joint rotation seen, and how far the goals lag behind their moving targets.\n\n' +
-    table(['skeleton', 'frames', 'median µs per step', 'p95 µs', 'largest joint turn per step (rad)', 'median lag mm', 'p95 lag mm'], dragRows);
+    table(['skeleton', 'frames', 'median µs per step', 'p95 µs', 'largest joint turn per step (rad)', 'median lag mm', 'p95 lag mm'], dragRows) +
+    `\n\nHinge limits: the solver is not hinge-aware; it steps all three axes and projects each hinged joint onto its axis and range after the step. Two legs from a fixed hip, goals on both ankles, ${TARGETS} targets from poses with the hips turned ≤ 0.8 rad and the knees bent 0.05 … 2.2 rad about their hinge axis (reachable with the hinge); every solve starts from the straight rest pose, on the edge of the hinge's range. Same Skeg settings as above.\n\n` +
+    table(['skeleton', 'knees', 'success (≤ 1 mm)', 'median µs', 'p95 µs', 'median iterations', 'p95 iterations', 'max iterations'], hingeRows);
   return { title: 'IK: cold solves to 1 mm', markdown };
 }

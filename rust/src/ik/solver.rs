@@ -37,6 +37,9 @@ pub(crate) struct Workspace {
     pub dtheta: Vec<DVec3>,
     /// Rest-pose pull per bone.
     pull: Vec<DVec3>,
+    /// Per bone, the world axis its hinge lets it turn about relative to the bone before it
+    /// (unit), or zero for a bone free in 3 DoF.
+    hinge_axis: Vec<DVec3>,
     /// Per-joint scratch for the pose update.
     pub acc: Vec<DQuat>,
 }
@@ -83,6 +86,7 @@ impl Workspace {
         self.scale.resize(goals.len(), 1.0);
         self.dtheta.resize(skeleton.bone_count(), DVec3::ZERO);
         self.pull.resize(skeleton.bone_count(), DVec3::ZERO);
+        self.hinge_axis.resize(skeleton.bone_count(), DVec3::ZERO);
         self.acc.resize(skeleton.joint_count(), DQuat::IDENTITY);
         if self.matrix.as_ref().map(|m| m.nrows()) != Some(rows) {
             self.matrix = Some(DMatrix::zeros(rows, rows));
@@ -90,6 +94,33 @@ impl Workspace {
             self.rhs_null = DVector::zeros(rows);
         }
         rows
+    }
+
+    /// Fills `hinge_axis` for this pose: a bone pivoting at a hinged joint (as `pose::apply`
+    /// clamps it: every bone leaving the joint when its reference bone is towards the root, the
+    /// reference bone itself when the root is beyond the joint) may turn, relative to the bone
+    /// before it, only about the hinge's axis carried by that bone. Returns whether any bone is
+    /// hinged (most skeletons have none, and skip the test per bone).
+    fn hinge_axes(&mut self, skeleton: &Skeleton, rotations: &[DQuat]) -> bool {
+        let parents = skeleton.parents();
+        let parent_bones = skeleton.parent_bones();
+        let order = skeleton.order();
+        let root = order[0] as usize;
+        let mut any = false;
+        for &j in &order[1..] {
+            let j = j as usize;
+            let p = parents[j] as usize;
+            let b = parent_bones[j] as usize;
+            self.hinge_axis[b] = DVec3::ZERO;
+            let Some(hinge) = skeleton.limit(p).and_then(|l| l.hinge_limit()) else { continue };
+            let reference = skeleton.hinge_parent(p);
+            if p == root || !(parents[p] == reference || j as u32 == reference) {
+                continue;
+            }
+            self.hinge_axis[b] = (rotations[parent_bones[p] as usize] * hinge.axis()).normalize();
+            any = true;
+        }
+        any
     }
 
     /// Computes the step into `self.dtheta` and returns the largest joint rotation in it.
@@ -110,6 +141,7 @@ impl Workspace {
         let rows = self.prepare(skeleton, goals);
         let parents = skeleton.parents();
         let parent_bones = skeleton.parent_bones();
+        let hinged = self.hinge_axes(skeleton, rotations);
 
         // Errors, active rows, clamping of far targets.
         let mut e2 = 0.0;
@@ -155,6 +187,8 @@ impl Workspace {
                 let ph = positions[th];
                 let mut dot = 0.0;
                 let mut outer = DMat3::ZERO;
+                // A hinged bone turns about one axis a: its columns are (r × a) for each goal.
+                let mut hinge = DMat3::ZERO;
                 let mut k = common_ancestor(skeleton, tg, th);
                 // Each shared bone counts with its mobility, while within both goals' chains.
                 let (dg, dh) = (skeleton.depth(tg), skeleton.depth(th));
@@ -169,8 +203,14 @@ impl Workspace {
                     let w = mobility[b];
                     let rg = pg - positions[k];
                     let rh = ph - positions[k];
-                    dot += w * rg.dot(rh);
-                    outer += DMat3::from_cols(rh * (w * rg.x), rh * (w * rg.y), rh * (w * rg.z));
+                    let a = self.hinge_axis[b];
+                    if hinged && a != DVec3::ZERO {
+                        let (u, v) = (rg.cross(a), rh.cross(a) * w);
+                        hinge += DMat3::from_cols(u * v.x, u * v.y, u * v.z);
+                    } else {
+                        dot += w * rg.dot(rh);
+                        outer += DMat3::from_cols(rh * (w * rg.x), rh * (w * rg.y), rh * (w * rg.z));
+                    }
                 }
                 let s = self.scale[g] * self.scale[h];
                 let (mut ri, ag, ah) = (self.row_start[g], goals[g].axes, goals[h].axes);
@@ -184,7 +224,7 @@ impl Workspace {
                             continue;
                         }
                         if self.active[g] & (1 << i) != 0 && self.active[h] & (1 << j) != 0 {
-                            let v = s * (if i == j { dot } else { 0.0 } - outer.col(j)[i]);
+                            let v = s * (if i == j { dot } else { 0.0 } - outer.col(j)[i] + hinge.col(j)[i]);
                             matrix[(ri, rj)] = v;
                             matrix[(rj, ri)] = v;
                         }
@@ -215,7 +255,9 @@ impl Workspace {
                 let b = parent_bones[j] as usize;
                 let pb = parent_bones[parents[j] as usize];
                 let reference = if pb == Skeleton::NONE { DQuat::IDENTITY } else { rotations[pb as usize] };
-                self.pull[b] = rest_gain * rotation_vector_approx(reference * rotations[b].inverse());
+                let pull = rest_gain * rotation_vector_approx(reference * rotations[b].inverse());
+                let a = self.hinge_axis[b];
+                self.pull[b] = if hinged && a != DVec3::ZERO { a * a.dot(pull) } else { pull };
             }
             // J·pull, for its projection on the goals' null space.
             for (g, goal) in goals.iter().enumerate() {
@@ -277,7 +319,9 @@ impl Workspace {
             while parents[k] != Skeleton::NONE && skeleton.depth(k) > limit {
                 let b = parent_bones[k] as usize;
                 k = parents[k] as usize;
-                self.dtheta[b] += (pg - positions[k]).cross(y) * mobility[b];
+                let turn = (pg - positions[k]).cross(y) * mobility[b];
+                let a = self.hinge_axis[b];
+                self.dtheta[b] += if hinged && a != DVec3::ZERO { a * a.dot(turn) } else { turn };
             }
         }
 

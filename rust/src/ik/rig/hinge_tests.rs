@@ -72,6 +72,31 @@ fn a_hinged_knee_turns_about_its_axis_only_and_stops_at_its_max() {
 }
 
 #[test]
+fn the_step_knows_the_hinge_so_reachable_targets_converge_in_a_few_iterations() {
+    // Targets made by the hinge itself (the thigh swung, the knee bent about its axis within the
+    // range), solved from rest. The step turns a hinged bone only about its axis; with a 3-DoF
+    // step projected onto the hinge after it (the solver before), some of these targets were
+    // not reached within 400 iterations (this test failed on it).
+    let mut worst = 0;
+    for k in 0..24 {
+        let t = f64::from(k);
+        let swing = DQuat::from_axis_angle(DVec3::new((0.7 * t).sin(), 0.3, (1.3 * t).cos()).normalize(), 0.1 + 0.6 * (0.37 * t).sin().abs());
+        let bent = 0.3 + 1.8 * (0.53 * t).cos().abs();
+        let (hip, knee, ankle) = (DVec3::new(0.0, 1.0, 0.0), DVec3::new(0.0, 0.5, 0.05), DVec3::ZERO);
+        let knee_at = hip + swing * (knee - hip);
+        let shin = swing * DQuat::from_axis_angle(DVec3::X, bent - 0.19933) * (ankle - knee);
+        let target = knee_at + shin;
+        let mut rig = leg(true);
+        rig.set_goal(Goal::reach(3, target)).unwrap();
+        let report = rig.solve(SolveOptions { max_steps: Some(400), ..SolveOptions::until(1e-3) }).unwrap();
+        assert!(report.error < 1e-3, "target {k} ({bent:.2} rad) not reached: {report:?}");
+        assert!((-1e-6..=2.4 + 0.19933 + 1e-6).contains(&bend(&rig)));
+        worst = worst.max(report.steps);
+    }
+    assert!(worst <= 12, "the slowest target took {worst} iterations");
+}
+
+#[test]
 fn a_hinge_means_the_same_with_the_root_on_the_far_side() {
     // The ankle is the root: the hip dragged forward (+z) with only the thigh free to turn, which
     // bends a free knee backwards.

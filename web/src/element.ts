@@ -224,9 +224,9 @@ export class SkegViewerElement extends ElementBase {
 
   /**
    * The character as an animated, skinned glTF (.glb) Blob: with `recording`, the last 10 s of
-   * what it did as the clip (an imported file keeps its own meshes, skins and clips); else an
-   * imported file with the current pose as a clip; else the walk (`steps`, default 8), or the
-   * current pose for a character that cannot walk. Rejects with the message when the character
+   * what it did as the clip (an imported file keeps its own meshes, skins and clips); else the
+   * `keyframes` (two or more), else the walk (`steps`, default 8), or the current pose for a
+   * character that cannot walk (an imported file: itself with that clip added). Rejects with the message when the character
    * cannot be exported (or nothing was recorded yet).
    */
   async exportAnimation(options: { steps?: number; fps?: number; keyframes?: readonly Float32Array[]; recording?: boolean } = {}): Promise<Blob> {

@@ -1,10 +1,12 @@
 // What the viewer exports as an animated glTF (the app's File menu and G key, the element's
-// `exportAnimation()`): an imported file with the recording (when asked) or else the current
-// pose added as a clip; a Skeg character with the recording, else its saved keyframes played by
-// IK, else its walk, else the current pose.
+// `exportAnimation()`): the recording when asked, else the saved keyframes played by IK, else
+// the walk, else the current pose. A Skeg character leaves as a skinned body with that clip; an
+// imported file leaves as itself (its own meshes, skins and clips kept) with the clip added on
+// its joint nodes: the clip is sampled on a fresh character from the same document, as for a
+// Skeg character, then written into the nodes (recordedNodeClip).
 
 import type { Character } from '../character.js';
-import { exportCharacter, type ExportMotion } from '../io/character-export.js';
+import { exportCharacter, exportClip, type ExportMotion } from '../io/character-export.js';
 import { documentRoot } from '../anim/clips.js';
 import { riggedGlb } from '../io/rigged-gltf.js';
 import type { CharacterLook } from './character-look.js';
@@ -25,32 +27,34 @@ export interface AnimationExportOptions {
 
 /** The .glb bytes and a line saying what they hold. @throws Error with the part's message */
 export async function animationGlb(character: Character, look: CharacterLook, options: AnimationExportOptions = {}): Promise<{ bytes: Uint8Array; note: string }> {
+  const motion = exportMotion(character, options);
+  const what = motion.kind === 'clip' ? recorded(motion.clip) : motion.kind === 'keyframes' ? `${motion.keyframes.length} keyframes` : motion.kind === 'walk' ? `a walk of ${motion.steps} steps` : 'the current pose';
   if (look instanceof SkinnedLook) {
-    if (options.recording) {
-      const clip = look.recordingClip(character, options.recording);
-      const bytes = await riggedGlb(look.imported.source, [clip]);
-      return { bytes, note: `${look.imported.fileName} with ${recorded(options.recording)} as the clip '${clip.name}', ${options.recording.roots.length / 3} frames` };
+    const fileName = look.imported.fileName;
+    if (motion.kind === 'pose') {
+      const bytes = await riggedGlb(look.imported.source, [look.poseClip('Skeg pose')]);
+      return { bytes, note: `${fileName} with the current pose as the clip 'Skeg pose'` };
     }
-    const bytes = await riggedGlb(look.imported.source, [look.poseClip('Skeg pose')]);
-    return { bytes, note: `${look.imported.fileName} with the current pose as the clip 'Skeg pose'` };
+    const { clip } = exportClip(character.document, motion, options.fps);
+    const nodeClip = look.recordingClip(character, clip);
+    const bytes = await riggedGlb(look.imported.source, [nodeClip]);
+    return { bytes, note: `${fileName} with ${what} as the clip '${nodeClip.name}', ${clip.roots.length / 3} frames` };
   }
-  const doc = character.document;
-  let motion: ExportMotion;
-  if (options.recording) {
-    motion = { kind: 'clip', clip: options.recording };
-  } else if ((options.keyframes?.length ?? 0) >= 2) {
-    motion = { kind: 'keyframes', keyframes: options.keyframes!, ...(options.secondsPerKeyframe === undefined ? {} : { secondsPerKeyframe: options.secondsPerKeyframe }) };
-  } else if (character.gait) {
-    motion = { kind: 'walk', steps: options.steps ?? 8 };
-  } else {
-    const rig = character.rig;
-    const root = documentRoot(rig, doc.skeleton);
-    const p = rig.positions();
-    motion = { kind: 'pose', pose: { rotations: Float32Array.from(rig.boneRotations()), root: [p[3 * root]!, p[3 * root + 1]!, p[3 * root + 2]!] } };
-  }
-  const result = await exportCharacter(doc, motion, { fps: options.fps });
-  const what = motion.kind === 'clip' ? recorded(options.recording!) : motion.kind === 'keyframes' ? `${options.keyframes!.length} keyframes` : motion.kind === 'walk' ? `a walk of ${motion.steps} steps` : 'the current pose';
+  const result = await exportCharacter(character.document, motion, { fps: options.fps });
   return { bytes: result.data as Uint8Array, note: `${character.name}: ${what}, ${result.clip.roots.length / 3} frames, a skinned body of ${result.vertices} vertices` };
+}
+
+/** The motion `options` ask of `character`: the recording, else two or more keyframes, else the walk, else the current pose. */
+function exportMotion(character: Character, options: AnimationExportOptions): ExportMotion {
+  if (options.recording) return { kind: 'clip', clip: options.recording };
+  if ((options.keyframes?.length ?? 0) >= 2) {
+    return { kind: 'keyframes', keyframes: options.keyframes!, ...(options.secondsPerKeyframe === undefined ? {} : { secondsPerKeyframe: options.secondsPerKeyframe }) };
+  }
+  if (character.gait) return { kind: 'walk', steps: options.steps ?? 8 };
+  const rig = character.rig;
+  const root = documentRoot(rig, character.document.skeleton);
+  const p = rig.positions();
+  return { kind: 'pose', pose: { rotations: Float32Array.from(rig.boneRotations()), root: [p[3 * root]!, p[3 * root + 1]!, p[3 * root + 2]!] } };
 }
 
 /** "the last 4.2 s" of a recording. */

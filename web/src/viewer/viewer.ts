@@ -159,8 +159,8 @@ export class Viewer {
   }
 
   /**
-   * The character as an animated, skinned .glb (see animation-export.ts): an imported file with
-   * the current pose as a clip; else the keyframes given, the walk, or the current pose.
+   * The character as an animated, skinned .glb (see animation-export.ts): the keyframes given,
+   * else the walk, else the current pose (an imported file: itself with that clip added).
    */
   exportAnimation(options?: AnimationExportOptions): Promise<{ bytes: Uint8Array; note: string }> {
     return animationGlb(this.requireCharacter(), this.look, options);

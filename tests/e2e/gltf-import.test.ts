@@ -60,7 +60,7 @@ async function readBack(bytes: Buffer): Promise<{ clips: string[]; skinned: numb
 }
 
 describe('animated export from the app (G)', () => {
-  it('the penguin walks into a skinned, animated .glb; a posed RobotExpressive.glb goes back out with its pose as a clip, then with its recording; all validate', async () => {
+  it('the penguin walks into a skinned, animated .glb; a posed RobotExpressive.glb goes back out with a walk as a clip, then its keyframes, then its recording; all validate', async () => {
     const page = await app.open('?mode=walk');
     await page.locator('canvas').focus();
     const penguin = await downloaded(page, () => page.keyboard.press('KeyG'));
@@ -91,9 +91,26 @@ describe('animated export from the app (G)', () => {
     const check = await validateGltf(new Uint8Array(robot.bytes));
     expect(check.messages).toEqual([]);
     const back = await readBack(robot.bytes);
-    expect(back.clips.at(-1)).toBe('Skeg pose');
+    expect(back.clips.at(-1)).toBe('walk 8 steps');
     expect(back.clips).toHaveLength(15);
     expect(back.skinned).toBe(4);
+    expect(await page.locator('#status').textContent()).toMatch(/saved skeg-robotexpressive-animated-.*: RobotExpressive\.glb with a walk of 8 steps as the clip 'walk 8 steps', \d+ frames/);
+
+    // Two keyframes saved (J): the palm where it is, then raised; G now writes them played by IK.
+    await page.keyboard.press('KeyJ');
+    await page.evaluate(() => {
+      const rig = window.skeg!.viewer.character!.rig;
+      const p = rig.jointPosition('Palm2.L');
+      rig.clearGoals();
+      rig.setGoal('Palm2.L', [p[0], p[1] + 0.15, p[2] + 0.1]);
+      rig.solve({ maxSteps: 50 });
+    });
+    await frames(page, 2);
+    await page.keyboard.press('KeyJ');
+    const keyed = await downloaded(page, () => page.keyboard.press('KeyG'));
+    expect((await validateGltf(new Uint8Array(keyed.bytes))).messages).toEqual([]);
+    expect((await readBack(keyed.bytes)).clips).toEqual([...back.clips.slice(0, -1), 'keyframes']);
+    expect(await page.locator('#status').textContent()).toMatch(/RobotExpressive\.glb with 2 keyframes as the clip 'keyframes', \d+ frames/);
 
     // The palm dragged on for 20 frames, then the File menu's recording export: the file itself with the last seconds as a clip.
     await page.evaluate(() => window.skeg!.viewer.character!.rig.setGoal('Palm2.L', [0.45, 0.9, 0.3]));

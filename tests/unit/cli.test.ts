@@ -12,6 +12,10 @@ import { runCli, type CliIo } from '../../web/src/cli/run.js';
 import { keyframesFileText } from '../../web/src/anim/keyframes-file.js';
 import { Character } from '../../web/src/character.js';
 import { validateGltf } from '../support/gltf-check.js';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { WebIO } from '@gltf-transform/core';
+import { importedCharacter } from '../../web/src/gltf/imported-character.js';
+import { ASSETS, assetBytes, loadAsset, quietly } from '../support/gltf-assets.js';
 import { loadSkeg } from '../support/wasm-node.js';
 
 const ROOT = fileURLToPath(new URL('../..', import.meta.url));
@@ -24,6 +28,7 @@ function memoryIo(files: Record<string, string> = {}) {
   const err: string[] = [];
   const io: CliIo = {
     readText: (path) => files[path] ?? readFileSync(path, 'utf8'),
+    readBytes: (path) => files[path] === undefined ? readFileSync(path) : new TextEncoder().encode(files[path]),
     writeFile: (path, data) => void written.set(path, data),
     out: (line) => void out.push(line),
     err: (line) => void err.push(line),
@@ -71,6 +76,82 @@ describe('skeg export, in process', () => {
     const { gait: _, ...still } = { ...penguin, name: 'still' };
     const t = memoryIo({ 'bad.json': '{"name": "x",', 'keys.json': '{"keyframes": [{}]}', 'still.json': JSON.stringify(still) });
     expect(await runCli(argv, t.io)).toBe(code);
+    expect(t.err).toHaveLength(1);
+    expect(t.err[0]).toMatch(message);
+    expect(t.written.size).toBe(0);
+  });
+});
+
+/** Asset `name` of the shared glTF files, as a path. */
+const asset = (name: string) => fileURLToPath(new URL(name, ASSETS));
+
+/** The clip names of a written .glb, as three.js reads them. */
+async function clipNames(glb: Uint8Array): Promise<string[]> {
+  const gltf = await quietly(() => new GLTFLoader().parseAsync(glb.slice().buffer, ''));
+  return gltf.animations.map((a) => a.name);
+}
+
+/** `glb` as a .gltf: the JSON with its buffer and images embedded as data: URIs. */
+async function asGltfText(glb: ArrayBuffer): Promise<string> {
+  const io = new WebIO();
+  const { json, resources } = await io.writeJSON(await io.readBinary(new Uint8Array(glb)));
+  for (const r of [...(json.buffers ?? []), ...(json.images ?? [])]) {
+    if (r.uri && resources[r.uri]) r.uri = `data:application/octet-stream;base64,${Buffer.from(resources[r.uri]!).toString('base64')}`;
+  }
+  return JSON.stringify(json);
+}
+
+describe('skeg export of a rigged glTF made elsewhere', () => {
+  it('RobotExpressive.glb --walk 4: the file itself with the walk added to its clips, valid', async () => {
+    const t = memoryIo();
+    expect(await runCli(['export', asset('RobotExpressive.glb'), '--walk', '4', '-o', 'robot-walk.glb'], t.io)).toBe(0);
+    expect(t.err).toEqual([]);
+    expect(t.out[0]).toMatch(/^wrote robot-walk\.glb: [\d.]+ KiB, 'walk 4 steps' \d+ frames at 30 fps \([\d.]+ s\), 52 joints, the file's own 14 clips kept$/);
+    const glb = t.written.get('robot-walk.glb') as Uint8Array;
+    expect((await validateGltf(glb)).messages).toEqual([]);
+    const clips = await clipNames(glb);
+    expect(clips).toHaveLength(15);
+    expect(clips.at(-1)).toBe('walk 4 steps');
+    expect(clips).toContain('Walking');
+  });
+
+  it('Fox.glb: keyframes, still and BVH; and as a .gltf with embedded data, the default output name', async () => {
+    const { document } = importedCharacter(await loadAsset('Fox.glb', { fitHeight: 1.2 }));
+    const c = Character.fromJSON(document);
+    const first = Float32Array.from(c.rig.positions());
+    const p = c.rig.jointPosition('b_LeftHand_011');
+    c.rig.setGoal('b_LeftHand_011', [p[0], p[1] + 0.2, p[2]]);
+    c.rig.solve({ maxSteps: 100 });
+    const keys = keyframesFileText([first, c.rig.positions()], c.rig.jointNames, 0.5);
+    c.dispose();
+    const fox = asset('Fox.glb');
+    const t = memoryIo({ 'keys.json': keys, 'Fox.gltf': await asGltfText(assetBytes('Fox.glb')) });
+    expect(await runCli(['export', fox, '--keyframes', 'keys.json', '-o', 'k.glb'], t.io)).toBe(0);
+    const own = ['Survey', 'Walk', 'Run'];
+    expect((await validateGltf(t.written.get('k.glb') as Uint8Array)).messages).toEqual([]);
+    expect(await clipNames(t.written.get('k.glb') as Uint8Array)).toEqual([...own, 'keyframes']);
+    expect(await runCli(['export', fox, '--still', '-o', 's.glb'], t.io)).toBe(0);
+    expect(await clipNames(t.written.get('s.glb') as Uint8Array)).toEqual([...own, 'pose']);
+    expect(await runCli(['export', fox, '--walk', '2', '-o', 'fox.bvh'], t.io)).toBe(0);
+    const bvh = new BVHLoader().parse(t.written.get('fox.bvh') as string);
+    expect(bvh.skeleton.bones.length).toBeGreaterThanOrEqual(23);
+    expect(bvh.clip.duration).toBeGreaterThan(1);
+    expect(await runCli(['export', 'Fox.gltf', '--walk', '2'], t.io)).toBe(0);
+    const fromText = t.written.get('Fox-skeg.glb') as Uint8Array;
+    expect((await validateGltf(fromText)).messages).toEqual([]);
+    expect(await clipNames(fromText)).toEqual([...own, 'walk 2 steps']);
+    expect(t.err).toEqual([]);
+  });
+
+  it.each([
+    [['export', 'missing.glb'], /^skeg: missing\.glb: cannot read it: ENOENT/],
+    [['export', 'text.glb'], /^skeg: text\.glb: it is neither a \.glb nor a \.gltf \(JSON\) file$/],
+    [['export', 'outside.gltf'], /^skeg: outside\.gltf: a buffer is in another file \('fox\.bin'\): embed it/],
+    [['export', 'Fox.glb', '--keyframes', 'keys.json'], /^skeg: keys\.json: keyframe 0 lacks joints /],
+  ])('%j exits 1 with a message and writes nothing', async (argv, message) => {
+    const t = memoryIo({ 'text.glb': 'not a glTF at all', 'outside.gltf': '{"asset": {"version": "2.0"}, "buffers": [{"uri": "fox.bin", "byteLength": 8}]}', 'keys.json': '{"keyframes": [{}]}' });
+    const args = argv.map((w) => (w === 'Fox.glb' ? asset(w) : w));
+    expect(await runCli(args, t.io)).toBe(1);
     expect(t.err).toHaveLength(1);
     expect(t.err[0]).toMatch(message);
     expect(t.written.size).toBe(0);

@@ -23,6 +23,8 @@ export class UsageError extends Error {
 
 export const HELP = `skeg export <character.json> [options]
   Writes a Skeg character as a rigged, skinned, animated glTF (.glb) or as BVH motion.
+  A rigged .glb / .gltf made elsewhere is read too: the motion is added to the file itself as
+  a clip (its own meshes, skins and clips kept).
 
 Motion (one of):
   --walk N            N walk steps one after the other (default: --walk 2)
@@ -34,7 +36,8 @@ Motion (one of):
   --still             the rest pose, one frame
 
 Output:
-  -o, --output FILE   the file to write (default: the character's name + .glb or .bvh)
+  -o, --output FILE   the file to write (default: the character's name + .glb or .bvh;
+                      for a glTF input, its name + -skeg.glb)
   --format glb|bvh    default: from the output's extension, else glb
   --fps N             frames per second of the clip, 1 to 240 (default 30)
   -h, --help          this text
@@ -43,6 +46,7 @@ Examples:
   npx skeg export public/characters/penguin.json --walk 8 --fps 30 -o penguin.glb
   npx skeg export public/characters/noseguy.json --walk 4 --in-place -o noseguy-loop.glb
   npx skeg export public/characters/penguin.json --walk 6 --turn 15 --format bvh
+  npx skeg export RobotExpressive.glb --walk 4 -o robot-walk.glb
 `;
 
 /**
@@ -97,7 +101,8 @@ export function parseExportArgs(argv: readonly string[]): ExportRequest | null {
   if (format !== 'glb' && format !== 'bvh') throw new UsageError(`--format is glb or bvh, got ${format}`);
   if (format === 'bvh' && motion.kind === 'still') throw new UsageError('BVH holds motion: give --walk or --keyframes');
   const character = positionals[0]!;
-  const output = v.output ?? `${character.replace(/^.*[\\/]/, '').replace(/\.json$/i, '')}.${format}`;
+  const gltf = /\.(glb|gltf)$/i.test(character);
+  const output = v.output ?? `${character.replace(/^.*[\\/]/, '').replace(/\.(json|glb|gltf)$/i, '')}${gltf ? '-skeg' : ''}.${format}`;
   return { character, output, format, motion, fps };
 }
 

@@ -10,6 +10,7 @@ export async function main(argv: readonly string[]): Promise<number> {
   initFromBytes(readFileSync(new URL('../skeg_bg.wasm', import.meta.url)));
   return runCli(argv, {
     readText: (path) => readFileSync(path, 'utf8'),
+    readBytes: (path) => readFileSync(path),
     writeFile: (path, data) => writeFileSync(path, data),
     out: (line) => process.stdout.write(`${line}\n`),
     err: (line) => process.stderr.write(`${line}\n`),

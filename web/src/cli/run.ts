@@ -6,10 +6,12 @@ import { parseCharacter, type CharacterDocument } from '../character.js';
 import { parseKeyframesFile } from '../anim/keyframes-file.js';
 import { exportCharacter, type CharacterExport, type ExportMotion } from '../io/character-export.js';
 import { HELP, parseExportArgs, UsageError, type ExportRequest } from './args.js';
+import { exportGltfInput, isGltfInput } from './gltf-input.js';
 
 /** What the command reads and writes (the file system and the terminal in `main.ts`; memory in tests). */
 export interface CliIo {
   readText(path: string): string;
+  readBytes(path: string): Uint8Array;
   writeFile(path: string, data: Uint8Array | string): void;
   out(line: string): void;
   err(line: string): void;
@@ -32,22 +34,26 @@ export async function runCli(argv: readonly string[], io: CliIo, version = ''): 
     return EXIT.ok;
   }
   try {
-    const doc = readCharacter(request.character, io);
-    const motion = readMotion(doc, request, io);
-    let result: CharacterExport;
-    try {
-      result = await exportCharacter(doc, motion, { format: request.format, fps: request.fps, generator: `Skeg ${version}`.trim() });
-    } catch (e) {
-      throw new Error(`${request.character}: ${e instanceof Error ? e.message : String(e)}`);
+    let result: CharacterExport & { ownClips?: string[] };
+    if (isGltfInput(request.character)) {
+      result = await exportGltfInput(request, io.readBytes, (doc) => readMotion(doc, request, io));
+    } else {
+      const doc = readCharacter(request.character, io);
+      const motion = readMotion(doc, request, io);
+      try {
+        result = await exportCharacter(doc, motion, { format: request.format, fps: request.fps, generator: `Skeg ${version}`.trim() });
+      } catch (e) {
+        throw new Error(`${request.character}: ${e instanceof Error ? e.message : String(e)}`);
+      }
     }
-    const { data, skeleton, clip, vertices } = result;
+    const { data, skeleton, clip, vertices, ownClips } = result;
     try {
       io.writeFile(request.output, data);
     } catch (e) {
       throw new Error(`${request.output}: cannot write it: ${e instanceof Error ? e.message : String(e)}`);
     }
     const size = typeof data === 'string' ? data.length : data.byteLength;
-    const body = request.format === 'bvh' ? '' : vertices > 0 ? `, a skinned body of ${vertices} vertices` : ', no body';
+    const body = request.format === 'bvh' ? '' : ownClips ? `, the file's own ${ownClips.length} clips kept` : vertices > 0 ? `, a skinned body of ${vertices} vertices` : ', no body';
     io.out(`wrote ${request.output}: ${(size / 1024).toFixed(1)} KiB, '${clip.name}' ${clip.roots.length / 3} frames at ${clip.fps} fps (${(clip.roots.length / 3 / clip.fps).toFixed(2)} s), ${skeleton.joints.length} joints${body}`);
     return EXIT.ok;
   } catch (e) {

@@ -29,14 +29,16 @@ export interface RiggedExportReport {
 }
 
 /**
- * `source` (the imported .glb or .gltf bytes) with `clips` added.
+ * `source` (the imported .glb or .gltf bytes) with `clips` added, as a .glb.
  *
  * # Errors
  * Throws when a clip names a node the file lacks or its sizes disagree.
  */
 export async function riggedGlb(source: Uint8Array, clips: readonly NodeClip[], report?: RiggedExportReport): Promise<Uint8Array> {
   const io = new WebIO();
-  const doc = await io.readBinary(source);
+  // A .gltf (its buffers and images embedded as data: URIs, as the import requires) is JSON text.
+  const glb = source.byteLength >= 4 && new DataView(source.buffer, source.byteOffset, 4).getUint32(0, true) === 0x46546c67;
+  const doc = glb ? await io.readBinary(source) : await io.readJSON({ json: JSON.parse(new TextDecoder().decode(source)) as never, resources: {} });
   const r = report ?? { rootedMeshes: 0, normalisedVertices: 0 };
   r.rootedMeshes = rootSkinnedMeshes(doc);
   r.normalisedVertices = normaliseWeights(doc);

@@ -165,6 +165,10 @@ describe('the built command (bin/skeg.js)', () => {
     const stdout = execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', join(ROOT, 'public/characters/noseguy.json'), '--walk', '4', '--in-place', '-o', out], { encoding: 'utf8' });
     expect(stdout).toMatch(/^wrote .*noseguy\.glb: /);
     expect((await validateGltf(new Uint8Array(readFileSync(out)))).messages).toEqual([]);
+    // A rigged .glb made elsewhere, read in Node by the bundled command (no DOM).
+    const robot = join(dir, 'robot-walk.glb');
+    expect(execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', asset('RobotExpressive.glb'), '--walk', '2', '-o', robot], { encoding: 'utf8' })).toMatch(/^wrote .*robot-walk\.glb: .*'walk 2 steps'.*, the file's own 14 clips kept\n$/);
+    expect((await validateGltf(new Uint8Array(readFileSync(robot)))).messages).toEqual([]);
     expect(execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), '--help'], { encoding: 'utf8' })).toContain('skeg export <character.json> [options]');
     const bad = spawnSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', 'x.json', '--fps', 'fast'], { encoding: 'utf8' });
     expect(bad.status).toBe(2);

@@ -13,7 +13,7 @@ import { keyframesFileText } from '../../web/src/anim/keyframes-file.js';
 import { Character } from '../../web/src/character.js';
 import { validateGltf } from '../support/gltf-check.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
-import { WebIO } from '@gltf-transform/core';
+import { asGltfText } from '../support/gltf-text.js';
 import { importedCharacter } from '../../web/src/gltf/imported-character.js';
 import { ASSETS, assetBytes, loadAsset, quietly } from '../support/gltf-assets.js';
 import { loadSkeg } from '../support/wasm-node.js';
@@ -89,16 +89,6 @@ const asset = (name: string) => fileURLToPath(new URL(name, ASSETS));
 async function clipNames(glb: Uint8Array): Promise<string[]> {
   const gltf = await quietly(() => new GLTFLoader().parseAsync(glb.slice().buffer, ''));
   return gltf.animations.map((a) => a.name);
-}
-
-/** `glb` as a .gltf: the JSON with its buffer and images embedded as data: URIs. */
-async function asGltfText(glb: ArrayBuffer): Promise<string> {
-  const io = new WebIO();
-  const { json, resources } = await io.writeJSON(await io.readBinary(new Uint8Array(glb)));
-  for (const r of [...(json.buffers ?? []), ...(json.images ?? [])]) {
-    if (r.uri && resources[r.uri]) r.uri = `data:application/octet-stream;base64,${Buffer.from(resources[r.uri]!).toString('base64')}`;
-  }
-  return JSON.stringify(json);
 }
 
 describe('skeg export of a rigged glTF made elsewhere', () => {

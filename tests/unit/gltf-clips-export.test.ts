@@ -10,11 +10,13 @@ import { documentRoot, keyframesClip } from '../../web/src/anim/clips.js';
 import { Rig } from '../../web/src/rig.js';
 import { defaultChain, importedCharacter } from '../../web/src/gltf/imported-character.js';
 import { animationGlb } from '../../web/src/viewer/animation-export.js';
+import { riggedGlb } from '../../web/src/io/rigged-gltf.js';
 import { SkinnedLook } from '../../web/src/viewer/skinned-look.js';
 import type { ExportClip } from '../../web/src/io/node-plan.js';
 import type { RiggedGltf } from '../../web/src/gltf/load.js';
 import { validateGltf } from '../support/gltf-check.js';
-import { loadAsset, quietly } from '../support/gltf-assets.js';
+import { assetBytes, loadAsset, quietly } from '../support/gltf-assets.js';
+import { asGltfText } from '../support/gltf-text.js';
 import { worstJointError } from '../support/gltf-playback.js';
 import { loadSkeg } from '../support/wasm-node.js';
 
@@ -149,6 +151,22 @@ describe('an imported file that cannot walk', () => {
       expect(note).toBe('Fox.glb with the current pose as the clip \'Skeg pose\'');
       const out = await validAndLoaded(bytes);
       expect(out.animations.map((a) => a.name)).toEqual([...gltf.gltf.animations.map((a) => a.name), 'Skeg pose']);
+    } finally {
+      look.dispose();
+      c.dispose();
+    }
+  });
+});
+
+describe('an imported .gltf (its buffers and images embedded)', () => {
+  it('goes back out as a valid .glb with the clip added to its own', async () => {
+    const { gltf, c, look, own } = await imported('Fox.glb');
+    try {
+      const text = new TextEncoder().encode(await asGltfText(assetBytes('Fox.glb')));
+      expect(text[0]).toBe('{'.charCodeAt(0));
+      const out = await validAndLoaded(await riggedGlb(text, [look.poseClip('Skeg pose')]));
+      expect(out.animations.map((a) => a.name)).toEqual([...own, 'Skeg pose']);
+      expect(worstJointError(out, 'Skeg pose', gltf.rig, [Float32Array.from(c.rig.positions())], FPS, gltf.displayScale)).toBeLessThan(1e-3);
     } finally {
       look.dispose();
       c.dispose();

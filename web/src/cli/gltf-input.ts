@@ -9,6 +9,7 @@ import { WebIO } from '@gltf-transform/core';
 import type { CharacterDocument } from '../character.js';
 import type { ExportMotion } from '../io/character-export.js';
 import { exportImported, readImported, type ImportedExport } from '../gltf/imported-export.js';
+import { isGlb } from '../io/rigged-gltf.js';
 import type { ExportRequest } from './args.js';
 
 /** Whether the character file named is a glTF (by its extension). */
@@ -40,10 +41,6 @@ export async function exportGltfInput(request: ExportRequest, readBytes: (path: 
   } catch (e) {
     throw new Error(`${path}: ${e instanceof Error ? e.message : String(e)}`);
   }
-}
-
-function isGlb(bytes: Uint8Array): boolean {
-  return bytes.byteLength >= 4 && new DataView(bytes.buffer, bytes.byteOffset, 4).getUint32(0, true) === 0x46546c67;
 }
 
 /** The .gltf text `bytes` as a .glb, its data: URIs embedded. @throws Error "path: fault" */

@@ -37,8 +37,7 @@ export interface RiggedExportReport {
 export async function riggedGlb(source: Uint8Array, clips: readonly NodeClip[], report?: RiggedExportReport): Promise<Uint8Array> {
   const io = new WebIO();
   // A .gltf (its buffers and images embedded as data: URIs, as the import requires) is JSON text.
-  const glb = source.byteLength >= 4 && new DataView(source.buffer, source.byteOffset, 4).getUint32(0, true) === 0x46546c67;
-  const doc = glb ? await io.readBinary(source) : await io.readJSON({ json: JSON.parse(new TextDecoder().decode(source)) as never, resources: {} });
+  const doc = isGlb(source) ? await io.readBinary(source) : await io.readJSON({ json: JSON.parse(new TextDecoder().decode(source)) as never, resources: {} });
   const r = report ?? { rootedMeshes: 0, normalisedVertices: 0 };
   r.rootedMeshes = rootSkinnedMeshes(doc);
   r.normalisedVertices = normaliseWeights(doc);
@@ -46,6 +45,11 @@ export async function riggedGlb(source: Uint8Array, clips: readonly NodeClip[], 
   const buffer = doc.getRoot().listBuffers()[0] ?? doc.createBuffer();
   for (const clip of clips) addNodeClip(doc, buffer, clip, nodes);
   return io.writeBinary(doc);
+}
+
+/** Whether `bytes` start as a .glb (its magic, "glTF"); else they may be .gltf text. */
+export function isGlb(bytes: Uint8Array): boolean {
+  return bytes.byteLength >= 4 && new DataView(bytes.buffer, bytes.byteOffset, 4).getUint32(0, true) === 0x46546c67;
 }
 
 function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, clip: NodeClip, nodes: Node[]): void {

@@ -45,14 +45,23 @@ export function exportClip(doc: CharacterDocument, motion: ExportMotion, fps = D
   return stillClip(doc, motion.pose);
 }
 
+/** How to write an export. */
+export interface ExportOptions {
+  format?: 'glb' | 'bvh';
+  fps?: number;
+  generator?: string;
+  /** A .glb in small integers (quantised mesh, int16 rotations; see compact-gltf.ts): about a third of the size. */
+  compact?: boolean;
+}
+
 /**
  * `doc` with `motion` as a .glb (default) or BVH.
  * @throws Error with the message of the part at fault (the document, the motion, the body)
  */
-export async function exportCharacter(doc: CharacterDocument, motion: ExportMotion, options: { format?: 'glb' | 'bvh'; fps?: number; generator?: string } = {}): Promise<CharacterExport> {
+export async function exportCharacter(doc: CharacterDocument, motion: ExportMotion, options: ExportOptions = {}): Promise<CharacterExport> {
   const { skeleton, clip } = exportClip(doc, motion, options.fps);
   if (options.format === 'bvh') return { data: bvhText(skeleton, clip), skeleton, clip, vertices: 0 };
   const mesh = restBodyMesh(doc) ?? undefined;
-  const data = await skinnedGlb({ name: doc.name, skeleton, mesh, clips: [clip], generator: options.generator ?? 'Skeg' });
+  const data = await skinnedGlb({ name: doc.name, skeleton, mesh, clips: [clip], generator: options.generator ?? 'Skeg', compact: options.compact === true });
   return { data, skeleton, clip, vertices: mesh ? mesh.positions.length / 3 : 0 };
 }

@@ -12,6 +12,7 @@
 
 import { Document, WebIO, type Node } from '@gltf-transform/core';
 import { localRotation, planNodes, type ExportClip, type ExportSkeleton, type NodePlan } from './node-plan.js';
+import { KHRMeshQuantization, quantiseColors, quantiseNormals, quantisePositions, quantiseRotations, quantiseWeights, smallestUint } from './compact-gltf.js';
 
 /** The body at rest, skinned to the bones. */
 export interface ExportMesh {
@@ -34,6 +35,8 @@ export interface SkinnedExport {
   clips: readonly ExportClip[];
   /** Written into asset.generator. */
   generator?: string;
+  /** Small integers for the mesh and the rotations (KHR_mesh_quantization; see compact-gltf.ts). */
+  compact?: boolean;
 }
 
 /** The glTF document of `input` (see the module comment). */
@@ -56,38 +59,48 @@ export function skinnedDocument(input: SkinnedExport): Document {
 
   if (input.mesh) {
     const m = input.mesh;
-    const f32 = (type: 'VEC3' | 'VEC4' | 'MAT4', array: Float32Array) => doc.createAccessor().setType(type).setArray(array).setBuffer(buffer);
+    const compact = input.compact === true;
+    const accessor = (type: 'SCALAR' | 'VEC3' | 'VEC4' | 'MAT4', array: Float32Array | Int16Array | Int8Array | Uint8Array | Uint16Array | Uint32Array, normalized = false) =>
+      doc.createAccessor().setType(type).setArray(array).setNormalized(normalized).setBuffer(buffer);
+    const weights = compact ? quantiseWeights(m.weights) : normalisedWeights(m.weights);
+    // A joint whose weight rounds to 0 is written as 0 (glTF-Validator warns otherwise).
+    const joints = remapJoints(m.joints, weights, plan.boneNode);
+    // Compact: the positions' dequantisation (p = offset + scale · q) rides in the bind matrices.
+    const q = compact ? quantisePositions(m.positions) : null;
     const prim = doc.createPrimitive()
-      .setAttribute('POSITION', f32('VEC3', m.positions))
-      .setIndices(doc.createAccessor().setType('SCALAR').setArray(m.indices).setBuffer(buffer))
-      .setAttribute('JOINTS_0', doc.createAccessor().setType('VEC4').setArray(remapJoints(m.joints, m.weights, plan.boneNode)).setBuffer(buffer))
-      .setAttribute('WEIGHTS_0', f32('VEC4', normalisedWeights(m.weights)));
-    if (m.normals) prim.setAttribute('NORMAL', f32('VEC3', m.normals));
-    if (m.colors) prim.setAttribute('COLOR_0', f32('VEC3', m.colors));
+      .setAttribute('POSITION', q ? accessor('VEC3', q.array, true) : accessor('VEC3', m.positions))
+      .setIndices(accessor('SCALAR', compact ? smallestUint(m.indices, m.positions.length / 3 - 1) : m.indices))
+      .setAttribute('JOINTS_0', accessor('VEC4', compact ? smallestUint(joints, nodes.length - 1) : joints))
+      .setAttribute('WEIGHTS_0', accessor('VEC4', weights, compact));
+    if (m.normals) prim.setAttribute('NORMAL', compact ? accessor('VEC3', quantiseNormals(m.normals), true) : accessor('VEC3', m.normals));
+    if (m.colors) prim.setAttribute('COLOR_0', compact ? accessor('VEC3', quantiseColors(m.colors), true) : accessor('VEC3', m.colors));
+    if (compact) doc.createExtension(KHRMeshQuantization).setRequired(true);
     prim.setMaterial(doc.createMaterial(`${input.name} body`).setBaseColorFactor([1, 1, 1, 1]).setRoughnessFactor(0.6).setMetallicFactor(0));
     const ibm = new Float32Array(16 * nodes.length);
+    const s = q?.scale ?? 1;
+    const [ox, oy, oz] = q?.offset ?? [0, 0, 0];
     plan.nodes.forEach((p, k) => {
       const [x, y, z] = rest(p.joint);
-      ibm.set([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -x, -y, -z, 1], 16 * k);
+      ibm.set([s, 0, 0, 0, 0, s, 0, 0, 0, 0, s, 0, ox - x, oy - y, oz - z, 1], 16 * k);
     });
-    const skin = doc.createSkin(`${input.name} skin`).setSkeleton(nodes[0]!).setInverseBindMatrices(f32('MAT4', ibm));
+    const skin = doc.createSkin(`${input.name} skin`).setSkeleton(nodes[0]!).setInverseBindMatrices(accessor('MAT4', ibm));
     for (const node of nodes) skin.addJoint(node);
     // The skinned mesh's node at the scene root, untransformed (glTF-Validator warns otherwise).
     scene.addChild(doc.createNode(`${input.name} body`).setMesh(doc.createMesh(`${input.name} body`).addPrimitive(prim)).setSkin(skin));
   }
 
-  for (const clip of input.clips) addClip(doc, buffer, clip, plan, nodes, skeleton);
+  for (const clip of input.clips) addClip(doc, buffer, clip, plan, nodes, skeleton, input.compact === true);
   return doc;
 }
 
 /** `skinnedDocument` as .glb bytes. */
 export async function skinnedGlb(input: SkinnedExport): Promise<Uint8Array> {
-  return new WebIO().writeBinary(skinnedDocument(input));
+  return new WebIO().registerExtensions([KHRMeshQuantization]).writeBinary(skinnedDocument(input));
 }
 
 const _local = new Float32Array(4);
 
-function addClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, clip: ExportClip, plan: NodePlan, nodes: Node[], skeleton: ExportSkeleton): void {
+function addClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, clip: ExportClip, plan: NodePlan, nodes: Node[], skeleton: ExportSkeleton, compact: boolean): void {
   const bones = skeleton.bones.length / 2;
   const frames = clip.roots.length / 3;
   if (frames < 1 || clip.rotations.length !== frames * bones * 4) throw new Error(`clip '${clip.name}': ${clip.rotations.length / 4} rotations for ${frames} frames of ${bones} bones`);
@@ -106,7 +119,8 @@ function addClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, cl
       }
       out.set(_local, 4 * f);
     }
-    const sampler = doc.createAnimationSampler().setInput(input).setOutput(doc.createAccessor().setType('VEC4').setArray(out).setBuffer(buffer)).setInterpolation('LINEAR');
+    const output = doc.createAccessor().setType('VEC4').setArray(compact ? quantiseRotations(out) : out).setNormalized(compact).setBuffer(buffer);
+    const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation('LINEAR');
     animation.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(nodes[k]!).setTargetPath('rotation').setSampler(sampler));
   });
   const translation = doc.createAnimationSampler().setInput(input).setOutput(doc.createAccessor().setType('VEC3').setArray(Float32Array.from(clip.roots)).setBuffer(buffer)).setInterpolation('LINEAR');
@@ -114,7 +128,7 @@ function addClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, cl
 }
 
 /** Bone indices → skin joint indices (the nodes turning with those bones); unused slots → 0. */
-function remapJoints(joints: Uint16Array, weights: Float32Array, boneNode: Int32Array): Uint16Array {
+function remapJoints(joints: Uint16Array, weights: ArrayLike<number>, boneNode: Int32Array): Uint16Array {
   const out = new Uint16Array(joints.length);
   for (let i = 0; i < joints.length; i++) out[i] = weights[i]! > 0 ? boneNode[joints[i]!]! : 0;
   return out;

@@ -22,3 +22,12 @@ export function record(c: Character, name: string, frames: number, each: (f: num
   });
   return { clip, positions };
 }
+
+/** Two walk steps (the second asked for while the first goes on), to their end. */
+export function recordWalk(c: Character): Recording {
+  return record(c, 'walk', Math.ceil(2 * (c.document.gait?.stepSeconds ?? 0.7) * FPS) + 4, (f) => {
+    if (f === 0) c.walk();
+    if (f === 2) c.walk();
+    c.tick(1 / FPS);
+  });
+}

@@ -2,8 +2,6 @@
 // Khronos' glTF-Validator (0 errors, 0 warnings) and three.js GLTFLoader + AnimationMixer,
 // which must put every joint where Skeg put it at every sampled frame (within 1 mm).
 import { readFileSync } from 'node:fs';
-import { AnimationMixer, LoopOnce, Vector3, type Object3D, type SkinnedMesh } from 'three';
-import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Character, parseCharacter } from '../../web/src/character.js';
 import { exportCharacter } from '../../web/src/io/character-export.js';
@@ -14,67 +12,10 @@ import { restBodyMesh } from '../../web/src/io/skinned-body.js';
 import { planNodes } from '../../web/src/io/node-plan.js';
 import { loadSkeg } from '../support/wasm-node.js';
 import { validateGltf } from '../support/gltf-check.js';
-import { FPS, record, skeletonOf, type Recording } from '../support/recording.js';
+import { FPS, recordWalk, skeletonOf } from '../support/recording.js';
+import { nearestDistances, playbackError, skinnedBodyAt } from '../support/gltf-playback.js';
 
 const read = (name: string) => readFileSync(new URL(`../../public/characters/${name}.json`, import.meta.url), 'utf8');
-
-/** Largest distance over frames and joints between three.js' animated nodes and Skeg's joints. */
-async function playbackError(glb: Uint8Array, rec: Recording, joints: readonly string[]): Promise<number> {
-  const gltf = await new GLTFLoader().parseAsync(glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer, '');
-  const clip = gltf.animations.find((a) => a.name === rec.clip.name)!;
-  const mixer = new AnimationMixer(gltf.scene);
-  // Played once and held at its end: a repeating action wraps its last frame's time to the first.
-  mixer.clipAction(clip).setLoop(LoopOnce, 1).play().clampWhenFinished = true;
-  const nodes = joints.map((j) => gltf.scene.getObjectByName(j)!);
-  const w = new Vector3();
-  let worst = 0;
-  for (const [f, p] of rec.positions.entries()) {
-    mixer.setTime(f / FPS);
-    gltf.scene.updateMatrixWorld(true);
-    for (const [j, node] of nodes.entries()) {
-      node.getWorldPosition(w);
-      worst = Math.max(worst, Math.hypot(w.x - p[3 * j]!, w.y - p[3 * j + 1]!, w.z - p[3 * j + 2]!));
-    }
-  }
-  return worst;
-}
-
-/** Mean and largest distance from each point of `a` to the nearest vertex of `b` (a grid hash of b, cells of `h`). */
-function nearestDistances(a: ArrayLike<number>, b: ArrayLike<number>, h: number): { mean: number; max: number } {
-  const cells = new Map<string, number[]>();
-  const key = (x: number, y: number, z: number) => `${Math.floor(x / h)},${Math.floor(y / h)},${Math.floor(z / h)}`;
-  for (let i = 0; i < b.length; i += 3) {
-    const k = key(b[i]!, b[i + 1]!, b[i + 2]!);
-    (cells.get(k) ?? cells.set(k, []).get(k)!).push(i);
-  }
-  let sum = 0;
-  let max = 0;
-  for (let i = 0; i < a.length; i += 3) {
-    let best = Infinity;
-    for (let r = 1; best === Infinity && r < 50; r++) {
-      const [cx, cy, cz] = [Math.floor(a[i]! / h), Math.floor(a[i + 1]! / h), Math.floor(a[i + 2]! / h)];
-      for (let dx = -r; dx <= r; dx++) for (let dy = -r; dy <= r; dy++) for (let dz = -r; dz <= r; dz++) {
-        for (const j of cells.get(`${cx + dx},${cy + dy},${cz + dz}`) ?? []) best = Math.min(best, Math.hypot(a[i]! - b[j]!, a[i + 1]! - b[j + 1]!, a[i + 2]! - b[j + 2]!));
-      }
-    }
-    sum += best;
-    max = Math.max(max, best);
-  }
-  return { mean: sum / (a.length / 3), max };
-}
-
-/** Skinned vertex positions of every SkinnedMesh under `root` (world space, as three.js draws them). */
-function skinnedPositions(root: Object3D): Float32Array {
-  const out: number[] = [];
-  const v = new Vector3();
-  root.updateMatrixWorld(true);
-  root.traverse((o) => {
-    const mesh = o as SkinnedMesh;
-    if (!mesh.isSkinnedMesh) return;
-    for (let i = 0; i < mesh.geometry.getAttribute('position').count; i++) out.push(...mesh.getVertexPosition(i, v).applyMatrix4(mesh.matrixWorld).toArray());
-  });
-  return Float32Array.from(out);
-}
 
 beforeAll(loadSkeg);
 
@@ -82,11 +23,7 @@ describe.each(['penguin', 'barbapapa', 'noseguy'])('%s as a skinned, animated gl
   it('a walk of 2 steps: glTF-Validator finds nothing, three.js plays every joint back within 1 mm', async () => {
     const c = Character.fromJSON(read(name));
     (globalThis as { self?: unknown }).self ??= globalThis;
-    const rec = record(c, 'walk', Math.ceil(2 * (c.document.gait?.stepSeconds ?? 0.7) * FPS) + 4, (f) => {
-      if (f === 0) c.walk();
-      if (f === 2) c.walk();
-      c.tick(1 / FPS);
-    });
+    const rec = recordWalk(c);
     const mesh = restBodyMesh(c.document)!;
     const glb = await skinnedGlb({ name, skeleton: skeletonOf(c), mesh, clips: [rec.clip] });
     const report = await validateGltf(glb);
@@ -96,11 +33,7 @@ describe.each(['penguin', 'barbapapa', 'noseguy'])('%s as a skinned, animated gl
     expect(error).toBeLessThan(1e-3);
     // The skinned body at the last frame (three.js, on the GPU's formula) against Skeg's own
     // body polygonised at that pose: how far each skinned vertex is from Skeg's surface.
-    const gltf = await new GLTFLoader().parseAsync(glb.slice().buffer, '');
-    const mixer = new AnimationMixer(gltf.scene);
-    mixer.clipAction(gltf.animations[0]!).setLoop(LoopOnce, 1).play().clampWhenFinished = true;
-    mixer.setTime((rec.positions.length - 1) / FPS);
-    const skinned = skinnedPositions(gltf.scene);
+    const skinned = await skinnedBodyAt(glb, (rec.positions.length - 1) / FPS);
     const { vertices } = c.polygonize();
     const cell = c.body.gridStats().cellSize;
     const gap = nearestDistances(skinned, c.body.positions().subarray(0, 3 * vertices), cell);

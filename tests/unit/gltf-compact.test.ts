@@ -4,7 +4,7 @@
 // skinned by three.js, stays on the float body.
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { Character, parseCharacter } from '../../web/src/character.js';
+import { Character, parseCharacter, type CharacterDocument } from '../../web/src/character.js';
 import { exportCharacter } from '../../web/src/io/character-export.js';
 import { skinnedGlb } from '../../web/src/io/skinned-gltf.js';
 import { restBodyMesh } from '../../web/src/io/skinned-body.js';
@@ -28,6 +28,18 @@ const MEAN_BODY_GAP = 5e-5;
 const MAX_BODY_GAP = 2e-4;
 const MAX_RATIO = 0.5;
 
+/** Two keyframes: the rest pose, and the head moved 7 cm forward and down by IK. */
+function headNod(doc: CharacterDocument): Float32Array[] {
+  const c = Character.fromJSON(doc);
+  const poses = [Float32Array.from(c.rig.positions())];
+  const [x, y, z] = c.rig.jointPosition(doc.gait!.head);
+  c.rig.setGoal(doc.gait!.head, [x + 0.05, y - 0.03, z + 0.04]);
+  for (let i = 0; i < 30; i++) c.rig.step();
+  poses.push(Float32Array.from(c.rig.positions()));
+  c.dispose();
+  return poses;
+}
+
 const SHORT = 5122;
 const BYTE = 5120;
 const UNSIGNED_BYTE = 5121;
@@ -37,15 +49,7 @@ beforeAll(loadSkeg);
 describe.each(NAMES)('%s as a compact .glb', (name) => {
   it('a walk and a keyframes clip: glTF-Validator finds nothing; the mesh and the rotations are small integers', async () => {
     const doc = parseCharacter(read(name));
-    const c = Character.fromJSON(doc);
-    const first = Float32Array.from(c.rig.positions());
-    const head = doc.gait!.head;
-    const at = c.rig.jointPosition(head);
-    c.rig.setGoal(head, [at[0] + 0.05, at[1] - 0.03, at[2] + 0.04]);
-    for (let i = 0; i < 30; i++) c.rig.step();
-    const last = Float32Array.from(c.rig.positions());
-    c.dispose();
-    for (const motion of [{ kind: 'walk' as const, steps: 2 }, { kind: 'keyframes' as const, keyframes: [first, last] }]) {
+    for (const motion of [{ kind: 'walk' as const, steps: 2 }, { kind: 'keyframes' as const, keyframes: headNod(doc) }]) {
       const { data } = await exportCharacter(doc, motion, { compact: true });
       const glb = data as Uint8Array;
       const report = await validateGltf(glb);

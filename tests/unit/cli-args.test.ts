@@ -6,8 +6,9 @@ import { HELP, parseExportArgs } from '../../web/src/cli/args.js';
 describe('skeg export arguments', () => {
   it('reads the README example and defaults', () => {
     expect(parseExportArgs(['export', 'public/characters/penguin.json', '--walk', '8', '--fps', '30', '-o', 'penguin.glb'])).toEqual({
-      character: 'public/characters/penguin.json', output: 'penguin.glb', format: 'glb', fps: 30, motion: { kind: 'walk', steps: 8, turnDegrees: 0, inPlace: false },
+      character: 'public/characters/penguin.json', output: 'penguin.glb', format: 'glb', fps: 30, compact: false, motion: { kind: 'walk', steps: 8, turnDegrees: 0, inPlace: false },
     });
+    expect(parseExportArgs(['export', 'p.json', '--walk', '8', '--compact', '-o', 'p-small.glb'])).toMatchObject({ format: 'glb', output: 'p-small.glb', compact: true });
     expect(parseExportArgs(['export', 'dir/noseguy.json'])).toMatchObject({ output: 'noseguy.glb', format: 'glb', motion: { kind: 'walk', steps: 2 } });
     expect(parseExportArgs(['export', 'p.json', '--walk', '6', '--turn=-15', '-o', 'p.bvh'])).toMatchObject({ format: 'bvh', output: 'p.bvh', motion: { turnDegrees: -15 } });
     expect(parseExportArgs(['export', 'p.json', '--walk', '4', '--in-place'])).toMatchObject({ motion: { kind: 'walk', steps: 4, inPlace: true } });
@@ -35,6 +36,7 @@ describe('skeg export arguments', () => {
     [['export', 'a.json', '--in-place', '--turn', '10'], '--in-place walks straight: give no --turn'],
     [['export', 'a.json', '--format', 'fbx'], '--format is glb or bvh, got fbx'],
     [['export', 'a.json', '--still', '--format', 'bvh'], 'BVH holds motion: give --walk or --keyframes'],
+    [['export', 'a.json', '--walk', '2', '--compact', '-o', 'a.bvh'], '--compact is for .glb: BVH is text'],
   ])('%j → %s', (argv, message) => {
     expect(() => parseExportArgs(argv)).toThrow(message);
   });

@@ -44,6 +44,17 @@ describe('skeg export, in process', () => {
     expect(t.err).toEqual([]);
   });
 
+  it('--compact writes a valid .glb under half the size', async () => {
+    const t = memoryIo();
+    expect(await runCli(['export', PENGUIN, '--walk', '8', '-o', 'float.glb'], t.io)).toBe(0);
+    expect(await runCli(['export', PENGUIN, '--walk', '8', '--compact', '-o', 'small.glb'], t.io)).toBe(0);
+    const small = t.written.get('small.glb') as Uint8Array;
+    expect((await validateGltf(small)).messages).toEqual([]);
+    // Measured: 0.455 of the float file for this walk.
+    expect(small.byteLength / (t.written.get('float.glb') as Uint8Array).byteLength).toBeLessThan(0.5);
+    expect(t.out[1]).toMatch(/^wrote small\.glb: [\d.]+ KiB, .*, a skinned body of \d+ vertices, compact$/);
+  });
+
   it('keyframes, still and BVH', async () => {
     const c = Character.fromJSON(readFileSync(PENGUIN, 'utf8'));
     const first = Float32Array.from(c.rig.positions());
@@ -81,8 +92,8 @@ describe('the built command (bin/skeg.js)', () => {
   it('writes a file that validates, prints --help, and exits non-zero on a bad argument', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'skeg-cli-'));
     const out = join(dir, 'noseguy.glb');
-    const stdout = execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', join(ROOT, 'public/characters/noseguy.json'), '--walk', '4', '--in-place', '-o', out], { encoding: 'utf8' });
-    expect(stdout).toMatch(/^wrote .*noseguy\.glb: /);
+    const stdout = execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', join(ROOT, 'public/characters/noseguy.json'), '--walk', '4', '--in-place', '--compact', '-o', out], { encoding: 'utf8' });
+    expect(stdout).toMatch(/^wrote .*noseguy\.glb: .*, compact\n$/);
     expect((await validateGltf(new Uint8Array(readFileSync(out)))).messages).toEqual([]);
     expect(execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), '--help'], { encoding: 'utf8' })).toContain('skeg export <character.json> [options]');
     const bad = spawnSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', 'x.json', '--fps', 'fast'], { encoding: 'utf8' });

@@ -11,6 +11,8 @@ export interface ExportRequest {
   /** Exactly one motion: a walk, keyframes, or a still pose. */
   motion: { kind: 'walk'; steps: number; turnDegrees: number; inPlace: boolean } | { kind: 'keyframes'; file: string; secondsPerKeyframe?: number } | { kind: 'still' };
   fps: number;
+  /** A compact .glb (quantised mesh, int16 rotations). */
+  compact: boolean;
 }
 
 /** A parse that failed: the message for stderr, and the exit code. */
@@ -37,12 +39,15 @@ Output:
   -o, --output FILE   the file to write (default: the character's name + .glb or .bvh)
   --format glb|bvh    default: from the output's extension, else glb
   --fps N             frames per second of the clip, 1 to 240 (default 30)
+  --compact           a .glb under half the size: quantised mesh (KHR_mesh_quantization) and
+                      int16 rotations; three.js, Blender and model-viewer read it as it is
   -h, --help          this text
 
 Examples:
   npx skeg export public/characters/penguin.json --walk 8 --fps 30 -o penguin.glb
   npx skeg export public/characters/noseguy.json --walk 4 --in-place -o noseguy-loop.glb
   npx skeg export public/characters/penguin.json --walk 6 --turn 15 --format bvh
+  npx skeg export public/characters/penguin.json --walk 8 --compact -o penguin-small.glb
 `;
 
 /**
@@ -70,6 +75,7 @@ export function parseExportArgs(argv: readonly string[]): ExportRequest | null {
         output: { type: 'string', short: 'o' },
         format: { type: 'string' },
         fps: { type: 'string' },
+        compact: { type: 'boolean' },
         help: { type: 'boolean', short: 'h' },
       },
     });
@@ -96,9 +102,10 @@ export function parseExportArgs(argv: readonly string[]): ExportRequest | null {
   const format = v.format ?? (v.output?.toLowerCase().endsWith('.bvh') ? 'bvh' : 'glb');
   if (format !== 'glb' && format !== 'bvh') throw new UsageError(`--format is glb or bvh, got ${format}`);
   if (format === 'bvh' && motion.kind === 'still') throw new UsageError('BVH holds motion: give --walk or --keyframes');
+  if (format === 'bvh' && v.compact) throw new UsageError('--compact is for .glb: BVH is text');
   const character = positionals[0]!;
   const output = v.output ?? `${character.replace(/^.*[\\/]/, '').replace(/\.json$/i, '')}.${format}`;
-  return { character, output, format, motion, fps };
+  return { character, output, format, motion, fps, compact: v.compact === true };
 }
 
 function number(option: string, text: string, min: number, max: number): number {

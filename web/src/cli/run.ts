@@ -36,7 +36,7 @@ export async function runCli(argv: readonly string[], io: CliIo, version = ''): 
     const motion = readMotion(doc, request, io);
     let result: CharacterExport;
     try {
-      result = await exportCharacter(doc, motion, { format: request.format, fps: request.fps, generator: `Skeg ${version}`.trim() });
+      result = await exportCharacter(doc, motion, { format: request.format, fps: request.fps, generator: `Skeg ${version}`.trim(), compact: request.compact });
     } catch (e) {
       throw new Error(`${request.character}: ${e instanceof Error ? e.message : String(e)}`);
     }
@@ -47,7 +47,7 @@ export async function runCli(argv: readonly string[], io: CliIo, version = ''): 
       throw new Error(`${request.output}: cannot write it: ${e instanceof Error ? e.message : String(e)}`);
     }
     const size = typeof data === 'string' ? data.length : data.byteLength;
-    const body = request.format === 'bvh' ? '' : vertices > 0 ? `, a skinned body of ${vertices} vertices` : ', no body';
+    const body = request.format === 'bvh' ? '' : `${vertices > 0 ? `, a skinned body of ${vertices} vertices` : ', no body'}${request.compact ? ', compact' : ''}`;
     io.out(`wrote ${request.output}: ${(size / 1024).toFixed(1)} KiB, '${clip.name}' ${clip.roots.length / 3} frames at ${clip.fps} fps (${(clip.roots.length / 3 / clip.fps).toFixed(2)} s), ${skeleton.joints.length} joints${body}`);
     return EXIT.ok;
   } catch (e) {

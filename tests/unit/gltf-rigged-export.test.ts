@@ -16,6 +16,8 @@ import { quietly } from '../support/gltf-assets.js';
 
 const FPS = 30;
 const FRAMES = 12;
+/** Joint error of the compact file's int16 rotations, × the character's height (measured: see the log line). */
+const COMPACT_JOINT_ERROR = 2e-4;
 
 
 function skinnedWorld(root: Object3D): Vector3[] {
@@ -63,29 +65,40 @@ describe.each([['Fox.glb', 'b_LeftHand_011'], ['RobotExpressive.glb', 'Palm2.L']
     if (file === 'RobotExpressive.glb') expect(report.normalisedVertices).toBeGreaterThan(100);
     if (file === 'Fox.glb') expect(report).toEqual({ rootedMeshes: 0, normalisedVertices: 0 });
 
-    const out = await quietly(() => new GLTFLoader().parseAsync(glb.slice().buffer, ''));
-    expect(out.animations.map((a) => a.name)).toEqual([...imported.gltf.animations.map((a) => a.name), 'Skeg pose']);
-    const byIndex = new Map<number, Object3D>();
-    out.scene.traverse((o) => { const i = out.parser.associations.get(o)?.nodes; if (i !== undefined && !byIndex.has(i)) byIndex.set(i, o); });
-    const mixer = new AnimationMixer(out.scene);
-    mixer.clipAction(out.animations.at(-1)!).setLoop(LoopOnce, 1).play().clampWhenFinished = true;
-    const w = new Vector3();
-    let worst = 0;
-    for (let f = 0; f < FRAMES; f++) {
-      mixer.setTime(f / FPS);
-      out.scene.updateMatrixWorld(true);
-      for (const [j, joint] of imported.rig.joints.entries()) {
-        const index = joint.identities[0]!.index;
-        byIndex.get(index)!.getWorldPosition(w);
-        const p = joints[f]!;
-        worst = Math.max(worst, Math.hypot(w.x - p[3 * j]!, w.y - p[3 * j + 1]!, w.z - p[3 * j + 2]!));
+    /** The file played by three.js: the scene at the last frame and the largest joint error over the frames. */
+    const play = async (file: Uint8Array) => {
+      const out = await quietly(() => new GLTFLoader().parseAsync(file.slice().buffer, ''));
+      expect(out.animations.map((a) => a.name)).toEqual([...imported.gltf.animations.map((a) => a.name), 'Skeg pose']);
+      const byIndex = new Map<number, Object3D>();
+      out.scene.traverse((o) => { const i = out.parser.associations.get(o)?.nodes; if (i !== undefined && !byIndex.has(i)) byIndex.set(i, o); });
+      const mixer = new AnimationMixer(out.scene);
+      mixer.clipAction(out.animations.at(-1)!).setLoop(LoopOnce, 1).play().clampWhenFinished = true;
+      const w = new Vector3();
+      let worst = 0;
+      for (let f = 0; f < FRAMES; f++) {
+        mixer.setTime(f / FPS);
+        out.scene.updateMatrixWorld(true);
+        for (const [j, joint] of imported.rig.joints.entries()) {
+          const index = joint.identities[0]!.index;
+          byIndex.get(index)!.getWorldPosition(w);
+          const p = joints[f]!;
+          worst = Math.max(worst, Math.hypot(w.x - p[3 * j]!, w.y - p[3 * j + 1]!, w.z - p[3 * j + 2]!));
+        }
       }
-    }
+      return { out, worst };
+    };
+    const { out, worst } = await play(glb);
+    // Compact: the added clip's rotations in int16, the file's own meshes and clips as they were.
+    const compact = await riggedGlb(bytes, [{ name: 'Skeg pose', fps: FPS, nodes, translations, rotations }], undefined, { compact: true });
+    expect((await validateGltf(compact)).messages).toEqual([]);
+    const compactWorst = (await play(compact)).worst;
+    expect(compactWorst).toBeLessThan(COMPACT_JOINT_ERROR * size);
+    expect(compact.byteLength).toBeLessThan(glb.byteLength);
     // The skin at the last frame, in the written file, where it was in the imported one.
     const skin = skinnedWorld(out.scene);
     expect(skin.length).toBe(firstSkin.length);
     const skinError = Math.max(...skin.map((v, i) => v.distanceTo(firstSkin[i]!)));
-    console.log(`${file}: ${glb.byteLength} bytes (source ${bytes.byteLength}), ${nodes.length} nodes animated, joints within ${(worst / size).toExponential(1)} × height, skin within ${(skinError / size).toExponential(1)} × height; ${JSON.stringify(report)}`);
+    console.log(`${file}: ${glb.byteLength} bytes (source ${bytes.byteLength}), ${nodes.length} nodes animated, joints within ${(worst / size).toExponential(1)} × height (compact: ${compact.byteLength} bytes, ${(compactWorst / size).toExponential(1)}), skin within ${(skinError / size).toExponential(1)} × height; ${JSON.stringify(report)}`);
     expect(worst).toBeLessThan(1e-5 * size);
     expect(skinError).toBeLessThan(1e-5 * size);
     rig.dispose();

@@ -90,12 +90,12 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     return bytes;
   }
 
-  /** An animated, skinned .glb of the character (keyframes, else the walk, else the pose); downloaded. */
-  async function exportAnimation(): Promise<Uint8Array> {
+  /** An animated, skinned .glb of the character (keyframes, else the walk, else the pose), compact (quantised) or not; downloaded. */
+  async function exportAnimation(compact = false): Promise<Uint8Array> {
     const c = character();
     options.showNote('exporting…');
-    const { bytes, note } = await viewer.exportAnimation({ keyframes: Array.from({ length: timeline.count }, (_, i) => timeline.keyframe(i)) });
-    const name = exportFileName(c.name, 'glb', 'animated');
+    const { bytes, note } = await viewer.exportAnimation({ keyframes: Array.from({ length: timeline.count }, (_, i) => timeline.keyframe(i)), compact });
+    const name = exportFileName(c.name, 'glb', compact ? 'animated-compact' : 'animated');
     download(new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' }), name);
     options.showNote(`saved ${name}: ${note}`);
     return bytes;
@@ -270,7 +270,7 @@ export function createIoActions(viewer: Viewer, options: IoActionsOptions) {
     handleKey,
     /** The panel's File and Keyframes folders. */
     panel: {
-      file: { record: guard(record), exportAnimation: guard(exportAnimation), exportRecording: guard(exportRecording), exportGlb: guard(exportGlb), exportSkeleton: guard(exportSkeleton), exportCharacter: guard(exportCharacter), importFile: () => options.picker.click() },
+      file: { record: guard(record), exportAnimation: guard(() => exportAnimation()), exportAnimationCompact: guard(() => exportAnimation(true)), exportRecording: guard(exportRecording), exportGlb: guard(exportGlb), exportSkeleton: guard(exportSkeleton), exportCharacter: guard(exportCharacter), importFile: () => options.picker.click() },
       keyframes: { save: guard(saveKeyframe), play: guard(() => playKeyframes()), clear: guard(clearKeyframes), count: () => timeline.count },
     },
   };

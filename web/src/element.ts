@@ -227,7 +227,7 @@ export class SkegViewerElement extends ElementBase {
    * pose as a clip; else the walk (`steps`, default 8), or the current pose for a character
    * that cannot walk. Rejects with the message when the character cannot be exported.
    */
-  async exportAnimation(options: { steps?: number; fps?: number; keyframes?: readonly Float32Array[] } = {}): Promise<Blob> {
+  async exportAnimation(options: { steps?: number; fps?: number; keyframes?: readonly Float32Array[]; compact?: boolean } = {}): Promise<Blob> {
     const { bytes } = await this.requireViewer().exportAnimation(options);
     return new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' });
   }

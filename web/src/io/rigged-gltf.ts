@@ -7,6 +7,7 @@
 // - weights that do not sum to 1 (ACCESSOR_WEIGHTS_NON_NORMALIZED): normalised, in float.
 
 import { Document, WebIO, type Accessor, type Node } from '@gltf-transform/core';
+import { KHRMeshQuantization, quantiseRotations } from './compact-gltf.js';
 
 /** Local transforms of a file's joint nodes over a clip, as Skeg's pose put them. */
 export interface NodeClip {
@@ -29,24 +30,26 @@ export interface RiggedExportReport {
 }
 
 /**
- * `source` (the imported .glb or .gltf bytes) with `clips` added.
+ * `source` (the imported .glb or .gltf bytes) with `clips` added; `compact` writes their
+ * rotations in int16 (the file's own meshes and clips stay as they are).
  *
  * # Errors
  * Throws when a clip names a node the file lacks or its sizes disagree.
  */
-export async function riggedGlb(source: Uint8Array, clips: readonly NodeClip[], report?: RiggedExportReport): Promise<Uint8Array> {
-  const io = new WebIO();
+export async function riggedGlb(source: Uint8Array, clips: readonly NodeClip[], report?: RiggedExportReport, options: { compact?: boolean } = {}): Promise<Uint8Array> {
+  // Quantised files (ours, gltfpack's) are read and written back as they are.
+  const io = new WebIO().registerExtensions([KHRMeshQuantization]);
   const doc = await io.readBinary(source);
   const r = report ?? { rootedMeshes: 0, normalisedVertices: 0 };
   r.rootedMeshes = rootSkinnedMeshes(doc);
   r.normalisedVertices = normaliseWeights(doc);
   const nodes = doc.getRoot().listNodes();
   const buffer = doc.getRoot().listBuffers()[0] ?? doc.createBuffer();
-  for (const clip of clips) addNodeClip(doc, buffer, clip, nodes);
+  for (const clip of clips) addNodeClip(doc, buffer, clip, nodes, options.compact === true);
   return io.writeBinary(doc);
 }
 
-function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, clip: NodeClip, nodes: Node[]): void {
+function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, clip: NodeClip, nodes: Node[], compact: boolean): void {
   const n = clip.nodes.length;
   const frames = clip.rotations.length / (4 * n);
   if (!(frames >= 1) || clip.translations.length !== frames * n * 3) throw new Error(`clip '${clip.name}': ${clip.translations.length} translations and ${clip.rotations.length} rotations for ${n} nodes`);
@@ -66,8 +69,9 @@ function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>
         for (let c = 0; c < 4; c++) q[4 * f + c] = -q[4 * f + c]!;
       }
     }
-    for (const [path, type, array] of [['translation', 'VEC3', t], ['rotation', 'VEC4', q]] as const) {
-      const sampler = doc.createAnimationSampler().setInput(input).setOutput(doc.createAccessor().setType(type).setArray(array).setBuffer(buffer)).setInterpolation('LINEAR');
+    for (const [path, type, array] of [['translation', 'VEC3', t], ['rotation', 'VEC4', compact ? quantiseRotations(q) : q]] as const) {
+      const output = doc.createAccessor().setType(type).setArray(array).setNormalized(array !== t && compact).setBuffer(buffer);
+      const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation('LINEAR');
       animation.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(node).setTargetPath(path).setSampler(sampler));
     }
   });

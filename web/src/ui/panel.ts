@@ -29,6 +29,8 @@ export interface PanelFileActions {
   exportAnimation(): void;
   /** The last 10 s of motion as an animated .glb. */
   exportRecording(): void;
+  /** `exportAnimation` as a compact .glb (quantised). */
+  exportAnimationCompact?(): void;
   exportSkeleton(): void;
   exportCharacter(): void;
   /** Opens the file picker. */
@@ -85,6 +87,7 @@ export function createPanel(viewer: Viewer, options: PanelOptions): { gui: GUI; 
     const file = gui.addFolder('File');
     file.add(f, 'record').name('record / stop video (V)');
     file.add(f, 'exportAnimation').name('export animated .glb (G)');
+    if (f.exportAnimationCompact) file.add(f, 'exportAnimationCompact').name('export animated .glb (compact)');
     file.add(f, 'exportRecording').name('export the last 10 s as .glb');
     file.add(f, 'exportGlb').name('export body .glb');
     file.add(f, 'exportSkeleton').name('export skeleton + pose .json');

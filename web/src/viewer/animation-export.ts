@@ -20,12 +20,14 @@ export interface AnimationExportOptions {
   /** Walk steps when there are no keyframes (default 8). */
   steps?: number;
   fps?: number;
+  /** A compact .glb (quantised mesh, int16 rotations; see io/compact-gltf.ts); an imported file's added clips in int16. */
+  compact?: boolean;
 }
 
 /** The .glb bytes and a line saying what they hold. @throws Error with the part's message */
 export async function animationGlb(character: Character, look: CharacterLook, options: AnimationExportOptions = {}): Promise<{ bytes: Uint8Array; note: string }> {
   if (look instanceof SkinnedLook) {
-    const bytes = await riggedGlb(look.imported.source, [look.poseClip('Skeg pose')]);
+    const bytes = await riggedGlb(look.imported.source, [look.poseClip('Skeg pose')], undefined, { compact: options.compact });
     return { bytes, note: `${look.imported.fileName} with the current pose as the clip 'Skeg pose'` };
   }
   const doc = character.document;
@@ -42,7 +44,7 @@ export async function animationGlb(character: Character, look: CharacterLook, op
     const p = rig.positions();
     motion = { kind: 'pose', pose: { rotations: Float32Array.from(rig.boneRotations()), root: [p[3 * root]!, p[3 * root + 1]!, p[3 * root + 2]!] } };
   }
-  const result = await exportCharacter(doc, motion, { fps: options.fps });
+  const result = await exportCharacter(doc, motion, { fps: options.fps, compact: options.compact });
   const what = motion.kind === 'clip' ? `the last ${(options.recording!.roots.length / 3 / options.recording!.fps).toFixed(1)} s` : motion.kind === 'keyframes' ? `${options.keyframes!.length} keyframes` : motion.kind === 'walk' ? `a walk of ${motion.steps} steps` : 'the current pose';
-  return { bytes: result.data as Uint8Array, note: `${character.name}: ${what}, ${result.clip.roots.length / 3} frames, a skinned body of ${result.vertices} vertices` };
+  return { bytes: result.data as Uint8Array, note: `${character.name}: ${what}, ${result.clip.roots.length / 3} frames, a skinned body of ${result.vertices} vertices${options.compact ? ', compact' : ''}` };
 }

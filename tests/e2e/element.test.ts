@@ -159,14 +159,23 @@ describe('<skeg-viewer>', () => {
         }),
     );
     expect(name).toBe('barbapapa');
-    const bytes = await page.evaluate(async () => {
-      const blob: Blob = await (document.getElementById('right') as any).exportAnimation({ steps: 2 });
-      return { type: blob.type, data: Array.from(new Uint8Array(await blob.arrayBuffer())) };
+    const files = await page.evaluate(async () => {
+      const el = document.getElementById('right') as any;
+      const out = [];
+      for (const compact of [false, true]) {
+        const blob: Blob = await el.exportAnimation({ steps: 2, compact });
+        out.push({ type: blob.type, data: Array.from(new Uint8Array(await blob.arrayBuffer())) });
+      }
+      return out;
     });
-    expect(bytes.type).toBe('model/gltf-binary');
-    const report = await validateGltf(Uint8Array.from(bytes.data));
-    expect(report.messages).toEqual([]);
-    expect(report.errors + report.warnings).toBe(0);
+    for (const bytes of files) {
+      expect(bytes.type).toBe('model/gltf-binary');
+      const report = await validateGltf(Uint8Array.from(bytes.data));
+      expect(report.messages).toEqual([]);
+      expect(report.errors + report.warnings).toBe(0);
+    }
+    // compact: true, quantised (measured 0.44 of the float file for this 2-step walk).
+    expect(files[1]!.data.length / files[0]!.data.length).toBeLessThan(0.5);
     expect(browser.errors).toEqual([]);
     await page.close();
   });

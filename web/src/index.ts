@@ -29,6 +29,7 @@ export { skinnedDocument, skinnedGlb, type SkinnedExport, type ExportMesh } from
 export { restBodyMesh } from './io/skinned-body.js';
 export { bvhText, type BvhOptions } from './io/bvh.js';
 export { riggedGlb, type NodeClip, type RiggedExportReport } from './io/rigged-gltf.js';
+export { exportCharacter, exportClip, type ExportMotion, type ExportOptions, type CharacterExport } from './io/character-export.js';
 export { loadRiggedGltf, MAX_GLTF_BYTES, type RiggedGltf, type RiggedGltfOptions } from './gltf/load.js';
 export { rigFromSkins, gltfIdentities, SkinRigError, MERGE_FRACTION, type SkinRig, type SkinJoint, type NodeIdentity } from './gltf/skin-rig.js';
 export { SkinPoser } from './gltf/skin-pose.js';

@@ -4,8 +4,9 @@
 // model-viewer) reads it with no decoder:
 // - positions: int16, normalised to the body's bounding cube (one step is its size / 65534,
 //   0.03 mm for a 2 m body). A skinned mesh's node transform is ignored by players, so the
-//   dequantisation (cube centre + uniform scale) goes into every inverse bind matrix instead;
-//   uniform, so the skinned normals keep their directions;
+//   dequantisation (cube centre + uniform scale) goes into every inverse bind matrix instead
+//   (as glTF-Transform's quantize() does for skins); uniform, so the skinned normals keep
+//   their directions;
 // - normals: int8 normalised (0.5° steps), colours and weights: uint8 normalised, weights
 //   summing to exactly 255 per vertex; joints uint8 and indices uint16 when they fit;
 // - animation rotations: int16 normalised (glTF core), 1.5e-5 per component.

@@ -225,7 +225,8 @@ export class SkegViewerElement extends ElementBase {
   /**
    * The character as an animated, skinned glTF (.glb) Blob: an imported file with the current
    * pose as a clip; else the walk (`steps`, default 8), or the current pose for a character
-   * that cannot walk. Rejects with the message when the character cannot be exported.
+   * that cannot walk. `compact: true`: quantised (KHR_mesh_quantization), under half the size.
+   * Rejects with the message when the character cannot be exported.
    */
   async exportAnimation(options: { steps?: number; fps?: number; keyframes?: readonly Float32Array[]; compact?: boolean } = {}): Promise<Blob> {
     const { bytes } = await this.requireViewer().exportAnimation(options);

@@ -16,6 +16,8 @@ import { skinnedWorld, worstJointError } from '../support/gltf-playback.js';
 
 const FPS = 30;
 const FRAMES = 12;
+/** Joint error of the compact file's int16 rotations, × the character's height (measured: see the log line). */
+const COMPACT_JOINT_ERROR = 2e-4;
 
 beforeAll(loadSkeg);
 
@@ -53,11 +55,19 @@ describe.each([['Fox.glb', 'b_LeftHand_011'], ['RobotExpressive.glb', 'Palm2.L']
     const out = await quietly(() => new GLTFLoader().parseAsync(glb.slice().buffer, ''));
     expect(out.animations.map((a) => a.name)).toEqual([...imported.gltf.animations.map((a) => a.name), 'Skeg pose']);
     const worst = worstJointError(out, 'Skeg pose', imported.rig, joints, FPS);
+    // Compact: the added clip's rotations in int16, the file's own meshes and clips as they were.
+    const compact = await riggedGlb(bytes, [{ name: 'Skeg pose', fps: FPS, nodes, translations, rotations }], undefined, { compact: true });
+    expect((await validateGltf(compact)).messages).toEqual([]);
+    const compactOut = await quietly(() => new GLTFLoader().parseAsync(compact.slice().buffer, ''));
+    expect(compactOut.animations.map((a) => a.name)).toEqual([...imported.gltf.animations.map((a) => a.name), 'Skeg pose']);
+    const compactWorst = worstJointError(compactOut, 'Skeg pose', imported.rig, joints, FPS);
+    expect(compactWorst).toBeLessThan(COMPACT_JOINT_ERROR * size);
+    expect(compact.byteLength).toBeLessThan(glb.byteLength);
     // The skin at the last frame, in the written file, where it was in the imported one.
     const skin = skinnedWorld(out.scene);
     expect(skin.length).toBe(firstSkin.length);
     const skinError = Math.max(...skin.map((v, i) => v.distanceTo(firstSkin[i]!)));
-    console.log(`${file}: ${glb.byteLength} bytes (source ${bytes.byteLength}), ${nodes.length} nodes animated, joints within ${(worst / size).toExponential(1)} × height, skin within ${(skinError / size).toExponential(1)} × height; ${JSON.stringify(report)}`);
+    console.log(`${file}: ${glb.byteLength} bytes (source ${bytes.byteLength}), ${nodes.length} nodes animated, joints within ${(worst / size).toExponential(1)} × height (compact: ${compact.byteLength} bytes, ${(compactWorst / size).toExponential(1)}), skin within ${(skinError / size).toExponential(1)} × height; ${JSON.stringify(report)}`);
     expect(worst).toBeLessThan(1e-5 * size);
     expect(skinError).toBeLessThan(1e-5 * size);
     rig.dispose();

@@ -226,10 +226,11 @@ export class SkegViewerElement extends ElementBase {
    * The character as an animated, skinned glTF (.glb) Blob: with `recording`, the last 10 s of
    * what it did as the clip (an imported file keeps its own meshes, skins and clips); else the
    * `keyframes` (two or more), else the walk (`steps`, default 8), or the current pose for a
-   * character that cannot walk (an imported file: itself with that clip added). Rejects with the message when the character
-   * cannot be exported (or nothing was recorded yet).
+   * character that cannot walk (an imported file: itself with that clip added). `compact: true`:
+   * quantised (KHR_mesh_quantization) and int16 rotations, under half the size. Rejects with the
+   * message when the character cannot be exported (or nothing was recorded yet).
    */
-  async exportAnimation(options: { steps?: number; fps?: number; keyframes?: readonly Float32Array[]; recording?: boolean } = {}): Promise<Blob> {
+  async exportAnimation(options: { steps?: number; fps?: number; keyframes?: readonly Float32Array[]; recording?: boolean; compact?: boolean } = {}): Promise<Blob> {
     const viewer = this.requireViewer();
     const { recording, ...rest } = options;
     const { bytes } = await viewer.exportAnimation(recording ? { ...rest, recording: viewer.recording.clip() } : rest);

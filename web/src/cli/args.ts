@@ -11,6 +11,8 @@ export interface ExportRequest {
   /** Exactly one motion: a walk, keyframes, or a still pose. */
   motion: { kind: 'walk'; steps: number; turnDegrees: number; inPlace: boolean } | { kind: 'keyframes'; file: string; secondsPerKeyframe?: number } | { kind: 'still' };
   fps: number;
+  /** A compact .glb (quantised mesh, int16 rotations). */
+  compact: boolean;
 }
 
 /** A parse that failed: the message for stderr, and the exit code. */
@@ -40,6 +42,8 @@ Output:
                       for a glTF input, its name + -skeg.glb)
   --format glb|bvh    default: from the output's extension, else glb
   --fps N             frames per second of the clip, 1 to 240 (default 30)
+  --compact           a .glb under half the size: quantised mesh (KHR_mesh_quantization) and
+                      int16 rotations; three.js, Blender and model-viewer read it as it is
   -h, --help          this text
 
 Examples:
@@ -47,6 +51,7 @@ Examples:
   npx skeg export public/characters/noseguy.json --walk 4 --in-place -o noseguy-loop.glb
   npx skeg export public/characters/penguin.json --walk 6 --turn 15 --format bvh
   npx skeg export RobotExpressive.glb --walk 4 -o robot-walk.glb
+  npx skeg export public/characters/penguin.json --walk 8 --compact -o penguin-small.glb
 `;
 
 /**
@@ -74,6 +79,7 @@ export function parseExportArgs(argv: readonly string[]): ExportRequest | null {
         output: { type: 'string', short: 'o' },
         format: { type: 'string' },
         fps: { type: 'string' },
+        compact: { type: 'boolean' },
         help: { type: 'boolean', short: 'h' },
       },
     });
@@ -100,10 +106,11 @@ export function parseExportArgs(argv: readonly string[]): ExportRequest | null {
   const format = v.format ?? (v.output?.toLowerCase().endsWith('.bvh') ? 'bvh' : 'glb');
   if (format !== 'glb' && format !== 'bvh') throw new UsageError(`--format is glb or bvh, got ${format}`);
   if (format === 'bvh' && motion.kind === 'still') throw new UsageError('BVH holds motion: give --walk or --keyframes');
+  if (format === 'bvh' && v.compact) throw new UsageError('--compact is for .glb: BVH is text');
   const character = positionals[0]!;
   const gltf = /\.(glb|gltf)$/i.test(character);
   const output = v.output ?? `${character.replace(/^.*[\\/]/, '').replace(/\.(json|glb|gltf)$/i, '')}${gltf ? '-skeg' : ''}.${format}`;
-  return { character, output, format, motion, fps };
+  return { character, output, format, motion, fps, compact: v.compact === true };
 }
 
 function number(option: string, text: string, min: number, max: number): number {

@@ -37,7 +37,7 @@ export async function exportGltfInput(request: ExportRequest, readBytes: (path: 
   const source = await quietly(() => readImported(data, path.replace(/^.*[\\/]/, '')));
   const motion = motionOf(source.document);
   try {
-    return await exportImported(source, motion, { format: request.format, fps: request.fps });
+    return await exportImported(source, motion, { format: request.format, fps: request.fps, compact: request.compact });
   } catch (e) {
     throw new Error(`${path}: ${e instanceof Error ? e.message : String(e)}`);
   }

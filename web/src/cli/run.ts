@@ -41,7 +41,7 @@ export async function runCli(argv: readonly string[], io: CliIo, version = ''): 
       const doc = readCharacter(request.character, io);
       const motion = readMotion(doc, request, io);
       try {
-        result = await exportCharacter(doc, motion, { format: request.format, fps: request.fps, generator: `Skeg ${version}`.trim() });
+        result = await exportCharacter(doc, motion, { format: request.format, fps: request.fps, generator: `Skeg ${version}`.trim(), compact: request.compact });
       } catch (e) {
         throw new Error(`${request.character}: ${e instanceof Error ? e.message : String(e)}`);
       }
@@ -54,7 +54,8 @@ export async function runCli(argv: readonly string[], io: CliIo, version = ''): 
     }
     const size = typeof data === 'string' ? data.length : data.byteLength;
     const body = request.format === 'bvh' ? '' : ownClips ? `, the file's own ${ownClips.length} clips kept` : vertices > 0 ? `, a skinned body of ${vertices} vertices` : ', no body';
-    io.out(`wrote ${request.output}: ${(size / 1024).toFixed(1)} KiB, '${clip.name}' ${clip.roots.length / 3} frames at ${clip.fps} fps (${(clip.roots.length / 3 / clip.fps).toFixed(2)} s), ${skeleton.joints.length} joints${body}`);
+    const compact = request.compact ? ', compact' : '';
+    io.out(`wrote ${request.output}: ${(size / 1024).toFixed(1)} KiB, '${clip.name}' ${clip.roots.length / 3} frames at ${clip.fps} fps (${(clip.roots.length / 3 / clip.fps).toFixed(2)} s), ${skeleton.joints.length} joints${body}${compact}`);
     return EXIT.ok;
   } catch (e) {
     io.err(`skeg: ${e instanceof Error ? e.message : String(e)}`);

@@ -42,11 +42,11 @@ export async function readImported(data: ArrayBuffer, fileName: string): Promise
  * Throws the clip maker's message for a motion it cannot make (no walk in its joint names,
  * keyframes of another skeleton).
  */
-export async function exportImported(source: ImportedSource, motion: ExportMotion, options: { format?: 'glb' | 'bvh'; fps?: number } = {}): Promise<ImportedExport> {
+export async function exportImported(source: ImportedSource, motion: ExportMotion, options: { format?: 'glb' | 'bvh'; fps?: number; compact?: boolean } = {}): Promise<ImportedExport> {
   const { imported, document } = source;
   const { skeleton, clip } = exportClip(document, motion, options.fps);
   const ownClips = imported.gltf.animations.map((a) => a.name);
   if (options.format === 'bvh') return { data: bvhText(skeleton, clip), skeleton, clip, vertices: 0, ownClips };
   const nodeClip = recordedNodeClip(new SkinPoser(imported.rig), document.skeleton, clip);
-  return { data: await riggedGlb(imported.source, [nodeClip]), skeleton, clip, vertices: 0, ownClips };
+  return { data: await riggedGlb(imported.source, [nodeClip], undefined, { compact: options.compact }), skeleton, clip, vertices: 0, ownClips };
 }

@@ -23,6 +23,8 @@ export interface AnimationExportOptions {
   /** Walk steps when there are no keyframes (default 8). */
   steps?: number;
   fps?: number;
+  /** A compact .glb (quantised mesh, int16 rotations; see io/compact-gltf.ts); an imported file's added clips in int16. */
+  compact?: boolean;
 }
 
 /** The .glb bytes and a line saying what they hold. @throws Error with the part's message */
@@ -32,16 +34,16 @@ export async function animationGlb(character: Character, look: CharacterLook, op
   if (look instanceof SkinnedLook) {
     const fileName = look.imported.fileName;
     if (motion.kind === 'pose') {
-      const bytes = await riggedGlb(look.imported.source, [look.poseClip('Skeg pose')]);
+      const bytes = await riggedGlb(look.imported.source, [look.poseClip('Skeg pose')], undefined, { compact: options.compact });
       return { bytes, note: `${fileName} with the current pose as the clip 'Skeg pose'` };
     }
     const { clip } = exportClip(character.document, motion, options.fps);
     const nodeClip = look.recordingClip(character, clip);
-    const bytes = await riggedGlb(look.imported.source, [nodeClip]);
+    const bytes = await riggedGlb(look.imported.source, [nodeClip], undefined, { compact: options.compact });
     return { bytes, note: `${fileName} with ${what} as the clip '${nodeClip.name}', ${clip.roots.length / 3} frames` };
   }
-  const result = await exportCharacter(character.document, motion, { fps: options.fps });
-  return { bytes: result.data as Uint8Array, note: `${character.name}: ${what}, ${result.clip.roots.length / 3} frames, a skinned body of ${result.vertices} vertices` };
+  const result = await exportCharacter(character.document, motion, { fps: options.fps, compact: options.compact });
+  return { bytes: result.data as Uint8Array, note: `${character.name}: ${what}, ${result.clip.roots.length / 3} frames, a skinned body of ${result.vertices} vertices${options.compact ? ', compact' : ''}` };
 }
 
 /** The motion `options` ask of `character`: the recording, else two or more keyframes, else the walk, else the current pose. */

@@ -1,7 +1,7 @@
 //! One damped least-squares iteration over all goals at once.
 //!
 //! Unknowns: a world-frame rotation vector per bone (3 DoF, about the bone's pivot, turning
-//! the bone's subtree). Rows: one per selected axis of each goal, an inequality row only while
+//! the bone's subtree; 1 DoF along its axis for a bone a hinge turns). Rows: one per selected axis of each goal, an inequality row only while
 //! violated. The step is Δθ = Jᵀ (J Jᵀ + λ² I)⁻¹ e with λ = max(λ_min, gain·|e|), plus a
 //! pull towards the rest pose projected on the goals' null space, scaled so no joint turns
 //! more than the step angle. J is never built: J Jᵀ is formed in 3 × 3 blocks per pair of goals

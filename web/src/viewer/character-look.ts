@@ -21,11 +21,6 @@ export interface CharacterLook {
    * returns true when it did. Absent: the pose is the IK's.
    */
   advance?(character: Character, dt: number): boolean;
-  /**
-   * Moves the pose itself this frame instead of the IK (an imported file's clip playing):
-   * returns true when it did. Absent: the pose is the IK's.
-   */
-  advance?(character: Character, dt: number): boolean;
   /** Releases its GPU resources. */
   dispose(): void;
 }

@@ -2,28 +2,27 @@
 // walk mode (keyboard walking, rails, follow camera). Shared by the demo app and the
 // <skeg-viewer> element. The Viewer is a coordinator: each feature is a module with one job
 // (character-loader, pointer-posing, key-actions, camera-rig, status-line, the character's
-// look, walk-rails, frame-times), and the Viewer owns the character, the settings and the
-// frame. Per frame: one IK call (gait tick or solve), one mesh call (place + polygonise),
+// look, ik-step, walk-view, frame-times), and the Viewer owns the character, the settings and
+// the frame. Per frame: one IK call (gait tick or solve), one mesh call (place + polygonise),
 // copies into attributes (grown only when a mesh needs more), one render; nothing allocated.
 
 import { Vector3 } from 'three';
 import type { Character, CharacterDocument } from '../character.js';
-import { emptyGaitState } from '../gait.js';
-import type { SolveOptions, SolveResult } from '../rig.js';
+import type { SolveResult } from '../rig.js';
 import type { KeyAction } from '../controls/keys.js';
 import { SkeletonView } from '../render/skeleton-view.js';
 import { PoseRecorder } from '../anim/pose-recorder.js';
 import { documentRoot } from '../anim/clips.js';
-import { errorMessage, FrameErrors, report, type ViewerCallbacks } from './callbacks.js';
+import { report, type ViewerCallbacks } from './callbacks.js';
 import { CameraRig } from './camera-rig.js';
 import { CharacterLoader, isGltfUrl } from './character-loader.js';
 import type { CharacterLook } from './character-look.js';
 import { FrameTimer, type FrameTimes } from './frame-times.js';
-import { headJoint, jointExtent, jointPosition } from './joints.js';
+import { IkStep } from './ik-step.js';
+import { jointExtent, jointPosition } from './joints.js';
 import { KeyActions } from './key-actions.js';
 import { KeyboardPosing } from './keyboard-posing.js';
 import { MetaballLook } from './metaball-look.js';
-import { SkinnedLook } from './skinned-look.js';
 import { animationGlb, type AnimationExportOptions } from './animation-export.js';
 import type { RiggedGltf } from '../gltf/load.js';
 import { ImportedFile } from './imported-file.js';
@@ -33,7 +32,7 @@ import { BuildMode } from './build-mode.js';
 import { DEFAULT_SETTINGS, type ViewerMode, type ViewerSettings } from './settings.js';
 import { Stage, type StageOptions } from './stage.js';
 import { StatusLine } from './status-line.js';
-import { WalkRails } from './walk-rails.js';
+import { WalkView } from './walk-view.js';
 import { ViewerHistory } from '../session/viewer-history.js';
 
 // The viewer's vocabulary, named here for the public entry (web/src/index.ts).
@@ -45,7 +44,6 @@ export { characterUrl, fetchCharacter } from './character-loader.js';
 
 const MAX_JOINTS = 512;
 
-const _head = new Vector3();
 const _v = new Vector3();
 
 export class Viewer {
@@ -53,7 +51,7 @@ export class Viewer {
   settings: ViewerSettings;
   character: Character | null = null;
   /** The last interactive solve (null in walk mode or when idle). */
-  lastSolve: SolveResult | null = null;
+  get lastSolve(): SolveResult | null { return this.ik.lastSolve; }
   /** Frames drawn so far. */
   frames = 0;
   paused = false;
@@ -75,18 +73,14 @@ export class Viewer {
   /** The current character's look: the metaball body, or an imported file's skinned meshes. */
   private look: CharacterLook;
   private readonly skeleton = new SkeletonView(MAX_JOINTS, 0.022);
-  private readonly rails = new WalkRails();
+  /** The walk's rails, shadow, steps, follow and status, each frame. */
+  private readonly walkView: WalkView;
   private readonly timer = new FrameTimer();
   /** The last 10 s of the character's motion, for "export the last seconds". */
   readonly recording = new PoseRecorder(10, 30);
-  private readonly ikErrors: FrameErrors;
+  private readonly ik: IkStep;
   /** Undo / redo (session/viewer-history.ts): a step per drag, root change, reset, load, edit. */
   readonly history: ViewerHistory;
-  /** Reused every frame (no allocation in the frame loop). */
-  private readonly walkState = emptyGaitState();
-  private readonly solveOptions: SolveOptions = { maxSteps: DEFAULT_SETTINGS.solverSteps, tolerance: 1e-4, stepAngle: 0.1 };
-  private headJoint = 0;
-  private lastSteps = 0;
   private disposed = false;
 
   constructor(container: HTMLElement, settings: Partial<ViewerSettings> = {}, readonly callbacks: ViewerCallbacks = {}, background?: string, stage: StageOptions = {}) {
@@ -109,8 +103,9 @@ export class Viewer {
     // Skeg characters look like their metaball body; an imported glTF brings its own look.
     this.metaballLook = new MetaballLook(callbacks);
     this.look = this.metaballLook;
-    this.ikErrors = new FrameErrors(callbacks);
-    this.stage.scene.add(this.skeleton.group, this.rails.object, this.look.object, this.build.object);
+    this.ik = new IkStep(callbacks);
+    this.walkView = new WalkView(this.stage, this.cameraRig, this.statusLine, callbacks);
+    this.stage.scene.add(this.skeleton.group, this.walkView.object, this.look.object, this.build.object);
   }
 
   /** The canvas (focusable: keys go to it when the owner wires them). */
@@ -203,9 +198,8 @@ export class Viewer {
     this.character?.dispose();
     this.character = character;
     this.recording.reset(documentRoot(character.rig, character.document.skeleton));
-    this.headJoint = headJoint(character);
-    this.lastSteps = 0;
-    this.lastSolve = null;
+    this.walkView.attach(character);
+    this.ik.lastSolve = null;
     this.look.attach(character);
     this.applySolverSettings();
     this.posing.attach();
@@ -351,7 +345,7 @@ export class Viewer {
   /** Frames the character (or the empty stage). */
   resetCamera(): void {
     const c = this.character;
-    this.cameraRig.frame(c ? jointPosition(c, this.headJoint, _head) : null, c ? jointExtent(c.rig.positions()) : 1);
+    this.cameraRig.frame(c ? this.walkView.head(c, _v) : null, c ? jointExtent(c.rig.positions()) : 1);
   }
 
   private requireCharacter(): Character {
@@ -370,7 +364,7 @@ export class Viewer {
       return;
     }
     const t0 = performance.now();
-    this.move(c, dt);
+    this.ik.run(c, dt, this.settings, this.look);
     this.recording.record(c.rig, dt);
     const t1 = performance.now();
     const triangles = this.look.update(c, this.settings);
@@ -379,51 +373,10 @@ export class Viewer {
     const skeleton = this.settings.showSkeleton || this.settings.mode !== 'walk';
     this.skeleton.group.visible = skeleton;
     if (skeleton) this.skeleton.update(c.rig.positions(), c.rig.bones());
-    this.updateWalk(c);
+    this.walkView.update(c, this.settings, this.look, this.lastSolve);
     this.stage.render();
     this.timer.record(this.frames === 0, t0, t1, t2, performance.now(), triangles);
     this.frames++;
-  }
-
-  /** The IK step: the walk's tick, or in interactive mode a solve towards the goals. */
-  private move(c: Character, dt: number): void {
-    try {
-      if (this.look.advance?.(c, dt)) {
-        this.ikErrors.ok();
-        return;
-      }
-      if (this.settings.mode === 'walk') {
-        if (c.gait) c.tick(dt);
-      } else if (c.rig.goalCount > 0) {
-        this.solveOptions.maxSteps = this.settings.solverSteps;
-        this.lastSolve = c.rig.solve(this.solveOptions);
-      }
-      this.ikErrors.ok();
-    } catch (e) {
-      this.ikErrors.fail(errorMessage(e));
-    }
-  }
-
-  /** Shadow, rails, step events, follow camera and status, from the walk's state. */
-  private updateWalk(c: Character): void {
-    const head = jointPosition(c, this.headJoint, _head);
-    this.stage.followShadow(head.x, head.z);
-    const gait = this.settings.mode === 'walk' ? c.gait : null;
-    this.rails.object.visible = gait !== null;
-    if (!gait) {
-      // A clip played with its feet locked travels: followed as a walk is.
-      if (this.settings.follow && this.look instanceof SkinnedLook && this.look.travelling) this.cameraRig.follow(head);
-      if (this.lastSolve) this.statusLine.solve(this.lastSolve);
-      return;
-    }
-    const s = gait.readState(this.walkState);
-    this.rails.update(s, head);
-    if (s.steps !== this.lastSteps) {
-      this.lastSteps = s.steps;
-      this.callbacks.onStep?.(s.steps);
-    }
-    if (this.settings.follow) this.cameraRig.follow(head);
-    this.statusLine.walk(s);
   }
 
   /** Runs `update` from requestAnimationFrame until `stop()`. */
@@ -459,7 +412,7 @@ export class Viewer {
     this.skeleton.dispose();
     if (this.look !== this.metaballLook) this.look.dispose();
     this.metaballLook.dispose();
-    this.rails.dispose();
+    this.walkView.dispose();
     this.stage.dispose();
   }
 }

@@ -2,31 +2,18 @@
 // real headless Chromium: attributes reflected as properties (both ways, and set before the
 // element is defined), drag-start / drag / drag-end events from a real mouse drag, and theming
 // by CSS custom properties and ::part().
-import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
-import { serveStatic, type StaticServer } from '../support/static-server.js';
+import { describe, expect, it } from 'vitest';
+import { OUTPUT_DIR } from '../support/browser.js';
+import { useRepoSite } from '../support/app-page.js';
 
-const REPO = fileURLToPath(new URL('../..', import.meta.url));
-let server: StaticServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  server = await serveStatic(REPO, '/site/');
-  browser = await launch();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const site = useRepoSite('/site/', { browser: true });
 
 async function openExample(css = ''): Promise<Page> {
-  const page = await browser.newPage(900, 760);
+  const page = await site.browser.newPage(900, 760);
   if (css) await page.addInitScript((css) => document.addEventListener('DOMContentLoaded', () => document.head.append(Object.assign(document.createElement('style'), { textContent: css }))), css);
-  await page.goto(server.url + 'examples/embed.html', { waitUntil: 'load' });
+  await page.goto(site.url + 'examples/embed.html', { waitUntil: 'load' });
   await page.waitForFunction(() => ['left', 'right'].every((id) => (document.getElementById(id) as any)?.viewerInstance?.frames > 2), null, { timeout: 60_000 });
   return page;
 }
@@ -73,7 +60,7 @@ describe('<skeg-viewer> conventions', () => {
     expect(r.after).toEqual({ autoWalk: false, resolution: false, controls: 'on', mode: 'walk' });
     expect(r.character).toBe('barbapapa');
     expect(r.loaded).toBe('barbapapa');
-    browser.errors.length = 0; // the "nonsense" mode is reported as an error on purpose
+    site.browser.errors.length = 0; // the "nonsense" mode is reported as an error on purpose
     await page.close();
   });
 
@@ -91,7 +78,7 @@ describe('<skeg-viewer> conventions', () => {
       return { mode: el.getAttribute('mode'), character: el.character?.name, viewerMode: el.viewerInstance?.settings.mode };
     });
     expect(r).toEqual({ mode: 'interactive', character: 'nose guy', viewerMode: 'interactive' });
-    expect(browser.errors).toEqual([]);
+    expect(site.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -123,7 +110,7 @@ describe('<skeg-viewer> conventions', () => {
     const drags = log.slice(1, -1);
     expect(drags.length).toBeGreaterThanOrEqual(3);
     expect(new Set(drags)).toEqual(new Set(['skeg-drag:handL:right']));
-    expect(browser.errors).toEqual([]);
+    expect(site.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -164,7 +151,7 @@ describe('<skeg-viewer> conventions', () => {
     });
     expect(Math.max(...corner.map((c, i) => Math.abs(c - [0xaa, 0x55, 0x00][i]!)))).toBeLessThanOrEqual(3);
     await page.screenshot({ path: join(OUTPUT_DIR, 'element-theme.png') });
-    browser.errors.length = 0; // mode="fly" is reported as an error on purpose
+    site.browser.errors.length = 0; // mode="fly" is reported as an error on purpose
     await page.close();
   });
 });

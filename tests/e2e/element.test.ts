@@ -1,34 +1,19 @@
 // <skeg-viewer> from the library build (dist-lib/standalone) on the example page and under a
 // strict Content-Security-Policy, in real headless Chromium.
-import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
-import { serveStatic, type StaticServer } from '../support/static-server.js';
+import { describe, expect, it } from 'vitest';
+import { OUTPUT_DIR } from '../support/browser.js';
+import { useRepoSite, type RepoSite } from '../support/app-page.js';
 import { validateGltf } from '../support/gltf-check.js';
 import { viewerDrawnFraction } from '../support/viewer-pixels.js';
 
-const REPO = fileURLToPath(new URL('../..', import.meta.url));
 const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'";
-let plain: StaticServer;
-let strict: StaticServer;
-let browser: Browser;
+const plain = useRepoSite('/site/', { browser: true });
+const strict = useRepoSite('/csp/', { headers: { 'Content-Security-Policy': CSP } });
 
-beforeAll(async () => {
-  plain = await serveStatic(REPO, '/site/');
-  strict = await serveStatic(REPO, '/csp/', { 'Content-Security-Policy': CSP });
-  browser = await launch();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await plain?.close();
-  await strict?.close();
-});
-
-async function openExample(server: StaticServer): Promise<Page> {
-  const page = await browser.newPage(900, 760);
+async function openExample(server: RepoSite): Promise<Page> {
+  const page = await plain.browser.newPage(900, 760);
   await page.addInitScript(() => {
     (window as unknown as { violations: string[] }).violations = [];
     document.addEventListener('securitypolicyviolation', (e) => (window as unknown as { violations: string[] }).violations.push(`${e.violatedDirective} ${e.blockedURI}`));
@@ -65,7 +50,7 @@ describe('<skeg-viewer>', () => {
     await page.evaluate(() => (document.getElementById('right') as any).step());
     await page.waitForFunction(() => (document.getElementById('right') as any).character.state().steps === 1, null, { timeout: 60_000 });
     expect(await stepsOf(page, 'left')).toBe(1);
-    expect(browser.errors).toEqual([]);
+    expect(plain.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -87,7 +72,7 @@ describe('<skeg-viewer>', () => {
     await page.evaluate(() => document.getElementById('left')!.setAttribute('controls', 'off'));
     expect(await page.evaluate(() => (document.getElementById('left') as any).viewerInstance.stage.controls.enabled)).toBe(false);
     await page.screenshot({ path: join(OUTPUT_DIR, 'element-attributes.png') });
-    expect(browser.errors).toEqual([]);
+    expect(plain.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -121,7 +106,7 @@ describe('<skeg-viewer>', () => {
     expect(result.after).toBe(result.before);
     const frames2 = await page.evaluate(() => (document.getElementById('left') as any).viewerInstance.frames as number);
     await page.waitForFunction((f) => (document.getElementById('left') as any).viewerInstance.frames > f + 3, frames2, { timeout: 30_000 });
-    expect(browser.errors).toEqual([]);
+    expect(plain.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -142,8 +127,8 @@ describe('<skeg-viewer>', () => {
     await page.waitForFunction(() => (document.getElementById('left') as any).character.state().steps === 1, null, { timeout: 60_000 });
     await page.screenshot({ path: join(OUTPUT_DIR, 'element-error.png') });
     // The only errors are the expected 404 (the request and Chromium's console line for it).
-    const unexpected = browser.errors.filter((e) => !e.includes('404'));
-    browser.errors.length = 0;
+    const unexpected = plain.browser.errors.filter((e) => !e.includes('404'));
+    plain.browser.errors.length = 0;
     expect(unexpected).toEqual([]);
     await page.close();
   });
@@ -167,7 +152,7 @@ describe('<skeg-viewer>', () => {
     const report = await validateGltf(Uint8Array.from(bytes.data));
     expect(report.messages).toEqual([]);
     expect(report.errors + report.warnings).toBe(0);
-    expect(browser.errors).toEqual([]);
+    expect(plain.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -180,7 +165,7 @@ describe('<skeg-viewer>', () => {
     await page.waitForFunction(() => (document.getElementById('left') as any).character.state().steps === 1, null, { timeout: 60_000 });
     expect(await page.evaluate(() => (window as unknown as { violations: string[] }).violations)).toEqual([]);
     await page.screenshot({ path: join(OUTPUT_DIR, 'element-csp.png') });
-    expect(browser.errors).toEqual([]);
+    expect(plain.browser.errors).toEqual([]);
     await page.close();
   });
 });

@@ -5,26 +5,13 @@
 // is recovered; and the memory of 1 vs 24 viewers is measured (WASM memory, JS heap through
 // CDP, mesh buffer and attribute bytes).
 import { writeFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
-import { serveStatic, type StaticServer } from '../support/static-server.js';
+import { describe, expect, it } from 'vitest';
+import { OUTPUT_DIR } from '../support/browser.js';
+import { useRepoSite } from '../support/app-page.js';
 
-const REPO = fileURLToPath(new URL('../..', import.meta.url));
-let server: StaticServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  server = await serveStatic(REPO, '/site/');
-  browser = await launch();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const site = useRepoSite('/site/', { browser: true });
 
 const ids = Array.from({ length: 24 }, (_, i) => `v${i}`);
 
@@ -93,10 +80,10 @@ const state = (page: Page) => page.evaluate((ids) => ids.map((id) => {
 
 describe('many <skeg-viewer> on a page', () => {
   it('starts lazy viewers only near the viewport; each draws when scrolled to; none goes blank', async () => {
-    const page = await browser.newPage(960, 640);
+    const page = await site.browser.newPage(960, 640);
     const wasmRequests: string[] = [];
     page.on('request', (r) => { if (r.url().endsWith('.wasm')) wasmRequests.push(r.url()); });
-    await page.goto(server.url + 'examples/many.html', { waitUntil: 'load' });
+    await page.goto(site.url + 'examples/many.html', { waitUntil: 'load' });
     await waitDrawn(page, 'v0');
     let s = await state(page);
     const far = s.filter((v) => v.top > 640 + 300 + 50);
@@ -146,7 +133,7 @@ describe('many <skeg-viewer> on a page', () => {
     }, ids);
     expect(shared).toEqual({ renderers: 1, lost: false });
     expect(wasmRequests.length).toBe(1);
-    expect(browser.errors).toEqual([]);
+    expect(site.browser.errors).toEqual([]);
     await page.close();
   }, 400_000);
 
@@ -181,7 +168,7 @@ describe('many <skeg-viewer> on a page', () => {
       await expectDrawn(page, id);
     }
     await page.screenshot({ path: join(OUTPUT_DIR, 'many-restored.png') });
-    expect(browser.errors).toEqual([]);
+    expect(site.browser.errors).toEqual([]);
     await page.close();
   }, 400_000);
 
@@ -213,8 +200,8 @@ async function openGrid(n: number, resolution = '32'): Promise<Page> {
 <script type="module" src="../dist-lib/standalone/skeg-viewer.js"></script></head><body><div class="g">${cells}</div></body></html>`;
   const file = `many-grid-${n}${resolution ? '' : '-default'}.html`;
   writeFileSync(join(OUTPUT_DIR, file), html);
-  const page = await browser.newPage(960, 640);
-  await page.goto(server.url + `test-output/${file}`, { waitUntil: 'load' });
+  const page = await site.browser.newPage(960, 640);
+  await page.goto(site.url + `test-output/${file}`, { waitUntil: 'load' });
   for (let i = 0; i < n; i++) await waitDrawn(page, `v${i}`);
   return page;
 }

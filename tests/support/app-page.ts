@@ -1,6 +1,6 @@
 // The demo app (dist/) under test in real Chromium: serving it and launching the browser for a
-// test file, opening it in a page and waiting on its frame counter. Shared by the app's
-// browser tests.
+// test file, opening it in a page and waiting on its frame counter; and the repository (the
+// element's example pages, dist-lib/) served the same way. Shared by the browser tests.
 import { fileURLToPath } from 'node:url';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll } from 'vitest';
@@ -22,27 +22,14 @@ export interface AppUnderTest {
  * its `afterAll`. Call at the top level of a test file; `size` is the default page size.
  */
 export function useApp(prefix: string, [width, height]: [number, number] = [720, 480], launchOptions: LaunchOptions = {}): AppUnderTest {
-  let server: StaticServer | undefined;
-  let browser: Browser | undefined;
+  const hooks = useServedBrowser(DIST, prefix, {}, launchOptions);
   const opened = new Set<Page>();
-  beforeAll(async () => {
-    server = await serveStatic(DIST, prefix);
-    browser = await launch(launchOptions);
-  });
-  afterAll(async () => {
-    await browser?.close();
-    await server?.close();
-  });
-  const up = <T>(what: T | undefined, name: string): T => {
-    if (what === undefined) throw new Error(`the ${name} is not up: use it inside a test`);
-    return what;
-  };
   return {
     get browser() {
-      return up(browser, 'browser');
+      return hooks.browser();
     },
     get server() {
-      return up(server, 'server');
+      return hooks.server();
     },
     async open(query = '', w = width, h = height) {
       // One app page at a time: a page an earlier test left open would go on autosaving (its
@@ -50,7 +37,7 @@ export function useApp(prefix: string, [width, height]: [number, number] = [720,
       // lands before this page clears the autosave).
       for (const page of opened) if (!page.isClosed()) await page.close();
       opened.clear();
-      const page = await openApp(up(browser, 'browser'), up(server, 'server'), query, w, h);
+      const page = await openApp(hooks.browser(), hooks.server(), query, w, h);
       opened.add(page);
       return page;
     },
@@ -81,22 +68,57 @@ export async function waitFrames(page: Page, n: number): Promise<void> {
 
 const REPO = fileURLToPath(new URL('../..', import.meta.url));
 
+/** The repository on a static server for a test file, and the file's Chromium when asked for. */
+export interface RepoSite {
+  /** The site's base URL, ending in '/'. */
+  readonly url: string;
+  /** Chromium, launched in the same hooks when `useRepoSite` was given `browser`. */
+  readonly browser: Browser;
+}
+
+export interface RepoSiteOptions {
+  /** Launch a Chromium too (with these options when an object). */
+  browser?: boolean | LaunchOptions;
+  /** Response headers of every file (e.g. a Content-Security-Policy). */
+  headers?: Record<string, string>;
+}
+
 /**
- * Serves the repository folder (the example page and dist-lib/) under `prefix` between this
- * test file's hooks; `url` is its base, ending in '/'.
+ * Serves the repository folder (the example pages and dist-lib/) under `prefix` between this
+ * test file's hooks, and launches Chromium in them when `options.browser` is set.
  */
-export function useRepoSite(prefix: string): { readonly url: string } {
-  let server: StaticServer | undefined;
-  beforeAll(async () => {
-    server = await serveStatic(REPO, prefix);
-  });
-  afterAll(async () => {
-    await server?.close();
-  });
+export function useRepoSite(prefix: string, options: RepoSiteOptions = {}): RepoSite {
+  const launchOptions = options.browser === undefined || options.browser === false ? null : options.browser === true ? {} : options.browser;
+  const hooks = useServedBrowser(REPO, prefix, options.headers ?? {}, launchOptions);
   return {
     get url() {
-      if (!server) throw new Error('the site is not up: use it inside a test');
-      return server.url;
+      return hooks.server().url;
+    },
+    get browser() {
+      if (!launchOptions) throw new Error(`useRepoSite('${prefix}') has no browser: pass { browser: true }`);
+      return hooks.browser();
     },
   };
+}
+
+/**
+ * `root` served under `prefix` and (unless `launchOptions` is null) a Chromium, both up in the
+ * calling test file's `beforeAll` and closed in its `afterAll`; the getters throw outside tests.
+ */
+function useServedBrowser(root: string, prefix: string, headers: Record<string, string>, launchOptions: LaunchOptions | null): { server(): StaticServer; browser(): Browser } {
+  let server: StaticServer | undefined;
+  let browser: Browser | undefined;
+  beforeAll(async () => {
+    server = await serveStatic(root, prefix, headers);
+    if (launchOptions) browser = await launch(launchOptions);
+  });
+  afterAll(async () => {
+    await browser?.close();
+    await server?.close();
+  });
+  const up = <T>(what: T | undefined, name: string): T => {
+    if (what === undefined) throw new Error(`the ${name} is not up: use it inside a test`);
+    return what;
+  };
+  return { server: () => up(server, 'server'), browser: () => up(browser, 'browser') };
 }

@@ -10,6 +10,7 @@
 import type { BodyDocument } from '../body.js';
 import type { CharacterDocument } from '../character.js';
 import type { GaitDocument } from '../gait.js';
+import { skeletonTree } from '../skeleton-tree.js';
 
 export type Vec3 = [number, number, number];
 export type Source = BodyDocument['sources'][number];
@@ -77,23 +78,9 @@ export function hasJoint(d: Draft, name: string): boolean {
 
 /** Each joint's parent from the root (the root's is null). */
 export function parents(d: Draft): Map<string, string | null> {
-  const next = new Map<string, string[]>();
-  for (const [a, b] of d.skeleton.bones) {
-    next.set(a, [...(next.get(a) ?? []), b]);
-    next.set(b, [...(next.get(b) ?? []), a]);
-  }
   const root = rootName(d);
-  const out = new Map<string, string | null>([[root, null]]);
-  const queue = [root];
-  while (queue.length > 0) {
-    const j = queue.shift()!;
-    for (const k of next.get(j) ?? []) {
-      if (out.has(k)) continue;
-      out.set(k, j);
-      queue.push(k);
-    }
-  }
-  return out;
+  const { parent, order } = skeletonTree(d.skeleton.bones, root);
+  return new Map(order.map((j) => [j, parent.get(j) ?? null]));
 }
 
 /** `name` and every joint below it (away from the root). */

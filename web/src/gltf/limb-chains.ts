@@ -6,24 +6,16 @@
 // arm, shoulder); its foot: 2 (shin, thigh). Joints outside limbs get 0 (every bone to the root).
 
 import type { SkeletonDocument } from '../rig.js';
+import { skeletonTree } from '../skeleton-tree.js';
 
 /** The least limb length (bones) that makes a default; shorter ones turn every bone. */
 const MIN_LIMB_BONES = 2;
 
 /** The default chain of each joint with one (see the module comment), under root `root`. */
 export function limbChains(skeleton: SkeletonDocument, root: string): Record<string, number> {
-  const neighbours = new Map<string, string[]>();
-  for (const [a, b] of skeleton.bones) {
-    neighbours.set(a, [...(neighbours.get(a) ?? []), b]);
-    neighbours.set(b, [...(neighbours.get(b) ?? []), a]);
-  }
-  const parent = new Map<string, string>();
-  const order = [root];
-  for (let i = 0; i < order.length; i++) {
-    for (const c of neighbours.get(order[i]!) ?? []) if (c !== root && !parent.has(c)) { parent.set(c, order[i]!); order.push(c); }
-  }
+  const { parent, children, order } = skeletonTree(skeleton.bones, root);
   const size = new Map<string, number>();
-  for (const j of [...order].reverse()) size.set(j, 1 + (neighbours.get(j) ?? []).filter((c) => parent.get(c) === j).reduce((n, c) => n + size.get(c)!, 0));
+  for (const j of [...order].reverse()) size.set(j, 1 + (children.get(j) ?? []).reduce((n, c) => n + size.get(c)!, 0));
   const out: Record<string, number> = {};
   for (const joint of order) {
     let chain = 0;

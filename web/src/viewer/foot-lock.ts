@@ -12,6 +12,7 @@
 // stands still).
 
 import type { Rig } from '../rig.js';
+import { bonePairs, skeletonTree } from '../skeleton-tree.js';
 
 type V3 = [number, number, number];
 
@@ -35,26 +36,10 @@ export const SWING_LEGS_PER_SECOND = 0.25;
  * pelvis the legs hang from), under root `root`. RobotExpressive's `Foot.L`: 2 (shin, thigh).
  */
 export function legChain(rig: Rig, foot: string, root: string): number {
-  const bones = rig.bones();
-  const n = rig.jointCount;
-  const neighbours: number[][] = Array.from({ length: n }, () => []);
-  for (let b = 0; b < bones.length; b += 2) {
-    neighbours[bones[b]!]!.push(bones[b + 1]!);
-    neighbours[bones[b + 1]!]!.push(bones[b]!);
-  }
-  // Parents from the root.
-  const parent = new Int32Array(n).fill(-1);
   const r = rig.jointIndex(root);
-  const queue = [r];
-  const seen = new Uint8Array(n);
-  seen[r] = 1;
-  while (queue.length > 0) {
-    const j = queue.shift()!;
-    for (const c of neighbours[j]!) if (!seen[c]) { seen[c] = 1; parent[c] = j; queue.push(c); }
-  }
-  const children = (j: number) => neighbours[j]!.length - (parent[j] >= 0 ? 1 : 0);
+  const { parent, children } = skeletonTree(bonePairs(rig.bones()), r);
   let chain = 0;
-  for (let j = rig.jointIndex(foot); parent[j] >= 0 && children(parent[j]) <= 1 && parent[j] !== r; j = parent[j]) chain++;
+  for (let j = rig.jointIndex(foot), up = parent.get(j); up !== undefined && up !== r && children.get(up)!.length <= 1; j = up, up = parent.get(j)) chain++;
   return Math.max(1, chain);
 }
 

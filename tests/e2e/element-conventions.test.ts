@@ -1,7 +1,7 @@
 // <skeg-viewer>'s web-component conventions, from the library build (dist-lib/standalone) in
 // real headless Chromium: attributes reflected as properties (both ways, and set before the
-// element is defined), drag-start / drag / drag-end events from a real mouse drag, and theming
-// by CSS custom properties and ::part().
+// element is defined), drag-start / drag / drag-end events from a real mouse drag, undo() and
+// redo() of a drag (Ctrl+Z during it ignored), and theming by CSS custom properties and ::part().
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
@@ -110,6 +110,107 @@ describe('<skeg-viewer> conventions', () => {
     const drags = log.slice(1, -1);
     expect(drags.length).toBeGreaterThanOrEqual(3);
     expect(new Set(drags)).toEqual(new Set(['skeg-drag:handL:right']));
+    expect(site.browser.errors).toEqual([]);
+    await page.close();
+  });
+
+  it('undo() puts a mouse-dragged joint back exactly, redo() brings the drag back; Ctrl+Z during a drag is ignored, a key hold is let go first', async () => {
+    const page = await openExample();
+    type State = { positions: number[]; rotations: number[]; canUndo: boolean; canRedo: boolean; steps: number };
+    const state = () => page.evaluate((): State => {
+      const el = document.getElementById('right') as any;
+      const rig = el.character.rig;
+      return { positions: Array.from(rig.positions() as Float32Array), rotations: Array.from(rig.boneRotations() as Float32Array), canUndo: el.canUndo, canRedo: el.canRedo, steps: el.viewerInstance.history.history.undoSteps };
+    });
+    const call = (method: 'undo' | 'redo') => page.evaluate((m) => (document.getElementById('right') as any)[m]() as boolean, method);
+    await page.evaluate(() => {
+      const el = document.getElementById('right') as any;
+      el.scrollIntoView();
+      el.focus();
+      const texts: string[] = [];
+      (window as any).statusLog = texts;
+      new MutationObserver(() => texts.push(el.shadowRoot.querySelector('[part~="status"]').textContent)).observe(el.shadowRoot.querySelector('[part~="status"]'), { childList: true, characterData: true, subtree: true });
+    });
+    const before = await state();
+    expect(before).toMatchObject({ canUndo: false, canRedo: false, steps: 0 });
+    const handL = await page.evaluate(() => (document.getElementById('right') as any).character.rig.jointIndex('handL') as number);
+    const hand = (s: State) => s.positions.slice(3 * handL, 3 * handL + 3);
+    const moved = (s: State) => Math.hypot(...hand(s).map((v, k) => v - hand(before)[k]!));
+    const worst = (a: State, b: State) => Math.max(...a.positions.map((v, i) => Math.abs(v - b.positions[i]!)));
+    const box = (await page.locator('#right').boundingBox())!;
+    /** Presses the mouse on handL and moves it `moves` times by (dx, dy) px, a frame each. */
+    const dragHand = async (moves: number, dx: number, dy: number) => {
+      const [sx, sy] = await page.evaluate(() => (document.getElementById('right') as any).viewerInstance.jointScreenPosition('handL'));
+      await page.mouse.move(box.x + sx, box.y + sy);
+      await frames(page, 'right', 1);
+      await page.mouse.down();
+      for (let k = 1; k <= moves; k++) {
+        await page.mouse.move(box.x + sx + dx * k, box.y + sy + dy * k);
+        await frames(page, 'right', 1);
+      }
+    };
+
+    // One drag, one step: undo() puts the hand back bit for bit, redo() brings the drag back.
+    await dragHand(5, 6, -8);
+    await page.mouse.up();
+    await frames(page, 'right', 2);
+    const after = await state();
+    expect(moved(after)).toBeGreaterThan(0.1);
+    expect(after).toMatchObject({ canUndo: true, canRedo: false, steps: 1 });
+    expect(await call('undo')).toBe(true);
+    await frames(page, 'right', 2);
+    const undone = await state();
+    // The dragged joint and the pose (bone rotations) come back bit for bit; other joints within
+    // f32 rounding of the root's position, which the history keeps as the f32 positions give it.
+    expect(hand(undone)).toEqual(hand(before));
+    expect(undone.rotations).toEqual(before.rotations);
+    expect(worst(undone, before)).toBeLessThan(1e-8);
+    expect(undone).toMatchObject({ canUndo: false, canRedo: true, steps: 0 });
+    expect(await call('undo')).toBe(false);
+    expect(await call('redo')).toBe(true);
+    await frames(page, 'right', 2);
+    const redone = await state();
+    // The pose bit for bit; the joints within an f32 step (the live root's double-precision
+    // position comes back as its f32 one).
+    expect(redone.rotations).toEqual(after.rotations);
+    expect(worst(redone, after)).toBeLessThan(1e-7);
+    expect(redone).toMatchObject({ canUndo: true, canRedo: false, steps: 1 });
+
+    // Mid-drag, Ctrl+Z and undo() are ignored (the first drag stays done); the drag ends as one step.
+    expect(await page.evaluate(() => document.activeElement?.id)).toBe('right');
+    await dragHand(3, -8, 6);
+    const mid = await state();
+    expect(worst(mid, redone)).toBeGreaterThan(0.01);
+    await page.keyboard.press('Control+KeyZ');
+    expect(await call('undo')).toBe(false);
+    expect(await call('redo')).toBe(false);
+    await frames(page, 'right', 1);
+    expect(await state()).toMatchObject({ canUndo: true, canRedo: false, steps: 1 });
+    expect(await page.evaluate(() => (window as any).statusLog as string[])).toContain('undo waits until the drag ends');
+    await page.mouse.move(box.x + box.width / 2, box.y + 20); // further, still dragging
+    await frames(page, 'right', 2);
+    await page.mouse.up();
+    await frames(page, 'right', 2);
+    expect(await state()).toMatchObject({ canUndo: true, canRedo: false, steps: 2 });
+    await page.keyboard.press('Control+KeyZ');
+    await frames(page, 'right', 2);
+    const back = await state();
+    expect(back.rotations).toEqual(redone.rotations);
+    expect(back).toMatchObject({ canUndo: true, canRedo: true, steps: 1 });
+
+    // A joint held by the keys (] selects, arrows move) is let go by Ctrl+Z: its moves are the step undone.
+    await page.keyboard.press('BracketRight');
+    for (let k = 0; k < 3; k++) await page.keyboard.press('ArrowUp');
+    await frames(page, 'right', 3);
+    const nudged = await state();
+    expect(worst(nudged, back)).toBeGreaterThan(0.01);
+    await page.keyboard.press('Control+KeyZ');
+    await frames(page, 'right', 2);
+    const unnudged = await state();
+    expect(unnudged).toMatchObject({ canUndo: true, canRedo: true, steps: 1 });
+    expect(unnudged.rotations).toEqual(back.rotations);
+    expect(worst(unnudged, back)).toBeLessThan(1e-7);
+    console.log(`element undo: handL moved ${(moved(after) * 1000).toFixed(1)} mm by the drag, ${moved(undone)} m from its start after undo(); worst joint ${worst(undone, before).toExponential(2)} m after undo(), ${worst(redone, after).toExponential(2)} m after redo(); the second drag moved the pose ${worst(mid, redone).toFixed(3)} m before Ctrl+Z`);
     expect(site.browser.errors).toEqual([]);
     await page.close();
   });

@@ -1,5 +1,5 @@
 // Type test of <skeg-viewer>'s public types: typed events through the HTMLElementEventMap
-// augmentation and the reflected properties. Compiled (never run) by the repository's
+// augmentation, the reflected properties and undo / redo. Compiled (never run) by the repository's
 // `tsc --noEmit` and by tests/unit/element-types.test.ts; each `@ts-expect-error` line must be an
 // error, so a missing or loosened (any) augmentation fails the compile.
 import type { SkegViewerElement } from '../../web/src/element.js';
@@ -43,4 +43,12 @@ el.autoplay = false;
 el.controls = false;
 el.background = '#fff';
 el.alt = 'A penguin';
-export const used = [mode, name];
+// Undo and redo: methods that say whether there was a step, and read-only flags.
+const undone: boolean = el.undo();
+const redone: boolean = el.redo();
+const can: boolean = el.canUndo || el.canRedo;
+// @ts-expect-error canUndo is read-only
+el.canUndo = true;
+// @ts-expect-error undo takes no steps count
+el.undo(3);
+export const used = [mode, name, undone, redone, can];

@@ -237,6 +237,29 @@ export class SkegViewerElement extends ElementBase {
     this.requireViewer().pinJoint(name, on);
   }
 
+  /**
+   * Takes back the last step (a drag, a root change, a reset, a load, a keyframe, a build edit);
+   * false when there is none, or while a joint is being dragged (the undo waits for its end).
+   */
+  undo(): boolean {
+    return this.requireViewer().undo();
+  }
+
+  /** Puts back the step the last `undo()` took back; false when there is none (or during a drag). */
+  redo(): boolean {
+    return this.requireViewer().redo();
+  }
+
+  /** There is a step for `undo()` to take back (false before the viewer has loaded). */
+  get canUndo(): boolean {
+    return this.viewer?.canUndo ?? false;
+  }
+
+  /** There is a step for `redo()` to put back (false before the viewer has loaded). */
+  get canRedo(): boolean {
+    return this.viewer?.canRedo ?? false;
+  }
+
   private requireViewer(): Viewer {
     if (!this.viewer) throw new Error('<skeg-viewer> is not connected or not loaded yet (await element.ready)');
     return this.viewer;

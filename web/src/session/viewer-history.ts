@@ -3,6 +3,8 @@
 // saved keyframe, a builder edit through `commit`), and puts a recorded state back. Restoring a
 // state whose document differs goes through `setCharacter`, then the root and the pose; pins
 // stay on their joints, re-placed where the restored pose puts them. Walking is not an edit.
+// Undo and redo during a pointer drag are ignored (the dragged joint stays under the finger);
+// a joint held by the keys is let go first, so its moves are the step undone.
 
 import type { Character, CharacterDocument } from '../character.js';
 import type { ViewerCallbacks } from '../viewer/callbacks.js';
@@ -20,6 +22,11 @@ export interface HistoryHost {
   setRoot(name: string): void;
   setPose(rotations: ArrayLike<number>, rootPosition: [number, number, number]): void;
   pinJoint(name: string, on?: boolean): void;
+  /**
+   * Before an undo or redo: ends what may end first (a joint held by the keys); false while a
+   * pointer drag is under way, whose joint must not jump under the finger (the undo waits).
+   */
+  settleForUndo(): boolean;
 }
 
 /** Saved keyframes the history keeps with each state (the app's `PoseTimeline` fits). */
@@ -98,12 +105,19 @@ export class ViewerHistory {
 
   /** Puts back the state before the last edit; false when there is none. */
   undo(): boolean {
-    return this.go(this.history.undo(), 'undo');
+    return this.settled('undo') && this.go(this.history.undo(), 'undo');
   }
 
   /** Puts back the state the last undo took away; false when there is none. */
   redo(): boolean {
-    return this.go(this.history.redo(), 'redo');
+    return this.settled('redo') && this.go(this.history.redo(), 'redo');
+  }
+
+  /** False (said in the status) while the host is not ready for an undo or redo: a drag is on. */
+  private settled(verb: string): boolean {
+    if (this.host.settleForUndo()) return true;
+    this.callbacks.onStatus?.(`${verb} waits until the drag ends`);
+    return false;
   }
 
   private go(step: HistoryStep | null, verb: string): boolean {

@@ -34,6 +34,11 @@ export class BuildKnob {
     canvas.addEventListener('pointerup', this.up);
     canvas.addEventListener('pointercancel', this.up);
   }
+  /** A pointer is sizing a ball now. */
+  get dragging(): boolean {
+    return this.sizing !== null;
+  }
+
 
   /** The knob on the canvas (CSS pixels), or null when no ball is selected. */
   screenPosition(): [number, number] | null {

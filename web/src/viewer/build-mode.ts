@@ -126,6 +126,11 @@ export class BuildMode {
     this.drag.enabled = on;
   }
 
+  /** A pointer gesture (grow, move, the knob) is under way. */
+  get dragging(): boolean {
+    return this.gesture !== null || this.knob.dragging;
+  }
+
   /** In build mode with a character. */
   get active(): boolean {
     return this.host.settings.mode === 'build' && this.host.character !== null;

@@ -105,8 +105,8 @@ export class KeyboardPosing {
     return true;
   }
 
-  /** Ends the hold of a moved joint (its goal goes, the pose stays). */
-  private release(): void {
+  /** Ends the hold of a moved joint (its goal goes, the pose stays; its moves become an undo step). */
+  release(): void {
     if (!this.holding) return;
     this.holding = false;
     if (this.posing.held !== null) this.posing.end();

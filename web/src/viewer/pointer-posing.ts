@@ -201,6 +201,11 @@ export class PointerPosing {
     return true;
   }
 
+  /** A pointer is dragging a joint now (not the keyboard's hold). */
+  get dragging(): boolean {
+    return this.drag.dragging >= 0;
+  }
+
   /** The joint held now (by the pointer or the keyboard), or null. */
   get held(): string | null {
     return this.dragged;

@@ -234,6 +234,12 @@ export class Viewer {
   get canUndo(): boolean { return this.history.canUndo; }
   get canRedo(): boolean { return this.history.canRedo; }
   commitEdit(label: string): boolean { return this.history.commit(label); }
+  /** For the history: no undo during a pointer drag; a joint held by the keys is let go first. */
+  settleForUndo(): boolean {
+    if (this.posing.dragging || this.build.dragging) return false;
+    this.keyPosing.release();
+    return true;
+  }
 
   // ---- settings ----
 

@@ -5,6 +5,7 @@ import type { Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
 import { OUTPUT_DIR } from '../support/browser.js';
 import { useRepoSite, type RepoSite } from '../support/app-page.js';
+import type { SkegEventDetail } from '../../web/src/element/events.js';
 import { validateGltf } from '../support/gltf-check.js';
 import { viewerDrawnFraction } from '../support/viewer-pixels.js';
 
@@ -28,6 +29,18 @@ const drawnFraction = (page: Page, id: string) => viewerDrawnFraction(page, `#${
 
 const positionsOf = (page: Page, id: string) => page.evaluate((id) => Array.from((document.getElementById(id) as any).character.rig.positions() as Float32Array), id);
 const stepsOf = (page: Page, id: string) => page.evaluate((id) => (document.getElementById(id) as any).character.state().steps as number, id);
+
+/** Sets attribute `name` of viewer `id` to `value` and resolves with the detail of its next `event`. */
+const setAndHear = <E extends 'skeg-error' | 'skeg-ready'>(page: Page, id: string, name: string, value: string, event: E) =>
+  page.evaluate(
+    ({ id, name, value, event }) =>
+      new Promise<SkegEventDetail<E>>((resolve) => {
+        const el = document.getElementById(id)!;
+        el.addEventListener(event, (e) => resolve((e as CustomEvent).detail), { once: true });
+        el.setAttribute(name, value);
+      }),
+    { id, name, value, event },
+  );
 
 describe('<skeg-viewer>', () => {
   it('renders two independent viewers on the example page; keys go only to the focused one', async () => {
@@ -112,14 +125,7 @@ describe('<skeg-viewer>', () => {
 
   it('reports a bad character URL with skeg-error and stays usable', async () => {
     const page = await openExample(plain);
-    const message = await page.evaluate(
-      () =>
-        new Promise<string>((resolve) => {
-          const el = document.getElementById('left')!;
-          el.addEventListener('skeg-error', (e) => resolve((e as CustomEvent).detail.message), { once: true });
-          el.setAttribute('character', 'no/such/character.json');
-        }),
-    );
+    const { message } = await setAndHear(page, 'left', 'character', 'no/such/character.json', 'skeg-error');
     expect(message).toMatch(/could not fetch character 'no\/such\/character\.json': HTTP 404/);
     expect(await page.evaluate(() => (document.getElementById('left') as any).character.name)).toBe('penguin');
     expect(await page.evaluate(() => (document.getElementById('left') as HTMLElement).shadowRoot!.querySelector('.error')!.textContent)).toContain('HTTP 404');
@@ -135,14 +141,7 @@ describe('<skeg-viewer>', () => {
 
   it('loads a character by its src attribute and exports it as an animated .glb Blob that validates', async () => {
     const page = await openExample(plain);
-    const name = await page.evaluate(
-      () =>
-        new Promise<string>((resolve) => {
-          const el = document.getElementById('right')!;
-          el.addEventListener('skeg-ready', (e) => resolve((e as CustomEvent).detail.character), { once: true });
-          el.setAttribute('src', '../public/characters/barbapapa.json');
-        }),
-    );
+    const { character: name } = await setAndHear(page, 'right', 'src', '../public/characters/barbapapa.json', 'skeg-ready');
     expect(name).toBe('barbapapa');
     const bytes = await page.evaluate(async () => {
       const blob: Blob = await (document.getElementById('right') as any).exportAnimation({ steps: 2 });

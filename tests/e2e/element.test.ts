@@ -1,34 +1,20 @@
 // <skeg-viewer> from the library build (dist-lib/standalone) on the example page and under a
 // strict Content-Security-Policy, in real headless Chromium.
-import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launch, OUTPUT_DIR, type Browser } from '../support/browser.js';
-import { serveStatic, type StaticServer } from '../support/static-server.js';
+import { describe, expect, it } from 'vitest';
+import { OUTPUT_DIR } from '../support/browser.js';
+import { useRepoSite, type RepoSite } from '../support/app-page.js';
+import type { SkegEventDetail } from '../../web/src/element/events.js';
 import { validateGltf } from '../support/gltf-check.js';
 import { viewerDrawnFraction } from '../support/viewer-pixels.js';
 
-const REPO = fileURLToPath(new URL('../..', import.meta.url));
 const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'";
-let plain: StaticServer;
-let strict: StaticServer;
-let browser: Browser;
+const plain = useRepoSite('/site/', { browser: true });
+const strict = useRepoSite('/csp/', { headers: { 'Content-Security-Policy': CSP } });
 
-beforeAll(async () => {
-  plain = await serveStatic(REPO, '/site/');
-  strict = await serveStatic(REPO, '/csp/', { 'Content-Security-Policy': CSP });
-  browser = await launch();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await plain?.close();
-  await strict?.close();
-});
-
-async function openExample(server: StaticServer): Promise<Page> {
-  const page = await browser.newPage(900, 760);
+async function openExample(server: RepoSite): Promise<Page> {
+  const page = await plain.browser.newPage(900, 760);
   await page.addInitScript(() => {
     (window as unknown as { violations: string[] }).violations = [];
     document.addEventListener('securitypolicyviolation', (e) => (window as unknown as { violations: string[] }).violations.push(`${e.violatedDirective} ${e.blockedURI}`));
@@ -43,6 +29,18 @@ const drawnFraction = (page: Page, id: string) => viewerDrawnFraction(page, `#${
 
 const positionsOf = (page: Page, id: string) => page.evaluate((id) => Array.from((document.getElementById(id) as any).character.rig.positions() as Float32Array), id);
 const stepsOf = (page: Page, id: string) => page.evaluate((id) => (document.getElementById(id) as any).character.state().steps as number, id);
+
+/** Sets attribute `name` of viewer `id` to `value` and resolves with the detail of its next `event`. */
+const setAndHear = <E extends 'skeg-error' | 'skeg-ready'>(page: Page, id: string, name: string, value: string, event: E) =>
+  page.evaluate(
+    ({ id, name, value, event }) =>
+      new Promise<SkegEventDetail<E>>((resolve) => {
+        const el = document.getElementById(id)!;
+        el.addEventListener(event, (e) => resolve((e as CustomEvent).detail), { once: true });
+        el.setAttribute(name, value);
+      }),
+    { id, name, value, event },
+  );
 
 describe('<skeg-viewer>', () => {
   it('renders two independent viewers on the example page; keys go only to the focused one', async () => {
@@ -65,7 +63,7 @@ describe('<skeg-viewer>', () => {
     await page.evaluate(() => (document.getElementById('right') as any).step());
     await page.waitForFunction(() => (document.getElementById('right') as any).character.state().steps === 1, null, { timeout: 60_000 });
     expect(await stepsOf(page, 'left')).toBe(1);
-    expect(browser.errors).toEqual([]);
+    expect(plain.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -87,7 +85,7 @@ describe('<skeg-viewer>', () => {
     await page.evaluate(() => document.getElementById('left')!.setAttribute('controls', 'off'));
     expect(await page.evaluate(() => (document.getElementById('left') as any).viewerInstance.stage.controls.enabled)).toBe(false);
     await page.screenshot({ path: join(OUTPUT_DIR, 'element-attributes.png') });
-    expect(browser.errors).toEqual([]);
+    expect(plain.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -121,20 +119,13 @@ describe('<skeg-viewer>', () => {
     expect(result.after).toBe(result.before);
     const frames2 = await page.evaluate(() => (document.getElementById('left') as any).viewerInstance.frames as number);
     await page.waitForFunction((f) => (document.getElementById('left') as any).viewerInstance.frames > f + 3, frames2, { timeout: 30_000 });
-    expect(browser.errors).toEqual([]);
+    expect(plain.browser.errors).toEqual([]);
     await page.close();
   });
 
   it('reports a bad character URL with skeg-error and stays usable', async () => {
     const page = await openExample(plain);
-    const message = await page.evaluate(
-      () =>
-        new Promise<string>((resolve) => {
-          const el = document.getElementById('left')!;
-          el.addEventListener('skeg-error', (e) => resolve((e as CustomEvent).detail.message), { once: true });
-          el.setAttribute('character', 'no/such/character.json');
-        }),
-    );
+    const { message } = await setAndHear(page, 'left', 'character', 'no/such/character.json', 'skeg-error');
     expect(message).toMatch(/could not fetch character 'no\/such\/character\.json': HTTP 404/);
     expect(await page.evaluate(() => (document.getElementById('left') as any).character.name)).toBe('penguin');
     expect(await page.evaluate(() => (document.getElementById('left') as HTMLElement).shadowRoot!.querySelector('.error')!.textContent)).toContain('HTTP 404');
@@ -142,22 +133,15 @@ describe('<skeg-viewer>', () => {
     await page.waitForFunction(() => (document.getElementById('left') as any).character.state().steps === 1, null, { timeout: 60_000 });
     await page.screenshot({ path: join(OUTPUT_DIR, 'element-error.png') });
     // The only errors are the expected 404 (the request and Chromium's console line for it).
-    const unexpected = browser.errors.filter((e) => !e.includes('404'));
-    browser.errors.length = 0;
+    const unexpected = plain.browser.errors.filter((e) => !e.includes('404'));
+    plain.browser.errors.length = 0;
     expect(unexpected).toEqual([]);
     await page.close();
   });
 
   it('loads a character by its src attribute and exports it (its walk, its recording) as animated .glb Blobs that validate', async () => {
     const page = await openExample(plain);
-    const name = await page.evaluate(
-      () =>
-        new Promise<string>((resolve) => {
-          const el = document.getElementById('right')!;
-          el.addEventListener('skeg-ready', (e) => resolve((e as CustomEvent).detail.character), { once: true });
-          el.setAttribute('src', '../public/characters/barbapapa.json');
-        }),
-    );
+    const { character: name } = await setAndHear(page, 'right', 'src', '../public/characters/barbapapa.json', 'skeg-ready');
     expect(name).toBe('barbapapa');
     const files = await page.evaluate(async () => {
       const el = document.getElementById('right') as any;
@@ -182,7 +166,7 @@ describe('<skeg-viewer>', () => {
     expect((await validateGltf(glb)).messages).toEqual([]);
     // The JSON chunk: its length at byte 12, its text from byte 20.
     expect(new TextDecoder().decode(glb.subarray(20, 20 + new DataView(glb.buffer).getUint32(12, true)))).toContain('"name":"last 10 s"');
-    expect(browser.errors).toEqual([]);
+    expect(plain.browser.errors).toEqual([]);
     await page.close();
   });
 
@@ -195,7 +179,7 @@ describe('<skeg-viewer>', () => {
     await page.waitForFunction(() => (document.getElementById('left') as any).character.state().steps === 1, null, { timeout: 60_000 });
     expect(await page.evaluate(() => (window as unknown as { violations: string[] }).violations)).toEqual([]);
     await page.screenshot({ path: join(OUTPUT_DIR, 'element-csp.png') });
-    expect(browser.errors).toEqual([]);
+    expect(plain.browser.errors).toEqual([]);
     await page.close();
   });
 });

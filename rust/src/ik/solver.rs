@@ -102,6 +102,9 @@ impl Workspace {
     /// before it, only about the hinge's axis carried by that bone. Returns whether any bone is
     /// hinged (most skeletons have none, and skip the test per bone).
     fn hinge_axes(&mut self, skeleton: &Skeleton, rotations: &[DQuat]) -> bool {
+        if !skeleton.has_hinges() {
+            return false;
+        }
         let parents = skeleton.parents();
         let parent_bones = skeleton.parent_bones();
         let order = skeleton.order();
@@ -203,14 +206,17 @@ impl Workspace {
                     let w = mobility[b];
                     let rg = pg - positions[k];
                     let rh = ph - positions[k];
-                    let a = self.hinge_axis[b];
-                    if hinged && a != DVec3::ZERO {
+                    if hinged && self.hinge_axis[b] != DVec3::ZERO {
+                        let a = self.hinge_axis[b];
                         let (u, v) = (rg.cross(a), rh.cross(a) * w);
                         hinge += DMat3::from_cols(u * v.x, u * v.y, u * v.z);
                     } else {
                         dot += w * rg.dot(rh);
                         outer += DMat3::from_cols(rh * (w * rg.x), rh * (w * rg.y), rh * (w * rg.z));
                     }
+                }
+                if hinged {
+                    outer -= hinge;
                 }
                 let s = self.scale[g] * self.scale[h];
                 let (mut ri, ag, ah) = (self.row_start[g], goals[g].axes, goals[h].axes);
@@ -224,7 +230,7 @@ impl Workspace {
                             continue;
                         }
                         if self.active[g] & (1 << i) != 0 && self.active[h] & (1 << j) != 0 {
-                            let v = s * (if i == j { dot } else { 0.0 } - outer.col(j)[i] + hinge.col(j)[i]);
+                            let v = s * (if i == j { dot } else { 0.0 } - outer.col(j)[i]);
                             matrix[(ri, rj)] = v;
                             matrix[(rj, ri)] = v;
                         }
@@ -256,8 +262,7 @@ impl Workspace {
                 let pb = parent_bones[parents[j] as usize];
                 let reference = if pb == Skeleton::NONE { DQuat::IDENTITY } else { rotations[pb as usize] };
                 let pull = rest_gain * rotation_vector_approx(reference * rotations[b].inverse());
-                let a = self.hinge_axis[b];
-                self.pull[b] = if hinged && a != DVec3::ZERO { a * a.dot(pull) } else { pull };
+                self.pull[b] = if hinged && self.hinge_axis[b] != DVec3::ZERO { self.hinge_axis[b] * self.hinge_axis[b].dot(pull) } else { pull };
             }
             // J·pull, for its projection on the goals' null space.
             for (g, goal) in goals.iter().enumerate() {
@@ -320,8 +325,7 @@ impl Workspace {
                 let b = parent_bones[k] as usize;
                 k = parents[k] as usize;
                 let turn = (pg - positions[k]).cross(y) * mobility[b];
-                let a = self.hinge_axis[b];
-                self.dtheta[b] += if hinged && a != DVec3::ZERO { a * a.dot(turn) } else { turn };
+                self.dtheta[b] += if hinged && self.hinge_axis[b] != DVec3::ZERO { self.hinge_axis[b] * self.hinge_axis[b].dot(turn) } else { turn };
             }
         }
 

@@ -42,6 +42,8 @@ pub struct Skeleton {
     bone_lengths: Vec<f64>,
     limits: Vec<Option<JointLimit>>,
     hinge_parents: Vec<u32>,
+    /// Whether any joint has a hinge (the solver's step skips its hinge pass when none does).
+    has_hinges: bool,
     adj_start: Vec<u32>,
     adj: Vec<[u32; 2]>,
     root: u32,
@@ -180,6 +182,7 @@ impl Skeleton {
             bones: bones.iter().flatten().copied().collect(),
             bone_lengths,
             limits,
+            has_hinges: hinge_parents.iter().any(|&p| p != Self::NONE),
             hinge_parents,
             adj_start,
             adj,
@@ -274,6 +277,11 @@ impl Skeleton {
     /// `[parent, j]`, see [`Hinge`]); [`Skeleton::NONE`] otherwise.
     pub fn hinge_parent(&self, j: usize) -> u32 {
         self.hinge_parents[j]
+    }
+
+    /// Whether any joint has a hinge limit.
+    pub fn has_hinges(&self) -> bool {
+        self.has_hinges
     }
 
     /// The current root joint.

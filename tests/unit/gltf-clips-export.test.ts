@@ -98,6 +98,12 @@ describe.each([['RobotExpressive.glb', 'Palm2.L'], ['Fox.glb', 'b_LeftHand_011']
       console.log(`${file}: walk ${STEPS} steps, ${joints.length} frames, ${bytes.byteLength} bytes; joints within ${(worst * 1000).toFixed(4)} mm; root travel ${travel.toFixed(3)} m (stride ${stride} m)`);
       expect(worst).toBeLessThan(1e-3);
       expect(Math.abs(travel - (STEPS / 2) * stride)).toBeLessThan(0.1 * stride);
+      // Nodes the walk leaves at rest (chain end nodes riding rigidly on their bone) get no tracks.
+      const animated = new Set(out.animations.at(-1)!.tracks.map((t) => t.name.replace(/\.(position|quaternion)$/, '')));
+      const driven = look.poseClip('count').nodes.length;
+      console.log(`${file}: ${animated.size} of ${driven} joint nodes animated by the walk`);
+      expect(animated.size).toBeGreaterThan(driven / 2);
+      if (file === 'RobotExpressive.glb') expect(animated.size).toBeLessThan(driven);
     } finally {
       look.dispose();
       c.dispose();

@@ -75,6 +75,9 @@ function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>
         for (let c = 0; c < 4; c++) q[4 * f + c] = -q[4 * f + c]!;
       }
     }
+    // A node the clip never moves from its rest transform (a chain's end node, say) gets no
+    // channels: players leave it at rest, and Blender makes no action for it.
+    if (atRest(node, t, q)) return;
     for (const [path, type, array] of [['translation', 'VEC3', t], ['rotation', 'VEC4', compact ? quantiseRotations(q) : q]] as const) {
       const output = doc.createAccessor().setType(type).setArray(array).setNormalized(array !== t && compact).setBuffer(buffer);
       const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation('LINEAR');
@@ -138,4 +141,16 @@ function normaliseWeights(doc: Document): number {
     }
   }
   return fixed;
+}
+
+/** Whether every frame of `t` (x, y, z) and `q` (x, y, z, w) is `node`'s own rest translation and rotation (to float precision). */
+function atRest(node: Node, t: Float32Array, q: Float32Array): boolean {
+  const [tx, ty, tz] = node.getTranslation();
+  const [qx, qy, qz, qw] = node.getRotation();
+  const eps = 1e-6 * Math.max(1, Math.hypot(tx, ty, tz));
+  for (let f = 0; f < t.length / 3; f++) {
+    if (Math.abs(t[3 * f]! - tx) > eps || Math.abs(t[3 * f + 1]! - ty) > eps || Math.abs(t[3 * f + 2]! - tz) > eps) return false;
+    if (Math.abs(q[4 * f]! * qx + q[4 * f + 1]! * qy + q[4 * f + 2]! * qz + q[4 * f + 3]! * qw) < 1 - 1e-9) return false;
+  }
+  return true;
 }

@@ -337,7 +337,8 @@ export default async function run(): Promise<BenchSection> {
     rig.dispose();
   }
   // Hinged knees: the step turns a hinged bone only about its axis (its Jacobian columns), and
-  // the pose update clamps the angle to the range. The legs start straight, on the edge of it.
+  // the pose update clamps the angle to the range (folding back at a straight bound). The legs
+  // start straight, on the edge of it.
   const hingeRows: (string | number)[][] = [];
   const legTree = legs();
   const legSets = legTargets(legTree, TARGETS, 11);
@@ -357,7 +358,7 @@ export default async function run(): Promise<BenchSection> {
     table(['skeleton', 'solver', 'success (≤ 1 mm)', 'median µs', 'p95 µs', 'median error mm', 'median vs Skeg'], rows) + '\n\n' + notes.join('\n\n') +
     '\n\nDragging: `step()` once per frame (default 0.1 rad step angle) while the goals follow a smoothly moving pose of the skeleton (joints swinging ±0.5 rad, 0.01 rad per frame); time per step, the largest joint rotation seen, and how far the goals lag behind their moving targets.\n\n' +
     table(['skeleton', 'frames', 'median µs per step', 'p95 µs', 'largest joint turn per step (rad)', 'median lag mm', 'p95 lag mm'], dragRows) +
-    `\n\nHinge limits: the step knows the hinge (a hinged bone's columns of J and its rest pull lie along the hinge axis); the pose update clamps the angle to the range. Before, the step turned hinged bones in 3 DoF and the update projected them onto the hinge: on these targets 84.5 % were reached, median 14 iterations, p95 100, median 18.3 µs (measured 2026-12-18). Two legs from a fixed hip, goals on both ankles, ${TARGETS} targets from poses with the hips turned ≤ 0.8 rad and the knees bent 0.05 … 2.2 rad about their hinge axis (reachable with the hinge); every solve starts from the straight rest pose, on the edge of the hinge's range. Same Skeg settings as above.\n\n` +
+    `\n\nHinge limits: the step knows the hinge (a hinged bone's columns of J and its rest pull lie along the hinge axis); the pose update clamps the angle to the range, except that a step asked past a bound where the limb is straight (both bones in line, where no small turn shortens it) folds back into the range. Measured on these targets on 2026-12-18: with a 3-DoF step projected onto the hinge after it, 84.5 % reached, median 14 iterations, p95 100, median 18.3 µs; with the hinge-aware step but no fold, 97.5 %, median 6, p95 10 (the misses: knees bent less than 0.3 rad, from straight). Two legs from a fixed hip, goals on both ankles, ${TARGETS} targets from poses with the hips turned ≤ 0.8 rad and the knees bent 0.05 … 2.2 rad about their hinge axis (reachable with the hinge); every solve starts from the straight rest pose, on the edge of the hinge's range. Same Skeg settings as above.\n\n` +
     table(['skeleton', 'knees', 'success (≤ 1 mm)', 'median µs', 'p95 µs', 'median iterations', 'p95 iterations', 'max iterations'], hingeRows);
   return { title: 'IK: cold solves to 1 mm', markdown };
 }

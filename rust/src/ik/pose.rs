@@ -51,7 +51,22 @@ pub(crate) fn apply(skeleton: &Skeleton, rotations: &mut [DQuat], positions: &mu
                 let reference = skeleton.hinge_parent(p);
                 let axis = if parents[p] == reference { hinge.axis() } else { -hinge.axis() };
                 if p != root && (parents[p] == reference || j as u32 == reference) {
-                    let target = (base * hinge_clamp(base.inverse() * r, axis, hinge.half_cos_sin())).normalize();
+                    let range = hinge.half_cos_sin();
+                    let (clamped, asked) = hinge_clamp_asked(base.inverse() * r, axis, range);
+                    let mut target = (base * clamped).normalize();
+                    // A limb held straight by its bound (the two bones in line) cannot bend
+                    // into its range by any small step: the step asked past the bound folds
+                    // back into the range instead, by as much, so a straight knee can bend.
+                    if let Some(asked) = asked {
+                        let before = positions[p] - positions[parents[p] as usize];
+                        let after = target * offset;
+                        let cross = before.cross(after).length_squared();
+                        if before.dot(after) > 0.0 && cross <= 1e-6 * before.length_squared() * after.length_squared() {
+                            let bound = (clamped.w, DVec3::new(clamped.x, clamped.y, clamped.z).dot(axis));
+                            let (c, s) = fold_half_angle(asked, bound);
+                            target = (base * hinge_clamp(DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c), axis, range)).normalize();
+                        }
+                    }
                     a = target * r.inverse() * a;
                     r = target;
                 }
@@ -122,17 +137,34 @@ fn twist_clamp(q: DQuat, d: DVec3, (cos_half, sin_half): (f64, f64)) -> Option<D
 /// clamped to the hinge's range (cos and sin of min / 2 and max / 2): the swing-twist
 /// decomposition about the axis, keeping the twist. Half-angles lie in [−π/2, π/2] with
 /// w ≥ 0, where the sine is monotonic, so the range is checked on sines.
-fn hinge_clamp(q: DQuat, axis: DVec3, (lo, hi): ((f64, f64), (f64, f64))) -> DQuat {
+fn hinge_clamp(q: DQuat, axis: DVec3, range: ((f64, f64), (f64, f64))) -> DQuat {
+    hinge_clamp_asked(q, axis, range).0
+}
+
+/// `hinge_clamp`, and when the angle was clamped, the half-angle (cos, sin) that was asked for.
+fn hinge_clamp_asked(q: DQuat, axis: DVec3, (lo, hi): ((f64, f64), (f64, f64))) -> (DQuat, Option<(f64, f64)>) {
     let q = if q.w < 0.0 { -q } else { q };
     let along = DVec3::new(q.x, q.y, q.z).dot(axis);
     let norm = (q.w * q.w + along * along).sqrt();
     let (mut c, mut s) = if norm < 1e-12 { (1.0, 0.0) } else { (q.w / norm, along / norm) };
-    if s < lo.1 {
+    let asked = (c, s);
+    let clamped = if s < lo.1 {
         (c, s) = lo;
+        true
     } else if s > hi.1 {
         (c, s) = hi;
-    }
-    DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c)
+        true
+    } else {
+        false
+    };
+    (DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c), clamped.then_some(asked))
+}
+
+/// The half-angle (cos, sin) `asked`, folded back about the half-angle `bound`: 2·bound − asked,
+/// by the angle-difference formulas (no trigonometry).
+fn fold_half_angle((c, s): (f64, f64), (cb, sb): (f64, f64)) -> (f64, f64) {
+    let (cd, sd) = (cb * c + sb * s, sb * c - cb * s);
+    (cb * cd - sb * sd, sb * cd + cb * sd)
 }
 
 /// The twist angle of relative rotation `q` about rest direction `d`, radians in [0, π].

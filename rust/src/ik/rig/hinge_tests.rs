@@ -141,3 +141,19 @@ fn hinge_documents_are_checked() {
     assert_eq!((h.axis(), h.range()), (DVec3::Z, (-0.5, 1.0)));
     assert_eq!(ok.skeleton().hinge_parent(1), 0);
 }
+
+#[test]
+fn a_leg_held_straight_by_its_hinge_bends_again_when_the_goal_comes_back() {
+    // Pulled out of reach, the leg goes straight: the knee sits on its bound with both bones in
+    // line, where no small turn shortens the leg. Dragged back in front, it must bend again (before
+    // the fold at a straight bound it stayed straight, 198 mm short of this target).
+    let mut rig = leg(true);
+    drag(&mut rig, 3, DVec3::new(0.0, -1.0, 0.0), 0);
+    assert!(bend(&rig).abs() < 0.01, "the leg is straight: {} rad", bend(&rig));
+    for target in [DVec3::new(0.0, 0.4, 0.1), DVec3::new(0.0, 0.35, 0.0), DVec3::new(0.05, 0.5, -0.05)] {
+        let mut r = rig.clone();
+        let report = drag(&mut r, 3, target, 0);
+        assert!(report.error < 1e-3, "{target}: {report:?}");
+        assert!((-1e-6..=2.4 + 0.19933 + 1e-6).contains(&bend(&r)), "{target}: bent {} rad", bend(&r));
+    }
+}

@@ -1,14 +1,11 @@
-// The rigged glTF files made by others (../shared/assets, beside the repository) and three.js
+// The rigged glTF files made by others (tests/assets/, credits in its README) and three.js
 // GLTFLoader in Node: it reads `self.URL` for embedded images, whose decoding then fails
-// without a DOM (logged by the loader, not thrown; muted here). SKEG_ASSETS names another
-// folder (a worktree is not beside ../shared).
+// without a DOM (logged by the loader, not thrown; muted here).
 import { readFileSync } from 'node:fs';
-import { resolve } from 'node:path';
-import { pathToFileURL } from 'node:url';
 import { vi } from 'vitest';
 import { loadRiggedGltf, type RiggedGltf, type RiggedGltfOptions } from '../../web/src/gltf/load.js';
 
-export const ASSETS = process.env.SKEG_ASSETS ? pathToFileURL(`${resolve(process.env.SKEG_ASSETS)}/`) : new URL('../../../shared/assets/', import.meta.url);
+export const ASSETS = new URL('../assets/', import.meta.url);
 
 /** The bytes of asset `name` (a fresh ArrayBuffer). */
 export function assetBytes(name: string): ArrayBuffer {

@@ -1,4 +1,4 @@
-// Rigged glTF files made by others (../shared/assets: Fox.glb, RobotExpressive.glb) read by
+// Rigged glTF files made by others (tests/assets: Fox.glb, RobotExpressive.glb) read by
 // three.js GLTFLoader in Node and turned into Skeg rigs that the real WASM solver accepts; bad
 // files give a message naming the file and the fault.
 import { Vector3 } from 'three';

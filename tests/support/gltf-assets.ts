@@ -1,8 +1,6 @@
-// The rigged glTF files made by others (tests/assets/, credits in its README) and three.js
-// GLTFLoader in Node: it reads `self.URL` for embedded images, whose decoding then fails
-// without a DOM (logged by the loader, not thrown; muted here).
+// The rigged glTF files made by others (tests/assets/, credits in its README), read as the app
+// reads them (in Node, `loadRiggedGltf` leaves textures undecoded: there is no image decoder).
 import { readFileSync } from 'node:fs';
-import { vi } from 'vitest';
 import { loadRiggedGltf, type RiggedGltf, type RiggedGltfOptions } from '../../web/src/gltf/load.js';
 
 export const ASSETS = new URL('../assets/', import.meta.url);
@@ -13,20 +11,9 @@ export function assetBytes(name: string): ArrayBuffer {
   return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
 }
 
-/** Runs `f` with GLTFLoader's Node needs met and its texture messages muted. */
-export async function quietly<T>(f: () => Promise<T>): Promise<T> {
-  (globalThis as { self?: unknown }).self ??= globalThis;
-  const quiet = vi.spyOn(console, 'error').mockImplementation(() => {});
-  try {
-    return await f();
-  } finally {
-    quiet.mockRestore();
-  }
-}
-
 /** `loadRiggedGltf` of `data` named `name`. */
 export function loadGltfBytes(data: ArrayBuffer, name: string, options?: RiggedGltfOptions): Promise<RiggedGltf> {
-  return quietly(() => loadRiggedGltf(data, name, options));
+  return loadRiggedGltf(data, name, options);
 }
 
 /** `loadRiggedGltf` of asset `name`. */

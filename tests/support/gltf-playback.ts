@@ -2,14 +2,15 @@
 // than ours) and measuring it against Skeg: the joints at every sampled frame (of a Skeg
 // character, or the joint nodes of an imported file), and the skinned body.
 import { AnimationMixer, LoopOnce, Vector3, type Object3D, type SkinnedMesh } from 'three';
-import { GLTFLoader, type GLTF } from 'three/addons/loaders/GLTFLoader.js';
+import type { GLTF } from 'three/addons/loaders/GLTFLoader.js';
+import { gltfLoader } from '../../web/src/gltf/load.js';
 import type { SkinRig } from '../../web/src/gltf/skin-rig.js';
 import { FPS, type Recording } from './recording.js';
 
 /** `glb` parsed by three.js (the loader wants an ArrayBuffer of its own). */
 function parse(glb: Uint8Array) {
   (globalThis as { self?: unknown }).self ??= globalThis;
-  return new GLTFLoader().parseAsync(glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer, '');
+  return gltfLoader().parseAsync(glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer, '');
 }
 
 /** Largest distance over frames and joints between three.js' animated nodes and Skeg's joints. */

@@ -2,20 +2,20 @@
 // .glb passes glTF-Validator, the BVH parses), every failure a message and a non-zero exit; and
 // the built command itself (bin/skeg.js → dist-lib/cli) run as a process, as `npx skeg` would.
 import { execFileSync, spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { beforeAll, describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it, onTestFinished } from 'vitest';
 import { BVHLoader } from 'three/addons/loaders/BVHLoader.js';
 import { runCli, type CliIo } from '../../web/src/cli/run.js';
 import { keyframesFileText } from '../../web/src/anim/keyframes-file.js';
 import { Character } from '../../web/src/character.js';
 import { validateGltf } from '../support/gltf-check.js';
-import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { gltfLoader } from '../../web/src/gltf/load.js';
 import { asGltfText } from '../support/gltf-text.js';
 import { importedCharacter } from '../../web/src/gltf/imported-character.js';
-import { ASSETS, assetBytes, loadAsset, quietly } from '../support/gltf-assets.js';
+import { ASSETS, assetBytes, loadAsset } from '../support/gltf-assets.js';
 import { loadSkeg } from '../support/wasm-node.js';
 
 const ROOT = fileURLToPath(new URL('../..', import.meta.url));
@@ -98,7 +98,7 @@ const asset = (name: string) => fileURLToPath(new URL(name, ASSETS));
 
 /** The clip names of a written .glb, as three.js reads them. */
 async function clipNames(glb: Uint8Array): Promise<string[]> {
-  const gltf = await quietly(() => new GLTFLoader().parseAsync(glb.slice().buffer, ''));
+  const gltf = await gltfLoader().parseAsync(glb.slice().buffer, '');
   return gltf.animations.map((a) => a.name);
 }
 
@@ -159,19 +159,23 @@ describe('skeg export of a rigged glTF made elsewhere', () => {
   });
 });
 
+/** A child process's bound: the longest one here (the robot's walk) takes about 2 s. */
+const CHILD_TIMEOUT = 60_000;
+
 describe('the built command (bin/skeg.js)', () => {
   it('writes a file that validates, prints --help, and exits non-zero on a bad argument', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'skeg-cli-'));
+    onTestFinished(() => rmSync(dir, { recursive: true, force: true }));
     const out = join(dir, 'noseguy.glb');
-    const stdout = execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', join(ROOT, 'public/characters/noseguy.json'), '--walk', '4', '--in-place', '--compact', '-o', out], { encoding: 'utf8' });
+    const stdout = execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', join(ROOT, 'public/characters/noseguy.json'), '--walk', '4', '--in-place', '--compact', '-o', out], { encoding: 'utf8', timeout: CHILD_TIMEOUT });
     expect(stdout).toMatch(/^wrote .*noseguy\.glb: .*, compact\n$/);
     expect((await validateGltf(new Uint8Array(readFileSync(out)))).messages).toEqual([]);
     // A rigged .glb made elsewhere, read in Node by the bundled command (no DOM).
     const robot = join(dir, 'robot-walk.glb');
-    expect(execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', asset('RobotExpressive.glb'), '--walk', '2', '-o', robot], { encoding: 'utf8' })).toMatch(/^wrote .*robot-walk\.glb: .*'walk 2 steps'.*, the file's own 14 clips kept\n$/);
+    expect(execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', asset('RobotExpressive.glb'), '--walk', '2', '-o', robot], { encoding: 'utf8', timeout: CHILD_TIMEOUT })).toMatch(/^wrote .*robot-walk\.glb: .*'walk 2 steps'.*, the file's own 14 clips kept\n$/);
     expect((await validateGltf(new Uint8Array(readFileSync(robot)))).messages).toEqual([]);
-    expect(execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), '--help'], { encoding: 'utf8' })).toContain('skeg export <character.json> [options]');
-    const bad = spawnSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', 'x.json', '--fps', 'fast'], { encoding: 'utf8' });
+    expect(execFileSync(process.execPath, [join(ROOT, 'bin/skeg.js'), '--help'], { encoding: 'utf8', timeout: CHILD_TIMEOUT })).toContain('skeg export <character.json> [options]');
+    const bad = spawnSync(process.execPath, [join(ROOT, 'bin/skeg.js'), 'export', 'x.json', '--fps', 'fast'], { encoding: 'utf8', timeout: CHILD_TIMEOUT });
     expect(bad.status).toBe(2);
     expect(bad.stderr).toBe("skeg: --fps takes a number from 1 to 240, got 'fast'\n");
   });

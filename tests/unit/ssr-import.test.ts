@@ -50,7 +50,7 @@ describe('the library where there is no DOM', () => {
   });
 
   it('the check itself fails on a module that touches customElements at import time', () => {
-    const run = spawnSync(process.execPath, ['--input-type=module', '-e', "customElements.define('x-y', class {});"], { encoding: 'utf8' });
+    const run = spawnSync(process.execPath, ['--input-type=module', '-e', "customElements.define('x-y', class {});"], { encoding: 'utf8', timeout: 60_000 });
     expect(run.status).not.toBe(0);
     expect(run.stderr).toContain('ReferenceError: customElements is not defined');
   });

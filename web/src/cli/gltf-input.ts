@@ -1,7 +1,7 @@
 // `skeg export` of a rigged .glb / .gltf made elsewhere: the file read in Node as the app reads
 // it (three.js GLTFLoader), then the motion asked for added to the file itself as a clip (or
-// written as BVH). GLTFLoader reads `self` and cannot decode images without a DOM: it logs that
-// and goes on (the images are kept in the written file untouched), so those lines are muted here.
+// written as BVH). Node has no image decoder: the loader leaves textures undecoded (the images
+// are kept in the written file untouched).
 // In Node it cannot fetch a .gltf's data: URIs either (its FileLoader needs the DOM's
 // ProgressEvent), so a .gltf is packed into a .glb first (glTF-Transform), as the same glTF.
 
@@ -34,7 +34,7 @@ export async function exportGltfInput(request: ExportRequest, readBytes: (path: 
   }
   const glb = isGlb(bytes) ? bytes : await packed(bytes, path);
   const data = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
-  const source = await quietly(() => readImported(data, path.replace(/^.*[\\/]/, '')));
+  const source = await readImported(data, path.replace(/^.*[\\/]/, ''));
   const motion = motionOf(source.document);
   try {
     return await exportImported(source, motion, { format: request.format, fps: request.fps, compact: request.compact });
@@ -58,18 +58,5 @@ async function packed(bytes: Uint8Array, path: string): Promise<Uint8Array> {
     return await io.writeBinary(await io.readJSON({ json: json as never, resources: {} }));
   } catch (e) {
     throw new Error(`${path}: it cannot be read as glTF: ${e instanceof Error ? e.message : String(e)}`);
-  }
-}
-
-/** Runs `f` with GLTFLoader's Node needs met and its console lines muted. */
-async function quietly<T>(f: () => Promise<T>): Promise<T> {
-  (globalThis as { self?: unknown }).self ??= globalThis;
-  const { error, warn } = console;
-  console.error = console.warn = () => {};
-  try {
-    return await f();
-  } finally {
-    console.error = error;
-    console.warn = warn;
   }
 }

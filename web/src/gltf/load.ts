@@ -4,8 +4,8 @@
 // a truncated chunk) becomes a message naming the file and the fault; nothing is shown until all
 // of it has been read.
 
-import { Group } from 'three';
-import { GLTFLoader, type GLTF } from 'three/addons/loaders/GLTFLoader.js';
+import { Group, type Texture } from 'three';
+import { GLTFLoader, type GLTF, type GLTFLoaderPlugin } from 'three/addons/loaders/GLTFLoader.js';
 import { ImportError } from '../io/import.js';
 import { gltfIdentities, rigFromSkins, SkinRigError, type SkinRig } from './skin-rig.js';
 
@@ -71,7 +71,7 @@ export async function loadRiggedGltf(data: ArrayBuffer, fileName: string, option
   checkJson(readJson(data, fileName), fileName);
   let gltf: GLTF;
   try {
-    gltf = await new GLTFLoader().parseAsync(data, '');
+    gltf = await gltfLoader().parseAsync(data, '');
   } catch (e) {
     throw new ImportError(fileName, `three.js GLTFLoader could not read it: ${e instanceof Error ? e.message : String(e)}`);
   }
@@ -99,6 +99,35 @@ export async function loadRiggedGltf(data: ArrayBuffer, fileName: string, option
     throw e;
   }
 }
+
+/**
+ * A three.js GLTFLoader for this runtime: where images cannot be decoded (Node), textures read
+ * as none instead of each logging an error.
+ */
+export function gltfLoader(): GLTFLoader {
+  const loader = new GLTFLoader();
+  if (!canDecodeImages()) loader.register(() => NO_TEXTURES);
+  return loader;
+}
+
+/**
+ * Whether this runtime decodes images (a browser, a worker): Node has neither
+ * `createImageBitmap` nor a DOM, and GLTFLoader would log an error for every texture.
+ */
+function canDecodeImages(): boolean {
+  return typeof createImageBitmap === 'function' || typeof document !== 'undefined';
+}
+
+/**
+ * A GLTFLoader plugin for runtimes without an image decoder: every texture reads as none, so
+ * materials lose their maps (nothing is drawn there) and no error is logged. What is exported
+ * is written from the file's own bytes, images included.
+ */
+const NO_TEXTURES: GLTFLoaderPlugin = {
+  name: 'skeg_no_image_decoder',
+  // GLTFLoader's assignTexture takes a null texture as none (its types say Texture).
+  loadTexture: () => Promise.resolve(null as unknown as Texture),
+};
 
 function jointHeight(rig: SkinRig): number {
   const ys = rig.skeleton.joints.map((j) => j.position[1]);

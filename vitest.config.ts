@@ -14,6 +14,11 @@ export default defineConfig({
           testTimeout: 60_000,
           // Prints any opt-out (SKEG_NO_THREADS=1) at the top of the run.
           globalSetup: ['tests/support/run-banner.ts'],
+          // The unit tests first (two workers), then the browser tests one file at a time: the
+          // two projects would otherwise share the machine's two cores with Chromium's
+          // SwiftShader, and the frame-paced browser tests would time out under the load.
+          sequence: { groupOrder: 0 },
+          setupFiles: ['tests/support/console-guard.ts'],
         },
       },
       {
@@ -25,6 +30,8 @@ export default defineConfig({
           testTimeout: 120_000,
           hookTimeout: 120_000,
           fileParallelism: false,
+          sequence: { groupOrder: 1 },
+          setupFiles: ['tests/support/console-guard.ts'],
         },
       },
     ],

@@ -8,4 +8,4 @@ cd "$(dirname "$0")/.."
 CASES="${1:-20000}"
 echo "fuzz: $CASES cases per property"
 PROPTEST_CASES="$CASES" cargo test --manifest-path rust/Cargo.toml --test fuzz_parsers -- --nocapture 2>&1 | grep -E '^fuzz|^test |test result|panicked|minimal failing'
-FUZZ_CASES="$CASES" npx vitest run --project unit tests/unit/url-state.test.ts
+SKEG_FUZZ_CASES="$CASES" npx vitest run --project unit tests/unit/url-state.test.ts

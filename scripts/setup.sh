@@ -70,9 +70,9 @@ else
 fi
 
 if [ "${1:-}" = "--browser" ]; then
-  if [ -n "${CHROME_PATH:-}" ]; then
-    [ -x "$CHROME_PATH" ] || die "CHROME_PATH=$CHROME_PATH is not an executable file"
-    say "Chromium: CHROME_PATH=$CHROME_PATH"
+  if [ -n "${SKEG_CHROME_PATH:-}" ]; then
+    [ -x "$SKEG_CHROME_PATH" ] || die "SKEG_CHROME_PATH=$SKEG_CHROME_PATH is not an executable file"
+    say "Chromium: SKEG_CHROME_PATH=$SKEG_CHROME_PATH"
   elif command -v chromium >/dev/null; then
     say "Chromium: $(command -v chromium)"
   elif [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
@@ -81,6 +81,6 @@ if [ "${1:-}" = "--browser" ]; then
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
     say "Chromium: $(command -v chromium)"
   else
-    die "no Chromium found: install one (Debian: apt-get install chromium) or set CHROME_PATH to its executable"
+    die "no Chromium found: install one (Debian: apt-get install chromium) or set SKEG_CHROME_PATH to its executable"
   fi
 fi

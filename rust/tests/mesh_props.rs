@@ -599,7 +599,7 @@ fn arb_ball() -> impl Strategy<Value = (Vec3, f32, f32, u8)> {
 proptest! {
     // A failing case is saved beside this file (tests/<name>.proptest-regressions: commit it)
     // and replayed first; the default place needs a lib.rs, which tests/ has not.
-    #![proptest_config(ProptestConfig { cases: std::env::var("MESH_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(24), failure_persistence: Some(Box::new(prop::test_runner::FileFailurePersistence::WithSource("proptest-regressions"))), ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("SKEG_MESH_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(24), failure_persistence: Some(Box::new(prop::test_runner::FileFailurePersistence::WithSource("proptest-regressions"))), ..ProptestConfig::default() })]
 
     /// Any mix of balls, capsules, subtractive sources and groups gives a closed, consistently
     /// wound manifold (every edge shared by exactly two triangles, in opposite directions) with

@@ -2,13 +2,13 @@
 // page.evaluate (viewer.update(1/60) in a loop, the rAF loop stopped, so it runs as fast as the
 // machine allows), walking then dragging; WASM memory (memory.buffer.byteLength) must not grow
 // after warm-up, the JS heap (CDP Runtime.getHeapUsage after a forced GC) must stay within a
-// small bound, and bones keep their lengths. SOAK_FRAMES sets the count (long run).
+// small bound, and bones keep their lengths. SKEG_SOAK_FRAMES sets the count (long run).
 import type { Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
 import type { Browser } from '../support/browser.js';
 import { useApp } from '../support/app-page.js';
 
-const FRAMES = Number(process.env.SOAK_FRAMES ?? 1000);
+const FRAMES = Number(process.env.SKEG_SOAK_FRAMES ?? 1000);
 const app = useApp('/soak/');
 
 /** Drives `n` frames of 1/60 s in the page; in interactive mode a goal follows a loop out of reach and back. */

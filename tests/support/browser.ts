@@ -1,4 +1,4 @@
-// Real headless Chromium for the browser tests: the system's Chromium (CHROME_PATH, or
+// Real headless Chromium for the browser tests: the system's Chromium (SKEG_CHROME_PATH, or
 // chromium on PATH) driven by playwright-core, WebGL2 through SwiftShader, a fresh profile,
 // no background networking, no sandbox (tests run as root). Console errors are collected.
 import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
@@ -10,15 +10,15 @@ import { chromium, type BrowserContext, type Page } from 'playwright-core';
 export const OUTPUT_DIR = join(process.cwd(), 'test-output');
 
 function chromePath(): string {
-  if (process.env.CHROME_PATH) return process.env.CHROME_PATH;
+  if (process.env.SKEG_CHROME_PATH) return process.env.SKEG_CHROME_PATH;
   for (const name of ['chromium', 'chromium-browser', 'google-chrome']) {
     try {
-      return execFileSync('which', [name], { encoding: 'utf8' }).trim();
+      return execFileSync('which', [name], { encoding: 'utf8', timeout: 10_000 }).trim();
     } catch {
       /* try the next name */
     }
   }
-  throw new Error('no Chromium found: run `npm run setup:browser` or set CHROME_PATH');
+  throw new Error('no Chromium found: run `npm run setup:browser` or set SKEG_CHROME_PATH');
 }
 
 export const CHROMIUM_ARGS = [

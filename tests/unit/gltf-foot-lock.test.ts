@@ -11,7 +11,7 @@ import { loadSkeg } from '../support/wasm-node.js';
 
 beforeAll(loadSkeg);
 
-const FPS = Number(process.env.FPS ?? 60);
+const FPS = Number(process.env.SKEG_FPS ?? 60);
 
 /** Plays `clip` for `seconds` at 60 Hz; per contact (a foot down), the farthest it slid on the floor from where it landed (metres, horizontal). */
 async function slides(file: string, clip: string, lock: boolean, seconds = 2, fps = 60): Promise<{ slides: number[]; travel: number; height: number }> {

@@ -63,6 +63,20 @@ describe('the repository stands on its own', () => {
     expect(pathsOutside('scripts/a.sh', `cp ${machine} .`)).toEqual([machine]);
   });
 
+  it('every environment switch read is named SKEG_* (or is a library’s own)', () => {
+    // proptest reads these two itself; the test command sets the seed.
+    const libraries = new Set(['PROPTEST_CASES', 'PROPTEST_RNG_SEED']);
+    const read = /process\.env\.([A-Za-z_][\w]*)|process\.env\[['"]([\w]+)['"]\]|env::var(?:_os)?\("([\w]+)"\)/g;
+    const found: string[] = [];
+    for (const f of trackedFiles().filter((f) => /\.(ts|mts|mjs|js|rs)$/.test(f))) {
+      for (const m of readFileSync(join(ROOT, f), 'utf8').matchAll(read)) {
+        const name = m[1] ?? m[2] ?? m[3]!;
+        if (!name.startsWith('SKEG_') && !libraries.has(name)) found.push(`${f}: ${name}`);
+      }
+    }
+    expect(found).toEqual([]);
+  });
+
   it('the rigged files the tests use are tracked in tests/assets/, each credited in its README', () => {
     const tracked = new Set(trackedFiles());
     const readme = readFileSync(join(ROOT, 'tests/assets/README.md'), 'utf8');

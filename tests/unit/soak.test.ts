@@ -2,7 +2,7 @@
 // so it stays near the origin where f32 views keep 1e-7 m) and 100 000 drag frames of a rig (a
 // goal moved along a path that leaves the skeleton's reach, one solve step per frame).
 // Bone lengths, rails, the fixed root and WASM memory (memory.buffer.byteLength constant
-// after warm-up) are checked along the way. SOAK_SCALE multiplies the counts (long run).
+// after warm-up) are checked along the way. SKEG_SOAK_SCALE multiplies the counts (long run).
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Character } from '../../web/src/character.js';
@@ -12,7 +12,7 @@ import { loadSkeg } from '../support/wasm-node.js';
 
 beforeAll(loadSkeg);
 
-const SCALE = Number(process.env.SOAK_SCALE ?? 1);
+const SCALE = Number(process.env.SKEG_SOAK_SCALE ?? 1);
 const WALK_STEPS = 10_000 * SCALE;
 const DRAG_FRAMES = 100_000 * SCALE;
 const read = (name: string) => readFileSync(new URL(`../../public/characters/${name}.json`, import.meta.url), 'utf8');

@@ -1,13 +1,13 @@
 // Property test of the URL parser (web/src/ui/url-state.ts) with random query strings from a
 // seeded generator: it never throws, every setting it returns is in range, ignored notes stay
-// short, and format → parse is the identity. FUZZ_CASES (scripts/fuzz-long.sh) runs more.
+// short, and format → parse is the identity. SKEG_FUZZ_CASES (scripts/fuzz-long.sh) runs more.
 import { describe, expect, it } from 'vitest';
 import { CHARACTER_NAMES, DEFAULT_SETTINGS, type ViewerSettings } from '../../web/src/viewer/viewer.js';
 import { formatUrlState, parseUrlState } from '../../web/src/ui/url-state.js';
 import { rng } from '../../bench/stats.js'; // seeded mulberry32: a failure names a reproducible case
 
-const CASES = Number(process.env.FUZZ_CASES ?? 3000);
-const SEED = Number(process.env.FUZZ_SEED ?? 0x5eed);
+const CASES = Number(process.env.SKEG_FUZZ_CASES ?? 3000);
+const SEED = Number(process.env.SKEG_FUZZ_SEED ?? 0x5eed);
 
 const KEYS = ['character', 'mode', 'cell', 'iso', 'kernel', 'skeleton', 'body', 'wire', 'steps', 'damping', 'follow', 'x', '', 'ISO', 'iso[]', '__proto__', 'constructor'];
 const VALUES = [

@@ -279,8 +279,14 @@ mod tests {
     #[test]
     fn committed_typescript_matches_the_rust_layouts() {
         let rendered = render_typescript();
+        // Writing is never a pass: a run with the switch regenerates the file and fails, so the
+        // comparison below is only ever made against the file as committed.
         if std::env::var_os("SKEG_WRITE_LAYOUT").is_some() {
             std::fs::write(TS_PATH, &rendered).expect("write web/src/generated/layout.ts");
+            panic!(
+                "SKEG_WRITE_LAYOUT is set: web/src/generated/layout.ts was written; run the tests \
+                 again without it to check the file"
+            );
         }
         let committed = std::fs::read_to_string(TS_PATH).unwrap_or_default();
         assert!(

@@ -3,7 +3,9 @@
 // type-checked there (`tsc --noEmit`, skipLibCheck off: the shipped .d.ts must hold, the typed
 // event must type-check), built with `vite build`, served on 127.0.0.1 and opened in Chromium,
 // where a <skeg-viewer> must draw and walk. Run against the oldest and the newest three.js of
-// the peer range (as the registry lists them). Needs the npm registry (or its cache).
+// the peer range, pinned as the dev dependencies `three-oldest` and `three-newest` (npm
+// aliases, in the lockfile, so the root install has put them in npm's cache and the same
+// commit tests the same versions offline; `bash scripts/bump-three.sh` moves the newest).
 import { execFileSync } from 'node:child_process';
 import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -31,11 +33,17 @@ function run(command: string, args: string[], cwd: string): string {
   }
 }
 
-/** The three.js versions the registry has in the peer range, oldest first. */
-function threeVersionsInRange(): string[] {
-  const out = JSON.parse(run('npm', ['view', `three@${pkg.peerDependencies.three}`, 'version', '--json', '--prefer-offline'], WORK)) as string | string[];
-  return (Array.isArray(out) ? out : [out]).filter((v) => /^\d+\.\d+\.\d+$/.test(v));
+/** The three.js version pinned by dev dependency `alias` (`npm:three@x.y.z`). */
+function pinnedThree(alias: 'three-oldest' | 'three-newest'): string {
+  const spec = pkg.devDependencies[alias] as string | undefined;
+  const version = /^npm:three@(\d+\.\d+\.\d+)$/.exec(spec ?? '')?.[1];
+  if (!version) throw new Error(`package.json's devDependencies.${alias} must be npm:three@x.y.z, got ${spec}`);
+  return version;
 }
+
+/** `version`'s minor number, and the peer range's lowest (`>=0.N.0`). */
+const minor = (version: string) => Number(version.split('.')[1]);
+const peerMinimum = () => minor(/^>=(\d+\.\d+\.\d+)$/.exec(pkg.peerDependencies.three)![1]!);
 
 const MAIN_TS = `
 import 'skeg/element';
@@ -161,9 +169,15 @@ describe('the npm package in a fresh Vite + TypeScript app', () => {
     expect(files.filter((f) => f.startsWith('package/tests/') || f.startsWith('package/rust/src/'))).toEqual([]);
   });
 
+  it('tests the ends of the peer range: the oldest pinned is its lowest, the newest the dev build', () => {
+    expect(pinnedThree('three-oldest')).toBe(/^>=(.*)$/.exec(pkg.peerDependencies.three)![1]);
+    expect(minor(pinnedThree('three-newest'))).toBeGreaterThanOrEqual(peerMinimum());
+    // The library is built and type-checked against the newest pinned three.
+    expect(pkg.devDependencies.three).toBe(pinnedThree('three-newest'));
+  });
+
   it('type-checks, builds and shows a walking viewer and a rigged glTF with the newest three of the range', async () => {
-    const versions = threeVersionsInRange();
-    const newest = versions.at(-1)!;
+    const newest = pinnedThree('three-newest');
     const dir = createApp('newest', newest, true);
     run(process.execPath, [join(dir, 'node_modules/typescript/bin/tsc'), '--noEmit', '-p', dir], dir);
     run(process.execPath, [join(dir, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'error'], dir);
@@ -173,7 +187,7 @@ describe('the npm package in a fresh Vite + TypeScript app', () => {
   });
 
   it('builds and shows a walking viewer and a rigged glTF with the oldest three of the range', async () => {
-    const oldest = threeVersionsInRange()[0]!;
+    const oldest = pinnedThree('three-oldest');
     const dir = createApp('oldest', oldest, false);
     run(process.execPath, [join(dir, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'error'], dir);
     expectShown(await showInChromium(dir, 'package-consumer-oldest-three.png'), oldest);

@@ -12,6 +12,7 @@ import { GLTFLoader, type GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js'
 import type { BufferGeometry, Mesh } from 'three';
 import { OUTPUT_DIR } from '../support/browser.js';
 import { useApp, waitFrames as frames } from '../support/app-page.js';
+import { validateGltf } from '../support/gltf-check.js';
 
 const BAD = fileURLToPath(new URL('../fixtures/bad', import.meta.url));
 const STAMP = '\\d{4}-\\d{2}-\\d{2}-\\d{6}';
@@ -87,6 +88,8 @@ describe('record, export, import', () => {
     // The panel's button (clicked in the page: at this size the panel runs past the bottom).
     const file = await downloaded(page, () => page.evaluate(() => [...document.querySelectorAll<HTMLButtonElement>('.lil-gui button')].find((b) => b.textContent === 'export body .glb')!.click()));
     expect(file.name).toMatch(new RegExp(`^skeg-penguin-${STAMP}\\.glb$`));
+    // Khronos' validator finds nothing in it (no error, no warning).
+    expect((await validateGltf(new Uint8Array(file.bytes))).messages).toEqual([]);
     const buffer = new Uint8Array(file.bytes).buffer;
     const gltf = await new Promise<GLTF>((resolve, reject) => new GLTFLoader().parse(buffer, '', resolve, reject));
     const meshes: Mesh[] = [];

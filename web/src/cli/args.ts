@@ -43,7 +43,7 @@ Output:
   --format glb|bvh    default: from the output's extension, else glb
   --fps N             frames per second of the clip, 1 to 240 (default 30)
   --compact           a .glb under half the size: quantised mesh (KHR_mesh_quantization) and
-                      int16 rotations; three.js, Blender and model-viewer read it as it is
+                      int16 rotations; three.js and Blender read it as it is
   -h, --help          this text
 
 Examples:

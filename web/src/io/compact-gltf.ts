@@ -1,7 +1,7 @@
 // The compact variant of the skinned glTF (`compact: true`): the same document with its big
 // arrays in small integers, as glTF 2.0 core and KHR_mesh_quantization allow, so any player
-// that reads quantised meshes (three.js GLTFLoader out of the box, Blender, Babylon.js,
-// model-viewer) reads it with no decoder:
+// that reads quantised meshes (three.js GLTFLoader out of the box and Blender, both
+// checked) reads it with no decoder:
 // - positions: int16, normalised to the body's bounding cube (one step is its size / 65534,
 //   0.03 mm for a 2 m body). A skinned mesh's node transform is ignored by players, so the
 //   dequantisation (cube centre + uniform scale) goes into every inverse bind matrix instead

@@ -1,5 +1,5 @@
 // A Skeg character as a rigged, skinned, animated glTF 2.0 that other tools play (three.js,
-// Blender, model-viewer, game engines), written with glTF-Transform (the same code in the
+// Blender), written with glTF-Transform (the same code in the
 // browser and in Node, so the app, the element and the command line write identical files).
 //
 // Skeg turns each bone on its own; a glTF node turns all its children at once. So every joint

@@ -17,7 +17,9 @@ print('BLENDER', bpy.app.version_string, 'armatures', len(arms), 'bones', sum(le
 if ref:
     r = json.load(open(ref))
     arm = arms[0]
-    act = [a for a in bpy.data.actions if a.name.startswith(r['clip'])][0]
+    # The clip's action that moves bones (an importer that splits a clip makes more than one).
+    acts = [a for a in bpy.data.actions if a.name.startswith(r['clip'])]
+    act = max(acts, key=lambda a: sum(1 for c in a.fcurves if c.data_path.startswith('pose.bones')))
     arm.animation_data.action = act
     scene = bpy.context.scene
     fps = scene.render.fps / scene.render.fps_base

@@ -1,7 +1,7 @@
 // The session file, share links and autosave (web/src/session/) in Node: a state survives the
 // JSON and the link bit for bit; broken links and corrupt or foreign entries give messages;
 // autosave keeps nothing for a built-in at rest. Node has CompressionStream, as browsers do.
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, onTestFinished, vi } from 'vitest';
 import { BUILT_IN_CHARACTERS } from '../../web/src/characters.js';
 import type { SessionState } from '../../web/src/session/history.js';
 import { sessionFromJson, sessionToJson } from '../../web/src/session/session-file.js';
@@ -103,13 +103,18 @@ describe('share links', () => {
 });
 
 describe('autosave', () => {
-  it('writes after the delay, reads back, and keeps nothing for a built-in at rest', async () => {
+  it('writes after the delay, reads back, and keeps nothing for a built-in at rest', () => {
+    vi.useFakeTimers();
+    onTestFinished(() => void vi.useRealTimers());
     const storage = memoryStorage();
     const save = new Autosave({ storage, delay: 10 });
     let state: SessionState = posed();
     save.schedule(() => state);
+    // Written once the delay has passed, not before.
+    vi.advanceTimersByTime(9);
     expect(storage.getItem('skeg.session')).toBeNull();
-    await new Promise((r) => setTimeout(r, 40));
+    vi.advanceTimersByTime(1);
+    expect(storage.getItem('skeg.session')).not.toBeNull();
     const read = save.load();
     expect(read && 'state' in read && Array.from(read.state.pose.rotations)).toEqual(Array.from(state.pose.rotations));
     expect(isPristine(rest())).toBe(true);

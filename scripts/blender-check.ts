@@ -6,7 +6,7 @@
 // playback of the same file. Fails beyond the bounds below (about 2.5× what was measured).
 //   npx tsx scripts/blender-check.ts [BLENDER]   (default: blender on PATH; Debian: apt install blender python3-numpy)
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -115,4 +115,5 @@ for (const name of ['penguin', 'barbapapa', 'noseguy']) {
 }
 
 console.log(failed ? 'FAILED (see above)' : `every joint within ${JOINT_MM} mm (compact ${COMPACT_JOINT_MM} mm), the skinned body within ${SKIN_MM} mm of three.js', one action per file`);
+rmSync(dir, { recursive: true, force: true });
 process.exit(failed ? 1 : 0);

@@ -1,6 +1,6 @@
 // Skeg characters written as skinned, animated glTF and checked by others' implementations:
 // Khronos' glTF-Validator (0 errors, 0 warnings) and three.js GLTFLoader + AnimationMixer,
-// which must put every joint where Skeg put it at every sampled frame (within 1 mm).
+// which must put every joint where Skeg put it at every sampled frame (README: within 0.0001 mm).
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Character, parseCharacter } from '../../web/src/character.js';
@@ -19,8 +19,13 @@ const read = (name: string) => readFileSync(new URL(`../../public/characters/${n
 
 beforeAll(loadSkeg);
 
+// Measured (the log lines): joints within 0.000069–0.000090 mm (walks and recordings); the skinned
+// body's mean gap 0.21, 0.14, 0.03 of a cell (README: 0.6–4.7 mm, 0.03–0.21 of a cell). Bounds at 2–3×.
+const JOINT_ERROR = 3e-7;
+const BODY_GAP_CELLS: Record<string, number> = { penguin: 0.4, barbapapa: 0.3, noseguy: 0.08 };
+
 describe.each(['penguin', 'barbapapa', 'noseguy'])('%s as a skinned, animated glTF', (name) => {
-  it('a walk of 2 steps: glTF-Validator finds nothing, three.js plays every joint back within 1 mm', async () => {
+  it('a walk of 2 steps: glTF-Validator finds nothing, three.js plays every joint back within 0.0003 mm', async () => {
     const c = Character.fromJSON(read(name));
     (globalThis as { self?: unknown }).self ??= globalThis;
     const rec = recordWalk(c);
@@ -30,21 +35,21 @@ describe.each(['penguin', 'barbapapa', 'noseguy'])('%s as a skinned, animated gl
     expect(report.messages).toEqual([]);
     expect(report.errors + report.warnings).toBe(0);
     const error = await playbackError(glb, rec, c.rig.jointNames);
-    expect(error).toBeLessThan(1e-3);
+    expect(error).toBeLessThan(JOINT_ERROR);
     // The skinned body at the last frame (three.js, on the GPU's formula) against Skeg's own
     // body polygonised at that pose: how far each skinned vertex is from Skeg's surface.
     const skinned = await skinnedBodyAt(glb, (rec.positions.length - 1) / FPS);
     const { vertices } = c.polygonize();
     const cell = c.body.gridStats().cellSize;
     const gap = nearestDistances(skinned, c.body.positions().subarray(0, 3 * vertices), cell);
-    console.log(`${name}: ${rec.positions.length} frames, ${glb.byteLength} bytes, joints within ${(error * 1000).toFixed(4)} mm in three.js; skinned body at the last frame: ${mesh.positions.length / 3} vertices, mean ${(gap.mean * 1000).toFixed(2)} mm (${(gap.mean / cell).toFixed(2)} cell), max ${(gap.max * 1000).toFixed(1)} mm from Skeg's body at that pose`);
-    expect(gap.mean).toBeLessThan(cell);
+    console.log(`${name}: ${rec.positions.length} frames, ${glb.byteLength} bytes, joints within ${(error * 1000).toPrecision(2)} mm in three.js; skinned body at the last frame: ${mesh.positions.length / 3} vertices, mean ${(gap.mean * 1000).toFixed(2)} mm (${(gap.mean / cell).toFixed(2)} cell), max ${(gap.max * 1000).toFixed(1)} mm from Skeg's body at that pose`);
+    expect(gap.mean / cell).toBeLessThan(BODY_GAP_CELLS[name]!);
     c.dispose();
   });
 });
 
 describe.each(['penguin', 'barbapapa', 'noseguy'])('%s: every kind of clip validates', (name) => {
-  it('still, walk on the spot, keyframes and a recording of the last seconds of a drag: 0 errors, 0 warnings; the recording plays back within 1 mm', async () => {
+  it('still, walk on the spot, keyframes and a recording of the last seconds of a drag: 0 errors, 0 warnings; the recording plays back within 0.0003 mm', async () => {
     const doc = parseCharacter(read(name));
     const c = Character.fromJSON(doc);
     const first = Float32Array.from(c.rig.positions());
@@ -77,7 +82,8 @@ describe.each(['penguin', 'barbapapa', 'noseguy'])('%s: every kind of clip valid
       expect(report.errors + report.warnings).toBe(0);
       if (motion.kind === 'clip') {
         const error = await playbackError(data as Uint8Array, { clip: recording, positions: kept }, doc.skeleton.joints.map((j) => j.name));
-        expect(error).toBeLessThan(1e-3);
+        console.log(`${name}: the recording (${kept.length} frames) plays back with joints within ${(error * 1000).toPrecision(2)} mm in three.js`);
+        expect(error).toBeLessThan(JOINT_ERROR);
       }
     }
   });

@@ -8,6 +8,7 @@ import type { CDPSession, Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
 import { useApp, useRepoSite, waitFrames as frames } from '../support/app-page.js';
 import { OUTPUT_DIR } from '../support/browser.js';
+import { LONG_PRESS_MS } from '../../web/src/controls/joint-drag.js';
 
 const app = useApp('/touch/', [390, 844], { mobile: true });
 const site = useRepoSite('/site/');
@@ -71,11 +72,16 @@ describe('touch on a phone (the app at 390×844)', () => {
     const pinned = await page.evaluate(() => window.skeg!.viewer.pins.size);
     expect(pinned).toBe(0);
     const [fx, fy] = await jointAt(page, 'flipperR');
-    await touch(cdp, 'touchStart', [[fx + 20, fy]]);
-    await page.waitForTimeout(1000); // hold still: a long press
-    await touch(cdp, 'touchEnd', []);
+    // Held still (a long press, LONG_PRESS_MS): the menu opens while the finger is down, and stays once it lifts.
     const menu = page.locator('.skeg-joint-menu');
-    await expect.poll(() => menu.isVisible()).toBe(true);
+    const pressed = Date.now();
+    await touch(cdp, 'touchStart', [[fx + 20, fy]]);
+    await menu.waitFor({ state: 'visible', timeout: 30_000 });
+    const held = Date.now() - pressed;
+    await touch(cdp, 'touchEnd', []);
+    console.log(`long press: the menu opened ${held} ms after the finger landed (LONG_PRESS_MS ${LONG_PRESS_MS})`);
+    expect(held).toBeGreaterThanOrEqual(LONG_PRESS_MS);
+    expect(await menu.isVisible()).toBe(true);
     expect(await menu.locator('.skeg-joint-name').textContent()).toBe('flipperR');
     await page.screenshot({ path: join(OUTPUT_DIR, 'touch-app-joint-menu.png') });
     await menu.locator('button[data-action="pin"]').tap();
@@ -87,9 +93,10 @@ describe('touch on a phone (the app at 390×844)', () => {
     // Make root, by the same menu on another joint.
     const [hx, hy] = await jointAt(page, 'head');
     await touch(cdp, 'touchStart', [[hx, hy]]);
-    await page.waitForTimeout(1000);
+    await menu.waitFor({ state: 'visible', timeout: 30_000 });
     await touch(cdp, 'touchEnd', []);
-    await expect.poll(() => menu.isVisible()).toBe(true);
+    expect(await menu.isVisible()).toBe(true);
+    expect(await menu.locator('.skeg-joint-name').textContent()).toBe('head');
     await menu.locator('button[data-action="root"]').tap();
     expect(await page.evaluate(() => window.skeg!.viewer.character!.rig.root)).toBe('head');
     await page.close();

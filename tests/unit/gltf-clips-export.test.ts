@@ -22,6 +22,13 @@ import { loadSkeg } from '../support/wasm-node.js';
 
 const FPS = 30;
 const STEPS = 4;
+// Measured (the log lines): joints in three.js within 0.00031–0.00039 mm of Skeg's for the walks,
+// 0.00019 mm for the Fox's keyframes, 0.00012 mm for the .gltf's pose (README: within 0.001 mm; the
+// robot's keyframes measure 0.023 mm, nodes left without channels: see rigged-gltf.ts atRest). The
+// hand at the end of its keyframes: 0.023 mm (robot), 0.0047 mm (Fox) from keyframe 3; at the start 0, 0.000033 mm.
+const JOINT_ERROR = 1e-6;
+const HAND_FIRST = 1e-7;
+const HAND_LAST: Record<string, number> = { 'RobotExpressive.glb': 6e-5, 'Fox.glb': 1.2e-5 };
 
 beforeAll(loadSkeg);
 
@@ -79,7 +86,7 @@ function walkedJoints(c: Character, steps: number): Float32Array[] {
 }
 
 describe.each([['RobotExpressive.glb', 'Palm2.L'], ['Fox.glb', 'b_LeftHand_011']])('%s: the animated export', (file, hand) => {
-  it(`without keyframes, a walk of ${STEPS} steps: validates, keeps the file's clips, three.js plays it on Skeg's joints within 1 mm, the root ahead by ${STEPS}/2 strides`, async () => {
+  it(`without keyframes, a walk of ${STEPS} steps: validates, keeps the file's clips, three.js plays it on Skeg's joints within 0.001 mm, the root ahead by ${STEPS}/2 strides`, async () => {
     const { gltf, c, look, own } = await imported(file);
     try {
       const { bytes, note } = await animationGlb(c, look, { steps: STEPS, fps: FPS });
@@ -87,7 +94,7 @@ describe.each([['RobotExpressive.glb', 'Palm2.L'], ['Fox.glb', 'b_LeftHand_011']
       expect(note).toBe(`${file} with a walk of ${STEPS} steps as the clip 'walk ${STEPS} steps', ${joints.length} frames`);
       const out = await validAndLoaded(bytes);
       expect(out.animations.map((a) => a.name)).toEqual([...own, `walk ${STEPS} steps`]);
-      expect(own.length).toBeGreaterThan(0);
+      expect(own).toHaveLength(file === 'RobotExpressive.glb' ? 14 : 3);
       expect(out.animations.at(-1)!.duration).toBeCloseTo((joints.length - 1) / FPS, 5);
       const worst = worstJointError(out, `walk ${STEPS} steps`, gltf.rig, joints, FPS, gltf.displayScale);
       // The root (the hips) walked forward: each step moves it half a stride.
@@ -95,15 +102,14 @@ describe.each([['RobotExpressive.glb', 'Palm2.L'], ['Fox.glb', 'b_LeftHand_011']
       const [a, b] = [joints[0]!, joints.at(-1)!];
       const travel = Math.hypot(b[3 * root]! - a[3 * root]!, b[3 * root + 2]! - a[3 * root + 2]!);
       const stride = c.document.gait!.stride!;
-      console.log(`${file}: walk ${STEPS} steps, ${joints.length} frames, ${bytes.byteLength} bytes; joints within ${(worst * 1000).toFixed(4)} mm; root travel ${travel.toFixed(3)} m (stride ${stride} m)`);
-      expect(worst).toBeLessThan(1e-3);
-      expect(Math.abs(travel - (STEPS / 2) * stride)).toBeLessThan(0.1 * stride);
+      console.log(`${file}: walk ${STEPS} steps, ${joints.length} frames, ${bytes.byteLength} bytes; joints within ${(worst * 1000).toPrecision(2)} mm; root travel ${travel.toFixed(3)} m (stride ${stride} m, off by ${(Math.abs(travel - (STEPS / 2) * stride) / stride).toFixed(4)} stride)`);
+      expect(worst).toBeLessThan(JOINT_ERROR);
+      expect(Math.abs(travel - (STEPS / 2) * stride)).toBeLessThan(0.04 * stride);
       // Nodes the walk leaves at rest (chain end nodes riding rigidly on their bone) get no tracks.
       const animated = new Set(out.animations.at(-1)!.tracks.map((t) => t.name.replace(/\.(position|quaternion)$/, '')));
       const driven = look.poseClip('count').nodes.length;
       console.log(`${file}: ${animated.size} of ${driven} joint nodes animated by the walk`);
-      expect(animated.size).toBeGreaterThan(driven / 2);
-      if (file === 'RobotExpressive.glb') expect(animated.size).toBeLessThan(driven);
+      expect([animated.size, driven]).toEqual(file === 'RobotExpressive.glb' ? [41, 58] : [24, 24]);
     } finally {
       look.dispose();
       c.dispose();
@@ -126,17 +132,18 @@ describe.each([['RobotExpressive.glb', 'Palm2.L'], ['Fox.glb', 'b_LeftHand_011']
       const { clip } = keyframesClip(c.document, keyframes, { fps: FPS, secondsPerKeyframe: 0.5 });
       const joints = clipJoints(c, clip);
       expect(note).toBe(`${file} with 3 keyframes as the clip 'keyframes', ${joints.length} frames`);
-      expect(joints.length).toBeGreaterThanOrEqual(FPS);
+      // 0.5 s from each keyframe to the next at 30 fps, and 3 frames more until the last is reached (clips.ts).
+      expect(joints.length).toBe(2 * 0.5 * FPS + 3);
       const out = await validAndLoaded(bytes);
       expect(out.animations.map((a) => a.name)).toEqual([...own, 'keyframes']);
       const worst = worstJointError(out, 'keyframes', gltf.rig, joints, FPS, gltf.displayScale);
       const hi = c.rig.jointIndex(hand);
       const miss = (p: Float32Array, k: Float32Array) => Math.hypot(p[3 * hi]! - k[3 * hi]!, p[3 * hi + 1]! - k[3 * hi + 1]!, p[3 * hi + 2]! - k[3 * hi + 2]!);
       const [first, last] = [miss(joints[0]!, keyframes[0]!), miss(joints.at(-1)!, keyframes[2]!)];
-      console.log(`${file}: 3 keyframes, ${joints.length} frames; joints within ${(worst * 1000).toFixed(4)} mm; the hand ${(first * 1000).toFixed(2)} mm from keyframe 1 at the start, ${(last * 1000).toFixed(2)} mm from keyframe 3 at the end`);
-      expect(worst).toBeLessThan(1e-3);
-      expect(first).toBeLessThan(5e-3);
-      expect(last).toBeLessThan(5e-3);
+      console.log(`${file}: 3 keyframes, ${joints.length} frames; joints within ${(worst * 1000).toPrecision(2)} mm; the hand ${(first * 1000).toPrecision(2)} mm from keyframe 1 at the start, ${(last * 1000).toPrecision(2)} mm from keyframe 3 at the end`);
+      expect(worst).toBeLessThan(JOINT_ERROR);
+      expect(first).toBeLessThan(HAND_FIRST);
+      expect(last).toBeLessThan(HAND_LAST[file]!);
       expect(miss(keyframes[0]!, keyframes[2]!)).toBeGreaterThan(0.1);
     } finally {
       look.dispose();
@@ -172,7 +179,7 @@ describe('an imported .gltf (its buffers and images embedded)', () => {
       expect(text[0]).toBe('{'.charCodeAt(0));
       const out = await validAndLoaded(await riggedGlb(text, [look.poseClip('Skeg pose')]));
       expect(out.animations.map((a) => a.name)).toEqual([...own, 'Skeg pose']);
-      expect(worstJointError(out, 'Skeg pose', gltf.rig, [Float32Array.from(c.rig.positions())], FPS, gltf.displayScale)).toBeLessThan(1e-3);
+      expect(worstJointError(out, 'Skeg pose', gltf.rig, [Float32Array.from(c.rig.positions())], FPS, gltf.displayScale)).toBeLessThan(JOINT_ERROR);
     } finally {
       look.dispose();
       c.dispose();

@@ -46,6 +46,10 @@ const PHASE_TOLERANCE: f64 = 2e-5;
 const PHASE_FINAL_STEPS: u32 = 400;
 /// Longest sub-tick, seconds (a frame of 60 Hz).
 const SUB_TICK: f64 = 1.0 / 60.0;
+/// The longest time one `tick` advances (seconds): a frame at 2 fps moves the walk its whole
+/// interval, in at most `MAX_TICK / SUB_TICK` = 30 sub-ticks; a longer gap (a tab in the
+/// background) advances this much.
+pub const MAX_TICK: f64 = 0.5;
 /// Iterations per sub-tick while a phase is under way.
 const TICK_STEPS: u32 = 6;
 /// Largest joint rotation per iteration during the walk (smooth motion).
@@ -263,12 +267,12 @@ impl Gait {
         (r - dir * r.dot(dir)).length()
     }
 
-    /// Advances the walk by `dt` seconds (clamped to [0, 0.1]; NaN counts as 0): moves the
+    /// Advances the walk by `dt` seconds (clamped to [0, MAX_TICK]; NaN counts as 0): moves the
     /// goals along the current phase and takes a few IK iterations; at a phase's end, solves
     /// to tolerance and moves on. Long frames are cut into sub-ticks of at most 1/60 s, so the
     /// motion (and how well the no-dip inequality is tracked) does not depend on the frame rate.
     pub fn tick(&mut self, rig: &mut Rig, dt: f64) -> Result<(), GaitError> {
-        let mut remaining = if dt.is_finite() { dt.clamp(0.0, 0.1) } else { 0.0 };
+        let mut remaining = if dt.is_finite() { dt.clamp(0.0, MAX_TICK) } else { 0.0 };
         loop {
             let sub = remaining.min(SUB_TICK);
             self.sub_tick(rig, sub)?;

@@ -34,3 +34,54 @@ fn bad_gait_documents_name_the_place_and_the_value() {
     let e = g.turn(&mut rig, f64::NAN).unwrap_err();
     assert!(e.to_string().starts_with("gait: turn angle must be a finite number in [-12.566370614359172, 12.566370614359172], got NaN"), "{e}");
 }
+
+/// Joint positions every `every` ticks of `dt` while one step is walked, and its seconds.
+fn one_step(dt: f64, every: usize) -> (f64, Vec<Vec<glam::DVec3>>) {
+    let (mut rig, gait) = penguin();
+    let doc = GaitDoc::from_json(&gait.to_string()).unwrap();
+    let mut g = Gait::new(&mut rig, &doc).unwrap();
+    g.walk(&mut rig).unwrap();
+    let (mut t, mut ticks, mut samples) = (0.0, 0, Vec::new());
+    while g.state(&rig).phase != Phase::Standing {
+        g.tick(&mut rig, dt).unwrap();
+        t += dt;
+        ticks += 1;
+        if ticks % every == 0 {
+            samples.push(rig.joint_positions().to_vec());
+        }
+        assert!(t < 30.0, "the step did not end within 30 s at dt {dt}");
+    }
+    (t, samples)
+}
+
+#[test]
+fn a_step_takes_its_time_and_its_path_at_5_fps_as_at_60_fps() {
+    // Before: each tick was clamped to 0.1 s, so at 5 fps a 0.7 s step took 1.4 s.
+    let (at60, path60) = one_step(1.0 / 60.0, 12);
+    let (at5, path5) = one_step(0.2, 1);
+    let (at2, _) = one_step(0.5, 1);
+    assert!((at60 - 0.7).abs() < 1.5 / 60.0, "60 fps: {at60} s");
+    assert!((at5 - at60).abs() <= 0.2 + 1e-9, "5 fps: {at5} s against {at60} s at 60 fps");
+    assert!((at2 - at60).abs() <= 0.5 + 1e-9, "2 fps: {at2} s against {at60} s at 60 fps");
+    // Every 0.2 s the two walks are at the same place: the same sub-ticks of 1/60 s.
+    let mut worst = 0.0_f64;
+    for (a, b) in path60.iter().zip(&path5) {
+        for (p, q) in a.iter().zip(b) {
+            worst = worst.max((*p - *q).length());
+        }
+    }
+    assert!(path5.len() >= 3 && worst < 1e-6, "{} samples, worst joint {worst} m apart", path5.len());
+}
+
+#[test]
+fn a_tick_longer_than_the_bound_advances_the_bound() {
+    // A tab in the background returns after minutes: one tick does at most MAX_TICK of work.
+    let (mut rig, gait) = penguin();
+    let doc = GaitDoc::from_json(&gait.to_string()).unwrap();
+    let mut g = Gait::new(&mut rig, &doc).unwrap();
+    g.set_step_seconds(60.0).unwrap();
+    g.walk(&mut rig).unwrap();
+    g.tick(&mut rig, 1e6).unwrap();
+    let progress = g.state(&rig).phase_progress;
+    assert!((progress - MAX_TICK / 30.0).abs() < 1e-9, "progress {progress}");
+}

@@ -15,8 +15,12 @@ export interface FrameTimes {
 const SPLIT_RATE = 0.1;
 /** Weight of a new frame interval. */
 const FRAME_RATE = 0.05;
-/** Longest step of the animation (a tab in the background must not fling the walk). */
-const MAX_DT = 0.1;
+/**
+ * Longest step of the animation (seconds): a frame at 2 fps advances its whole interval (the
+ * walk sub-steps it in Rust, at most 30 sub-ticks of 1/60 s: gait's MAX_TICK); a longer gap, a
+ * tab in the background, advances this much and does not fling the walk.
+ */
+export const MAX_DT = 0.5;
 
 export class FrameTimer {
   readonly times: FrameTimes = { ik: 0, mesh: 0, render: 0, frame: 0, fps: 0, triangles: 0 };

@@ -21,6 +21,14 @@ import { loadSkeg } from '../support/wasm-node.js';
 const FPS = 30;
 const DRAG_FRAMES = 60;
 const PLAY_FRAMES = 30;
+// Measured (the log line): the Fox's joints within 0.00072 mm of Skeg's (README: 0.001 mm; the robot's
+// measure 0.0039 mm: LowerLeg.R_end left without channels by rigged-gltf.ts atRest while the clip plays).
+const JOINT_ERROR = 2e-6;
+/** What each file holds, as GLTFLoader reads it. */
+const HOLDS: Record<string, Record<string, number>> = {
+  'Fox.glb': { meshes: 1, primitives: 1, morphTargets: 0, skins: 1, materials: 1, textures: 1, animations: 3 },
+  'RobotExpressive.glb': { meshes: 14, primitives: 19, morphTargets: 9, skins: 2, materials: 3, textures: 0, animations: 14 },
+};
 
 beforeAll(loadSkeg);
 
@@ -45,7 +53,7 @@ function shown(look: SkinnedLook): number[] {
 }
 
 describe.each([['Fox.glb', 'b_LeftHand_011', 'Walk'], ['RobotExpressive.glb', 'Palm2.L', 'Walking']])('%s: the recording exported', (file, dragged, clipName) => {
-  it('validates with 0 errors and 0 warnings, keeps what the file holds, and three.js plays the recording on Skeg\'s joints within 1 mm', async () => {
+  it('validates with 0 errors and 0 warnings, keeps what the file holds, and three.js plays the recording on Skeg\'s joints within 0.002 mm', async () => {
     const imported = await loadAsset(file, { fitHeight: 1.2 });
     const c = Character.fromJSON(importedCharacter(imported).document);
     const look = new SkinnedLook(imported, {});
@@ -92,13 +100,13 @@ describe.each([['Fox.glb', 'b_LeftHand_011', 'Walk'], ['RobotExpressive.glb', 'P
       const source = await quietly(() => new GLTFLoader().parseAsync(assetBytes(file), ''));
       const had = contents(source);
       expect(contents(out)).toEqual({ ...had, animations: had.animations + 1 });
-      expect(had.morphTargets + had.skins).toBeGreaterThan(0);
+      expect(had).toEqual(HOLDS[file]);
       expect(out.animations.map((a) => a.name)).toEqual([...source.animations.map((a) => a.name), 'last 10 s']);
       expect(out.animations.at(-1)!.duration).toBeCloseTo((DRAG_FRAMES + PLAY_FRAMES - 1) / FPS, 5);
 
       const worst = worstJointError(out, 'last 10 s', imported.rig, joints, FPS, imported.displayScale);
-      console.log(`${file}: ${bytes.byteLength} bytes (source ${assetBytes(file).byteLength}), ${joints.length} frames, ${JSON.stringify(had)}; joints within ${(worst * 1000).toFixed(4)} mm (1.2 m tall)`);
-      expect(worst).toBeLessThan(1e-3);
+      console.log(`${file}: ${bytes.byteLength} bytes (source ${assetBytes(file).byteLength}), ${joints.length} frames, ${JSON.stringify(had)}; joints within ${(worst * 1000).toPrecision(2)} mm (1.2 m tall)`);
+      expect(worst).toBeLessThan(JOINT_ERROR);
     } finally {
       look.dispose();
       c.dispose();

@@ -1,5 +1,6 @@
 // BVH export read back by another implementation (three.js BVHLoader + AnimationMixer): every
-// joint at every frame within 1 mm of where Skeg put it, in metres and in centimetres.
+// joint at every frame within 0.05 mm of where Skeg put it, in metres and in centimetres (README:
+// 0.03 mm; measured 0.016–0.022 mm, the log lines).
 import { readFileSync } from 'node:fs';
 import { AnimationMixer, Group, LoopOnce, Vector3 } from 'three';
 import { BVHLoader } from 'three/addons/loaders/BVHLoader.js';
@@ -14,7 +15,7 @@ const read = (name: string) => readFileSync(new URL(`../../public/characters/${n
 beforeAll(loadSkeg);
 
 describe.each(['penguin', 'barbapapa', 'noseguy'])('%s as BVH', (name) => {
-  it.each([1, 100])('a walk of 2 steps and a drag, %i units per metre: BVHLoader plays every joint back within 1 mm', (unitsPerMetre) => {
+  it.each([1, 100])('a walk of 2 steps and a drag, %i units per metre: BVHLoader plays every joint back within 0.05 mm', (unitsPerMetre) => {
     const c = Character.fromJSON(read(name));
     const head = c.rig.jointPosition(c.document.gait!.head);
     const rec = record(c, 'walk', 60, (f) => {
@@ -45,8 +46,8 @@ describe.each(['penguin', 'barbapapa', 'noseguy'])('%s as BVH', (name) => {
         worst = Math.max(worst, Math.hypot(w.x - p[3 * j]!, w.y - p[3 * j + 1]!, w.z - p[3 * j + 2]!));
       }
     }
-    if (unitsPerMetre === 1) console.log(`${name} BVH: ${rec.positions.length} frames, ${text.length} bytes, largest joint error ${(worst * 1000).toFixed(4)} mm`);
-    expect(worst).toBeLessThan(1e-3);
+    console.log(`${name} BVH, ${unitsPerMetre} per metre: ${rec.positions.length} frames, ${text.length} bytes, largest joint error ${(worst * 1000).toPrecision(3)} mm`);
+    expect(worst).toBeLessThan(5e-5);
     c.dispose();
   });
 });

@@ -1,6 +1,6 @@
 // The compact .glb (`compact: true`: KHR_mesh_quantization mesh, int16 rotations) checked by
 // others' implementations like the float one: Khronos' glTF-Validator finds nothing, three.js
-// GLTFLoader + AnimationMixer put every joint within 1 mm of Skeg's, and the quantised body,
+// GLTFLoader + AnimationMixer put every joint within 0.2 mm of Skeg's, and the quantised body,
 // skinned by three.js, stays on the float body.
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -22,10 +22,12 @@ function gltfJson(glb: Uint8Array): { extensionsRequired?: string[]; accessors: 
   return JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + length)));
 }
 
-// Measured on 2026-12-18 (2-step walk): body mean 0.016–0.018 mm, max 0.036–0.051 mm; size
-// 0.441–0.444 of the float file. Asserted with margin.
+// Measured (2-step walk, the log lines): joints within 0.066–0.084 mm (README: 0.09 mm), body mean
+// 0.016–0.018 mm, max 0.036–0.051 mm (README: 0.05 mm); size 0.441–0.444 of the float file
+// (README: under half). Asserted at 2–3× (the size at the claim).
+const JOINT_ERROR = 2e-4;
 const MEAN_BODY_GAP = 5e-5;
-const MAX_BODY_GAP = 2e-4;
+const MAX_BODY_GAP = 1.2e-4;
 const MAX_RATIO = 0.5;
 
 /** Two keyframes: the rest pose, and the head moved 7 cm forward and down by IK. */
@@ -69,14 +71,14 @@ describe.each(NAMES)('%s as a compact .glb', (name) => {
     }
   });
 
-  it('three.js plays the compact walk: every joint within 1 mm of Skeg, the skinned body on the float one, a fraction of the size', async () => {
+  it('three.js plays the compact walk: every joint within 0.2 mm of Skeg, the skinned body on the float one, under half the size', async () => {
     const c = Character.fromJSON(read(name));
     const rec = recordWalk(c);
     const input = { name, skeleton: skeletonOf(c), mesh: restBodyMesh(c.document)!, clips: [rec.clip] };
     const float = await skinnedGlb(input);
     const compact = await skinnedGlb({ ...input, compact: true });
     const error = await playbackError(compact, rec, c.rig.jointNames);
-    expect(error).toBeLessThan(1e-3);
+    expect(error).toBeLessThan(JOINT_ERROR);
     // The same vertices in the same order: skinned by three.js at the last frame, one against the other.
     const time = (rec.positions.length - 1) / FPS;
     const [a, b] = [await skinnedBodyAt(float, time), await skinnedBodyAt(compact, time)];

@@ -31,7 +31,8 @@ export interface RiggedExportReport {
 
 /**
  * `source` (the imported .glb or .gltf bytes) with `clips` added; `compact` writes their
- * rotations in int16 (the file's own meshes and clips stay as they are).
+ * rotations in int16 (the file's own meshes and clips stay as they are). A clip that leaves
+ * every node at rest is left out (a glTF animation must have channels).
  *
  * # Errors
  * Throws when a clip names a node the file lacks or its sizes disagree.
@@ -84,6 +85,12 @@ function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>
       animation.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(node).setTargetPath(path).setSampler(sampler));
     }
   });
+  // A clip that moves nothing (a still pose at rest) is not written: an animation without
+  // channels is invalid glTF (EMPTY_ENTITY), and its input times would be left unused.
+  if (animation.listChannels().length === 0) {
+    animation.dispose();
+    input.dispose();
+  }
 }
 
 /**

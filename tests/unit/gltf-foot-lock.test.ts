@@ -63,21 +63,23 @@ describe('feet locked while playing', () => {
     c.dispose();
   });
 
-  // Slides in millimetres as shown (both files shown 1.2 m tall, as the viewer does).
+  // Slides as shown (both files shown 1.2 m tall, as the viewer does), at most 2–3× the largest
+  // measured locked slide (the log lines: 2.11, 0.14, 0.26, 6.70 mm; the gallop's at 1.8×), and the
+  // number of contacts in 2 s.
   it.each([
-    ['RobotExpressive.glb', 'Walking', 0.005],
-    ['RobotExpressive.glb', 'Running', 0.005],
-    ['Fox.glb', 'Walk', 0.005],
+    ['RobotExpressive.glb', 'Walking', 0.005, 4],
+    ['RobotExpressive.glb', 'Running', 0.0003, 4],
+    ['Fox.glb', 'Walk', 0.0007, 8],
     // A gallop: the hind feet land while the body still flies forward, so a leg cannot always hold its foot.
-    ['Fox.glb', 'Run', 0.012],
-  ])('%s %s: the feet slide far less during contacts (at most %s m)', async (file, clip, most) => {
+    ['Fox.glb', 'Run', 0.012, 4],
+  ])('%s %s: the feet slide far less during contacts (at most %s m, %i contacts)', async (file, clip, most, contacts) => {
     const free = await slides(file, clip, false, 2, FPS);
     const locked = await slides(file, clip, true, 2, FPS);
-    const mm = (v: number) => (v * 1000).toFixed(1);
+    const mm = (v: number) => (v * 1000).toFixed(2);
     const max = (a: number[]) => Math.max(0, ...a);
     console.log(`${file} ${clip} (${mm(free.height)} mm tall as shown): ${free.slides.length} contacts; slide per contact free ${free.slides.map(mm).join(', ')} mm; locked ${locked.slides.map(mm).join(', ')} mm; in 2 s the body travelled ${mm(locked.travel)} mm locked, ${mm(free.travel)} mm free`);
-    expect(free.slides.length).toBeGreaterThanOrEqual(2);
-    expect(locked.slides.length).toBeGreaterThanOrEqual(2);
+    expect(free.slides).toHaveLength(contacts);
+    expect(locked.slides).toHaveLength(contacts);
     expect(max(locked.slides)).toBeLessThan(0.02 * max(free.slides));
     expect(max(locked.slides)).toBeLessThan(most);
   });

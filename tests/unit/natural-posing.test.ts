@@ -11,6 +11,12 @@ import { loadSkeg } from '../support/wasm-node.js';
 
 beforeAll(loadSkeg);
 
+// Measured (the log lines): the robot's hips move 0.45 cm (README: 0.54 cm), its palm ends 2.7e-8 m
+// from its target, the penguin's flipper 3.6e-9 m. Asserted at 2–3× (the palm at 1e-7, f32 at 1 m).
+const ROBOT_PALM_ERROR = 1e-7;
+const ROBOT_HIPS_MOVED = 0.012;
+const PENGUIN_FLIPPER_ERROR = 1e-8;
+
 const dist = (a: readonly number[], b: readonly number[]) => Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!);
 
 /** Drags `joint` by `delta` the way the viewer does (one elementary move per frame, 90 frames); returns how far `watch` moved. */
@@ -29,7 +35,7 @@ function drag(rig: Rig, joint: string, delta: [number, number, number], watch: s
 }
 
 describe('natural posing', () => {
-  it('RobotExpressive.glb: a hand dragged 0.2 m moves the hips less than 2 cm (natural mobility, feet planted)', async () => {
+  it('RobotExpressive.glb: a hand dragged 0.2 m moves the hips less than 1.2 cm (natural mobility, feet planted)', async () => {
     const imported = await loadAsset('RobotExpressive.glb');
     const doc = importedCharacter(imported).document;
     const run = (natural: boolean, plant: string[]) => {
@@ -42,9 +48,9 @@ describe('natural posing', () => {
     };
     const uniform = run(false, []);
     const natural = run(true, ['Foot.R']);
-    console.log(`RobotExpressive, palm dragged 0.2 m: hips move ${(uniform.moved * 100).toFixed(1)} cm (uniform mobility, root ${'Foot.L'}) vs ${(natural.moved * 100).toFixed(2)} cm (natural, right foot planted); palm within ${(natural.error * 1000).toFixed(1)} mm of its target`);
-    expect(natural.error).toBeLessThan(0.01);
-    expect(natural.moved).toBeLessThan(0.02);
+    console.log(`RobotExpressive, palm dragged 0.2 m: hips move ${(uniform.moved * 100).toFixed(1)} cm (uniform mobility, root ${'Foot.L'}) vs ${(natural.moved * 100).toFixed(2)} cm (natural, right foot planted); palm within ${(natural.error * 1000).toPrecision(2)} mm of its target`);
+    expect(natural.error).toBeLessThan(ROBOT_PALM_ERROR);
+    expect(natural.moved).toBeLessThan(ROBOT_HIPS_MOVED);
   });
 
   it('the penguin: a dragged flipper moves the body far less with natural mobility and the feet planted', () => {
@@ -59,8 +65,8 @@ describe('natural posing', () => {
     };
     const uniform = run(false, []);
     const natural = run(true, ['footR']);
-    console.log(`penguin, flipper dragged 9 cm: head moves ${(uniform.moved * 1000).toFixed(1)} mm (uniform) vs ${(natural.moved * 1000).toFixed(1)} mm (natural, feet planted)`);
-    expect(natural.error).toBeLessThan(0.005);
+    console.log(`penguin, flipper dragged 9 cm: head moves ${(uniform.moved * 1000).toFixed(1)} mm (uniform) vs ${(natural.moved * 1000).toFixed(1)} mm (natural, feet planted); flipper within ${(natural.error * 1000).toPrecision(2)} mm of its target`);
+    expect(natural.error).toBeLessThan(PENGUIN_FLIPPER_ERROR);
     expect(natural.moved).toBeLessThan(0.6 * uniform.moved);
   });
 });

@@ -16,8 +16,11 @@ import { skinnedWorld, worstJointError } from '../support/gltf-playback.js';
 
 const FPS = 30;
 const FRAMES = 12;
-/** Joint error of the compact file's int16 rotations, × the character's height (measured: see the log line). */
+// Errors × the character's height, measured (the log line): joints 1.6e-7 (Fox), 2.9e-7 (robot); the
+// compact file's int16 rotations 8.9e-5, 7.0e-5; the skin 1.1e-7, 2.6e-7. Asserted at 2–3×.
+const JOINT_ERROR = 8e-7;
 const COMPACT_JOINT_ERROR = 2e-4;
+const SKIN_ERROR = 7e-7;
 
 beforeAll(loadSkeg);
 
@@ -48,9 +51,7 @@ describe.each([['Fox.glb', 'b_LeftHand_011'], ['RobotExpressive.glb', 'Palm2.L']
     const check = await validateGltf(glb);
     expect(check.messages).toEqual([]);
     expect(check.errors + check.warnings).toBe(0);
-    if (file === 'RobotExpressive.glb') expect(report.rootedMeshes).toBe(2);
-    if (file === 'RobotExpressive.glb') expect(report.normalisedVertices).toBeGreaterThan(100);
-    if (file === 'Fox.glb') expect(report).toEqual({ rootedMeshes: 0, normalisedVertices: 0 });
+    expect(report).toEqual(file === 'RobotExpressive.glb' ? { rootedMeshes: 2, normalisedVertices: 752 } : { rootedMeshes: 0, normalisedVertices: 0 });
 
     const out = await quietly(() => new GLTFLoader().parseAsync(glb.slice().buffer, ''));
     expect(out.animations.map((a) => a.name)).toEqual([...imported.gltf.animations.map((a) => a.name), 'Skeg pose']);
@@ -68,8 +69,8 @@ describe.each([['Fox.glb', 'b_LeftHand_011'], ['RobotExpressive.glb', 'Palm2.L']
     expect(skin.length).toBe(firstSkin.length);
     const skinError = Math.max(...skin.map((v, i) => v.distanceTo(firstSkin[i]!)));
     console.log(`${file}: ${glb.byteLength} bytes (source ${bytes.byteLength}), ${nodes.length} nodes animated, joints within ${(worst / size).toExponential(1)} × height (compact: ${compact.byteLength} bytes, ${(compactWorst / size).toExponential(1)}), skin within ${(skinError / size).toExponential(1)} × height; ${JSON.stringify(report)}`);
-    expect(worst).toBeLessThan(1e-5 * size);
-    expect(skinError).toBeLessThan(1e-5 * size);
+    expect(worst).toBeLessThan(JOINT_ERROR * size);
+    expect(skinError).toBeLessThan(SKIN_ERROR * size);
     rig.dispose();
   });
 });

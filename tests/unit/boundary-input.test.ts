@@ -26,6 +26,15 @@ const PENGUIN = JSON.parse(read('penguin'));
 const NON_FINITE = [NaN, Infinity, -Infinity];
 const BAD_INDICES = [NaN, Infinity, -Infinity, -1, 1.5, 2 ** 32, 1e20];
 
+/** A number as the module's messages print it (Rust's Display: inf, -inf, NaN; 1e20 in full). */
+const shown = (v: number) => (Number.isNaN(v) ? 'NaN' : v === Infinity ? 'inf' : v === -Infinity ? '-inf' : String(v));
+const escape = (s: string) => s.replace(/[.*+?^${}()|[\]\\]/g, '\\$&');
+/** The whole message "`name` must be … got `v`": it names the field and the value given. */
+const refused = (name: string, v: number | string) => new RegExp(`^${escape(name)} must be .*, got ${escape(typeof v === 'number' ? shown(v) : v)}$`);
+/** What a non-finite target, translation or root position gets (it names neither the field nor the value). */
+const TARGET = /^target coordinates must be finite numbers within 1e5 m of the origin$/;
+const snake = (key: string) => key.replace(/[A-Z]/g, (c) => `_${c.toLowerCase()}`);
+
 /** Runs `f`, which must throw an Error (not a trap) whose message matches `pattern`. */
 function rejects(f: () => unknown, pattern: RegExp, what: string): string {
   let caught: unknown = null;
@@ -73,41 +82,42 @@ describe('Rig and RawRig reject bad numbers and indices, and change nothing', ()
       calls++;
     };
     for (const v of NON_FINITE) {
-      no(() => rig.setGoal('head', [v, 0.8, 0]), /finite|NaN|infinite/i, `setGoal target ${v}`);
-      no(() => rig.setGoal('head', [0, 0.8, 0], { weight: v }), /weight/i, `setGoal weight ${v}`);
-      no(() => rig.setGoalTarget(goal, [0, v, 0]), /finite|NaN|infinite/i, `setGoalTarget ${v}`);
-      no(() => rig.solve({ tolerance: v }), /tolerance/i, `solve tolerance ${v}`);
-      no(() => rig.solve({ stepAngle: v }), /step_?angle/i, `solve stepAngle ${v}`);
-      no(() => rig.translate([0, 0, v]), /finite|NaN|infinite/i, `translate ${v}`);
-      no(() => rig.setPose(rig.boneRotations().slice(), [v, 0, 0]), /finite|NaN|infinite|root/i, `setPose root ${v}`);
+      no(() => rig.setGoal('head', [v, 0.8, 0]), TARGET, `setGoal target ${v}`);
+      no(() => rig.setGoal('head', [0, 0.8, 0], { weight: v }), refused('goal weight', v), `setGoal weight ${v}`);
+      no(() => rig.setGoalTarget(goal, [0, v, 0]), TARGET, `setGoalTarget ${v}`);
+      no(() => rig.solve({ tolerance: v }), refused('tolerance', v), `solve tolerance ${v}`);
+      no(() => rig.solve({ stepAngle: v }), refused('step_angle', v), `solve stepAngle ${v}`);
+      no(() => rig.translate([0, 0, v]), TARGET, `translate ${v}`);
+      no(() => rig.setPose(rig.boneRotations().slice(), [v, 0, 0]), TARGET, `setPose root ${v}`);
       const rotations = Array.from(rig.boneRotations());
       rotations[5] = v;
-      no(() => rig.setPose(rotations, [0.11, 0, 0.03]), /finite|NaN|infinite|rotation/i, `setPose rotation ${v}`);
+      no(() => rig.setPose(rotations, [0.11, 0, 0.03]), /^invalid pose: bone 1 has a zero or non-finite quaternion$/, `setPose rotation ${v}`);
       for (const key of ['stepAngle', 'targetStep', 'dampingGain', 'dampingMin', 'restGain'] as const) {
-        no(() => rig.setSettings({ [key]: v }), /./, `setSettings ${key} ${v}`);
+        no(() => rig.setSettings({ [key]: v }), refused(snake(key), v), `setSettings ${key} ${v}`);
       }
     }
     for (const id of BAD_INDICES) {
-      no(() => rig.setGoalTarget(id, [0, 0.5, 0]), /goal/i, `setGoalTarget id ${id}`);
-      no(() => rig.removeGoal(id), /goal/i, `removeGoal id ${id}`);
+      no(() => rig.setGoalTarget(id, [0, 0.5, 0]), refused('goal id', id), `setGoalTarget id ${id}`);
+      no(() => rig.removeGoal(id), refused('goal id', id), `removeGoal id ${id}`);
     }
-    for (const steps of [NaN, -1, 1.5, -Infinity, 2 ** 33]) no(() => rig.solve({ maxSteps: steps }), /maxSteps/, `solve maxSteps ${steps}`);
-    no(() => rig.removeGoal(goal + 1), /goal/i, 'removeGoal of an unknown id');
-    no(() => rig.setGoal('nope', [0, 0, 0]), /nope/, 'setGoal unknown joint');
-    no(() => rig.setGoal('head', [0, 0, 0], { weight: 0 }), /weight/, 'setGoal weight 0');
-    no(() => rig.setGoal('head', [0, 0, 0], { weight: -1 }), /weight/, 'setGoal weight -1');
-    no(() => rig.setGoal('head', [0, 0, 0], { axes: '' }), /axes/, 'setGoal no axes');
-    no(() => rig.setGoal('head', [0, 0, 0], { axes: 'w' }), /axes/, 'setGoal axis w');
-    no(() => rig.setGoal('head', [0, 0, 0], { kind: 'sideways' as never }), /kind/, 'setGoal kind');
-    no(() => rig.setGoal('head', [0, 0] as never), /target/, 'setGoal 2-vector');
-    no(() => rig.setRoot('nope'), /nope/, 'setRoot unknown');
-    no(() => rig.setPose([0, 0, 0, 1], [0, 0, 0]), /rotation|length|expected/i, 'setPose too short');
-    no(() => rig.setPose(new Array(4 * rig.boneCount + 4).fill(0), [0, 0, 0]), /rotation|length|expected/i, 'setPose too long');
-    no(() => rig.jointPosition('nope'), /nope/, 'jointPosition unknown');
-    expect(calls).toBeGreaterThan(60);
+    for (const steps of [NaN, -1, 1.5, -Infinity, 2 ** 33]) no(() => rig.solve({ maxSteps: steps }), refused('maxSteps', steps), `solve maxSteps ${steps}`);
+    no(() => rig.removeGoal(goal + 1), new RegExp(`^there is no goal with id ${goal + 1}$`), 'removeGoal of an unknown id');
+    no(() => rig.setGoal('nope', [0, 0, 0]), /^there is no joint named 'nope'$/, 'setGoal unknown joint');
+    no(() => rig.setGoal('head', [0, 0, 0], { weight: 0 }), refused('goal weight', 0), 'setGoal weight 0');
+    no(() => rig.setGoal('head', [0, 0, 0], { weight: -1 }), refused('goal weight', -1), 'setGoal weight -1');
+    no(() => rig.setGoal('head', [0, 0, 0], { axes: '' }), /^axes must name at least one of x, y, z$/, 'setGoal no axes');
+    no(() => rig.setGoal('head', [0, 0, 0], { axes: 'w' }), refused('axes', "'w'"), 'setGoal axis w');
+    no(() => rig.setGoal('head', [0, 0, 0], { kind: 'sideways' as never }), refused('goal kind', "'sideways'"), 'setGoal kind');
+    no(() => rig.setGoal('head', [0, 0] as never), /^target must be \[x, y, z\] or \{x, y, z\}$/, 'setGoal 2-vector');
+    no(() => rig.setRoot('nope'), /^there is no joint named 'nope'$/, 'setRoot unknown');
+    const poseLength = (n: number) => new RegExp(`^invalid pose: expected ${4 * rig.boneCount} numbers \\(x, y, z, w per bone\\), got ${n}$`);
+    no(() => rig.setPose([0, 0, 0, 1], [0, 0, 0]), poseLength(4), 'setPose too short');
+    no(() => rig.setPose(new Array(4 * rig.boneCount + 4).fill(0), [0, 0, 0]), poseLength(4 * rig.boneCount + 4), 'setPose too long');
+    no(() => rig.jointPosition('nope'), /^there is no joint named 'nope'$/, 'jointPosition unknown');
+    expect(calls).toBe(3 * 13 + 7 * 2 + 5 + 12);
     rig.dispose();
-    rejects(() => rig.positions(), /disposed/, 'positions after dispose');
-    rejects(() => rig.step(), /disposed/, 'step after dispose');
+    rejects(() => rig.positions(), /^this Rig was disposed$/, 'positions after dispose');
+    rejects(() => rig.step(), /^this Rig was disposed$/, 'step after dispose');
   });
 
   it('on the raw class directly (numbers wasm-bindgen would otherwise coerce)', () => {
@@ -120,31 +130,32 @@ describe('Rig and RawRig reject bad numbers and indices, and change nothing', ()
     };
     for (const v of BAD_INDICES) {
       // NaN would have become goal 0 (and 1.5 goal 1) through a u32 parameter: removed silently.
-      no(() => raw.removeGoal(v), /goal id must be a whole number|goal/, `removeGoal(${v})`);
-      no(() => raw.setGoalTarget(v, 0, 0.5, 0), /goal/, `setGoalTarget(${v})`);
-      no(() => raw.setGoal('head', 0, 0.8, 0, v, 1, 0, 0), /axes/, `setGoal axes ${v}`);
-      no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, v, 0), /kind/, `setGoal kind ${v}`);
-      no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, 0, v), /chain/, `setGoal chain ${v}`);
+      no(() => raw.removeGoal(v), refused('goal id', v), `removeGoal(${v})`);
+      no(() => raw.setGoalTarget(v, 0, 0.5, 0), refused('goal id', v), `setGoalTarget(${v})`);
+      no(() => raw.setGoal('head', 0, 0.8, 0, v, 1, 0, 0), refused('axes', v), `setGoal axes ${v}`);
+      no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, v, 0), refused('goal kind', v), `setGoal kind ${v}`);
+      no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, 0, v), refused('chain', v), `setGoal chain ${v}`);
     }
-    for (const v of [0, 8, 255]) no(() => raw.setGoal('head', 0, 0.8, 0, v, 1, 0, 0), /axes/, `setGoal axes ${v}`);
-    no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, 3, 0), /kind/, 'setGoal kind 3');
-    no(() => raw.setMobility(new Float64Array(3)), /mobility needs one value per bone/, 'setMobility count');
+    for (const v of [0, 8, 255]) no(() => raw.setGoal('head', 0, 0.8, 0, v, 1, 0, 0), new RegExp(`^axes must be a non-empty subset of x, y, z \\(bits 1\\.\\.7\\), got ${v}$`), `setGoal axes ${v}`);
+    no(() => raw.setGoal('head', 0, 0.8, 0, 7, 1, 3, 0), /^goal kind must be 0 \(equality\), 1 \(atLeast\) or 2 \(atMost\), got 3$/, 'setGoal kind 3');
+    no(() => raw.setMobility(new Float64Array(3)), new RegExp(`^mobility needs one value per bone \\(${rig.boneCount}\\), got 3$`), 'setMobility count');
     for (const v of NON_FINITE) {
-      no(() => raw.setGoal('head', v, 0.8, 0, 7, 1, 0, 0), /./, `raw setGoal x ${v}`);
-      no(() => raw.setGoalTarget(goal, 0, 0, v), /./, `raw setGoalTarget z ${v}`);
-      no(() => raw.solve(10, v, 0.5), /tolerance/i, `raw solve tolerance ${v}`);
-      no(() => raw.solve(v === Infinity ? NaN : v, 1e-3, 0.5), /maxSteps/, `raw solve maxSteps ${v}`);
-      no(() => raw.setSettings(v, 0.4, 0.3, 1e-3, 0.05), /./, `raw setSettings ${v}`);
-      no(() => raw.translate(v, 0, 0), /./, `raw translate ${v}`);
-      no(() => raw.setPose(new Float32Array(raw.boneRotationsLen()).fill(v), 0, 0, 0), /./, `raw setPose rotations ${v}`);
+      no(() => raw.setGoal('head', v, 0.8, 0, 7, 1, 0, 0), TARGET, `raw setGoal x ${v}`);
+      no(() => raw.setGoalTarget(goal, 0, 0, v), TARGET, `raw setGoalTarget z ${v}`);
+      no(() => raw.solve(10, v, 0.5), refused('tolerance', v), `raw solve tolerance ${v}`);
+      // (Infinity steps are allowed: NaN stands for it here.)
+      no(() => raw.solve(v === Infinity ? NaN : v, 1e-3, 0.5), refused('maxSteps', v === Infinity ? NaN : v), `raw solve maxSteps ${v}`);
+      no(() => raw.setSettings(v, 0.4, 0.3, 1e-3, 0.05), refused('step_angle', v), `raw setSettings ${v}`);
+      no(() => raw.translate(v, 0, 0), TARGET, `raw translate ${v}`);
+      no(() => raw.setPose(new Float32Array(raw.boneRotationsLen()).fill(v), 0, 0, 0), /^invalid pose: bone 0 has a zero or non-finite quaternion$/, `raw setPose rotations ${v}`);
     }
-    no(() => raw.setPose(new Float32Array(3), 0, 0, 0), /./, 'raw setPose wrong length');
-    no(() => raw.setRoot(''), /./, 'raw setRoot empty name');
-    rejects(() => RawRig.fromJSON('{'), /./, 'fromJSON truncated');
-    rejects(() => RawRig.fromJSON('{"joints": [{"name": "a", "position": [0, 0, 1e999]}], "bones": []}'), /./, 'fromJSON 1e999');
-    rejects(() => RawRig.fromAdjacency(new Uint8Array(5), new Float32Array(6)), /./, 'fromAdjacency wrong matrix size');
-    rejects(() => RawRig.fromAdjacency(new Uint8Array([0, 1, 1, 0]), new Float32Array([0, 0, 0, NaN, 1, 0])), /./, 'fromAdjacency NaN');
-    rejects(() => Rig.fromAdjacency([[0, 1], [1, 0]], [[0, 0, 0], [0, 1]]), /3 coordinates/, 'fromAdjacency short position');
+    no(() => raw.setPose(new Float32Array(3), 0, 0, 0), new RegExp(`^invalid pose: expected ${raw.boneRotationsLen()} numbers \\(x, y, z, w per bone\\), got 3$`), 'raw setPose wrong length');
+    no(() => raw.setRoot(''), /^there is no joint named ''$/, 'raw setRoot empty name');
+    rejects(() => RawRig.fromJSON('{'), /^invalid skeleton document: EOF while parsing an object at line 1 column 1$/, 'fromJSON truncated');
+    rejects(() => RawRig.fromJSON('{"joints": [{"name": "a", "position": [0, 0, 1e999]}], "bones": []}'), /^invalid skeleton document: number out of range at line 1 column 50$/, 'fromJSON 1e999');
+    rejects(() => RawRig.fromAdjacency(new Uint8Array(5), new Float32Array(6)), /^the adjacency matrix must have 2 × 2 = 4 entries for 2 joints, got 5$/, 'fromAdjacency wrong matrix size');
+    rejects(() => RawRig.fromAdjacency(new Uint8Array([0, 1, 1, 0]), new Float32Array([0, 0, 0, NaN, 1, 0])), /^joint 'j1' has a NaN or infinite coordinate$/, 'fromAdjacency NaN');
+    rejects(() => Rig.fromAdjacency([[0, 1], [1, 0]], [[0, 0, 0], [0, 1]]), /^position 1 must have 3 coordinates, got 2$/, 'fromAdjacency short position');
     rig.dispose();
   });
 });
@@ -171,43 +182,45 @@ describe('Body and RawBody reject bad numbers and indices, and change nothing', 
       expect(bodyState(body), what).toEqual(before);
     };
     for (const v of NON_FINITE) {
-      no(() => body.addBall(v, 0, 0, 1, { radius: 0.1 }), /finite|NaN|infinite/i, `addBall x ${v}`);
-      no(() => body.addBall(0, 0, 0, v, { radius: 0.1 }), /strength|finite/i, `addBall strength ${v}`);
-      no(() => body.addBall(0, 0, 0, 1, { radius: v }), /radius/i, `addBall radius ${v}`);
-      no(() => body.addCapsule([0, 0, 0], [0, v, 0], 1, { radius: 0.1 }), /finite|NaN|infinite/i, `addCapsule ${v}`);
-      no(() => body.addGroup('g' + String(v), { color: [v, 0, 0] }), /colour|finite/i, `addGroup colour ${v}`);
-      no(() => body.setBounds([v, 0, 0], [1, 1, 1]), /finite|box/i, `setBounds ${v}`);
-      no(() => body.polygonize({ iso: v, resolution: 24 }), /iso/i, `polygonize iso ${v}`);
-      no(() => body.polygonize({ cellSize: v }), /cell/i, `polygonize cellSize ${v}`);
+      const SOURCE = /^source position must be finite numbers \(metres\)$/;
+      no(() => body.addBall(v, 0, 0, 1, { radius: 0.1 }), SOURCE, `addBall x ${v}`);
+      no(() => body.addBall(0, 0, 0, v, { radius: 0.1 }), refused('strength', v), `addBall strength ${v}`);
+      no(() => body.addBall(0, 0, 0, 1, { radius: v }), refused('radius', v), `addBall radius ${v}`);
+      no(() => body.addCapsule([0, 0, 0], [0, v, 0], 1, { radius: 0.1 }), SOURCE, `addCapsule ${v}`);
+      no(() => body.addGroup('g' + String(v), { color: [v, 0, 0] }), /^colour components must be finite$/, `addGroup colour ${v}`);
+      no(() => body.setBounds([v, 0, 0], [1, 1, 1]), new RegExp(`^box min \\[${escape(shown(v))}, 0, 0\\] must be below max \\[1, 1, 1\\], finite$`), `setBounds ${v}`);
+      no(() => body.polygonize({ iso: v, resolution: 24 }), Number.isNaN(v) ? /^iso and cell size must be numbers \(0: the body's\), got NaN and 0$/ : refused('iso', v), `polygonize iso ${v}`);
+      no(() => body.polygonize({ cellSize: v }), Number.isNaN(v) ? /^iso and cell size must be numbers \(0: the body's\), got 0 and NaN$/ : refused('cell size', v), `polygonize cellSize ${v}`);
       const p = Array.from(rig.positions());
       p[4] = v;
-      no(() => body.place(p, rig.boneRotations()), /NaN|infinite/i, `place position ${v}`);
+      no(() => body.place(p, rig.boneRotations()), /^pose contains NaN or infinite numbers$/, `place position ${v}`);
     }
     for (const v of BAD_INDICES) {
-      no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, group: v }), /group/i, `addBall group ${v}`);
-      no(() => raw.addBall(0, 0, 0, 1, 0.1, 0, 0, v, -1, 0, 0), /kernel/i, `raw addBall kernel ${v}`);
-      no(() => raw.addCapsule(0, 0, 0, 0, 1, 0, 1, 0.1, 0, v, 0, -1, 0, 0), /group/i, `raw addCapsule group ${v}`);
-      no(() => body.setBlend(v, 0), /group/i, `setBlend ${v}`);
-      no(() => raw.polygonize(0.5, 0, v), /resolution/i, `raw polygonize resolution ${v}`);
-      rejects(() => new Body({ maxVertices: v }), /maxVertices/, `new Body maxVertices ${v}`);
-      rejects(() => new RawBody(1024, v), /maxTriangles/, `new RawBody maxTriangles ${v}`);
+      no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, group: v }), refused('group', v), `addBall group ${v}`);
+      no(() => raw.addBall(0, 0, 0, 1, 0.1, 0, 0, v, -1, 0, 0), refused('kernel code', v), `raw addBall kernel ${v}`);
+      no(() => raw.addCapsule(0, 0, 0, 0, 1, 0, 1, 0.1, 0, v, 0, -1, 0, 0), refused('group', v), `raw addCapsule group ${v}`);
+      no(() => body.setBlend(v, 0), refused('group', v), `setBlend ${v}`);
+      no(() => raw.polygonize(0.5, 0, v), refused('resolution', v), `raw polygonize resolution ${v}`);
+      rejects(() => new Body({ maxVertices: v }), refused('maxVertices', v), `new Body maxVertices ${v}`);
+      rejects(() => new RawBody(1024, v), refused('maxTriangles', v), `new RawBody maxTriangles ${v}`);
     }
-    no(() => body.addBall(0, 0, 0, 0, { radius: 0.1 }), /strength/i, 'addBall strength 0');
-    no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, group: 'nope' }), /nope/, 'addBall unknown group');
-    no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, kernel: 'cubic' as never }), /kernel/, 'addBall unknown kernel');
-    no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, color: 'red' }), /colour/, 'addBall colour name');
-    no(() => body.addGroup('body'), /twice|declared/, 'addGroup repeated name');
-    no(() => body.setBounds([1, 1, 1], [0, 0, 0]), /below/, 'setBounds min > max');
-    no(() => body.polygonize({ resolution: 1e6 }), /./, 'polygonize resolution 1e6');
-    no(() => body.polygonize({ cellSize: -0.01 }), /cell/, 'polygonize cellSize < 0');
-    no(() => body.place(rig.positions().subarray(0, 6), rig.boneRotations()), /position numbers/, 'place short positions');
-    no(() => raw.place(new Float32Array(3), new Float32Array(4)), /expected/, 'raw place wrong lengths');
-    rejects(() => RawBody.fromDoc('{"sources": []}', ['a', 'b'], new Uint32Array([0, 5]), new Float32Array(6), 0, 0), /joint 5/, 'fromDoc bone index out of range');
-    rejects(() => RawBody.fromDoc('{"sources": []}', ['a'], new Uint32Array(), new Float32Array(2), 0, 0), /rest positions/, 'fromDoc short rest positions');
-    rejects(() => RawBody.fromDoc('{"sources": [], "iso": -1}', ['a'], new Uint32Array(), new Float32Array(3), 0, 0), /iso/, 'fromDoc iso -1');
-    rejects(() => new Body({ maxVertices: 2 ** 25 }), /maxVertices/, 'new Body above the capacity limit');
+    no(() => body.addBall(0, 0, 0, 0, { radius: 0.1 }), refused('strength', 0), 'addBall strength 0');
+    no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, group: 'nope' }), /^group 'nope' does not exist$/, 'addBall unknown group');
+    no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, kernel: 'cubic' as never }), /^unknown kernel code 99 \(0 polynomial, 1 inverseSquare, 2 three\)$/, 'addBall unknown kernel');
+    no(() => body.addBall(0, 0, 0, 1, { radius: 0.1, color: 'red' }), /^colour 'red' must be #rgb or #rrggbb$/, 'addBall colour name');
+    no(() => body.addGroup('body'), /^group 'body' is declared twice$/, 'addGroup repeated name');
+    no(() => body.setBounds([1, 1, 1], [0, 0, 0]), /^box min \[1, 1, 1\] must be below max \[0, 0, 0\], finite$/, 'setBounds min > max');
+    no(() => body.polygonize({ resolution: 1e6 }), /^resolution must be between 1 and 1024 cells, got 1000000$/, 'polygonize resolution 1e6');
+    no(() => body.polygonize({ cellSize: -0.01 }), refused('cell size', -0.01), 'polygonize cellSize < 0');
+    const joints = rig.jointCount;
+    no(() => body.place(rig.positions().subarray(0, 6), rig.boneRotations()), new RegExp(`^pose has 6 position numbers, expected ${3 * joints}$`), 'place short positions');
+    no(() => raw.place(new Float32Array(3), new Float32Array(4)), new RegExp(`^pose has 3 position numbers, expected 3 per joint \\(${3 * joints}\\)$`), 'raw place wrong lengths');
+    rejects(() => RawBody.fromDoc('{"sources": []}', ['a', 'b'], new Uint32Array([0, 5]), new Float32Array(6), 0, 0), /^bone list refers to joint 5, but the rig has 2 joints$/, 'fromDoc bone index out of range');
+    rejects(() => RawBody.fromDoc('{"sources": []}', ['a'], new Uint32Array(), new Float32Array(2), 0, 0), /^rest positions hold 2 numbers, expected 3 per joint \(3\)$/, 'fromDoc short rest positions');
+    rejects(() => RawBody.fromDoc('{"sources": [], "iso": -1}', ['a'], new Uint32Array(), new Float32Array(3), 0, 0), /^body document: iso must be a positive finite number, got -1$/, 'fromDoc iso -1');
+    rejects(() => new Body({ maxVertices: 2 ** 25 }), refused('maxVertices', 2 ** 25), 'new Body above the capacity limit');
     // A grid too large is found while meshing: refused, and (as documented) the mesh is then empty.
-    rejects(() => body.polygonize({ cellSize: 1e-6 }), /./, 'polygonize cellSize 1e-6');
+    rejects(() => body.polygonize({ cellSize: 1e-6 }), /^the grid would need 880002 cells along x \(at most 1024\); use a larger cell size or a smaller resolution$/, 'polygonize cellSize 1e-6');
     expect(body.vertexCount).toBe(0);
     expect(body.polygonize({ resolution: 24 }).vertices).toBe(before.vertices);
     body.dispose();
@@ -229,28 +242,30 @@ describe('Gait, RawGait and Character reject bad input, and change nothing', () 
       expect(state(), what).toEqual(before);
     };
     for (const v of NON_FINITE) {
-      no(() => c.turn(v), /turn angle/, `turn ${v}`);
-      no(() => (gait.stride = v), /stride/, `stride ${v}`);
-      no(() => gait.setStepSeconds(v), /stepSeconds/, `setStepSeconds ${v}`);
-      rejects(() => new Gait(Rig.fromJSON(PENGUIN.skeleton), { ...PENGUIN.gait, lift: v }), /lift/, `new Gait lift ${v}`);
+      no(() => c.turn(v), refused('gait: turn angle', v), `turn ${v}`);
+      no(() => (gait.stride = v), refused('gait: stride', v), `stride ${v}`);
+      no(() => gait.setStepSeconds(v), refused('gait: stepSeconds', v), `setStepSeconds ${v}`);
+      // (The document's numbers are printed as JavaScript prints them.)
+      rejects(() => new Gait(Rig.fromJSON(PENGUIN.skeleton), { ...PENGUIN.gait, lift: v }), refused('gait: lift', String(v)), `new Gait lift ${v}`);
     }
-    no(() => c.turn(100), /turn angle/, 'turn 100 rad');
-    no(() => (gait.stride = -1), /stride/, 'stride -1');
-    no(() => gait.setStepSeconds(0), /stepSeconds/, 'setStepSeconds 0');
+    no(() => c.turn(100), refused('gait: turn angle', 100), 'turn 100 rad');
+    no(() => (gait.stride = -1), refused('gait: stride', -1), 'stride -1');
+    no(() => gait.setStepSeconds(0), refused('gait: stepSeconds', 0), 'setStepSeconds 0');
     // tick(dt) takes the loop's dt: NaN, ±Infinity and negative are documented as no time.
     for (const dt of [NaN, -Infinity, -1, 0]) {
       c.tick(dt);
       expect(state(), `tick(${dt})`).toEqual(before);
     }
     const other = Rig.fromJSON({ joints: [{ name: 'a', position: [0, 0, 0] }, { name: 'b', position: [0, 1, 0] }], bones: [['a', 'b']] });
-    no(() => raw.walk(rawRigOf(other)), /rig of 14 joints, not 2/, 'raw walk on another rig');
-    no(() => raw.tick(rawRigOf(other), 0.1), /rig of 14 joints/, 'raw tick on another rig');
-    no(() => raw.turn(rawRigOf(c.rig), NaN), /turn angle/, 'raw turn NaN');
-    rejects(() => new RawGait(rawRigOf(other), '{"leftFoot": "a", "rightFoot": "b", "head": "c"}'), /head joint 'c'/, 'raw gait unknown head');
-    rejects(() => new RawGait(rawRigOf(other), '{"leftFoot": "a", "rightFoot": "a", "head": "b"}'), /two roles/, 'raw gait same joint twice');
-    rejects(() => new RawGait(rawRigOf(other), '{"leftFoot": "a"'), /gait/, 'raw gait truncated JSON');
-    rejects(() => Character.fromJSON(read('penguin').replace('"stride": 0.14', '"stride": 1e999')), /number out of range|stride/, 'character stride 1e999');
-    rejects(() => Character.fromJSON('{"name": "x", "skeleton": {"joints": [], "bones": []}, "body": {"sources": []}}'), /^skeleton: /, 'character empty skeleton');
+    no(() => raw.walk(rawRigOf(other)), /^this gait was built for a rig of 14 joints, not 2$/, 'raw walk on another rig');
+    no(() => raw.tick(rawRigOf(other), 0.1), /^this gait was built for a rig of 14 joints, not 2$/, 'raw tick on another rig');
+    no(() => raw.turn(rawRigOf(c.rig), NaN), refused('gait: turn angle', NaN), 'raw turn NaN');
+    rejects(() => new RawGait(rawRigOf(other), '{"leftFoot": "a", "rightFoot": "b", "head": "c"}'), /^gait: the head joint 'c' is not in the skeleton$/, 'raw gait unknown head');
+    rejects(() => new RawGait(rawRigOf(other), '{"leftFoot": "a", "rightFoot": "a", "head": "b"}'), /^gait: joint 'a' is named for two roles \(feet, head and front must differ\)$/, 'raw gait same joint twice');
+    rejects(() => new RawGait(rawRigOf(other), '{"leftFoot": "a"'), /^gait: EOF while parsing an object at line 1 column 16$/, 'raw gait truncated JSON');
+    // JSON.parse reads 1e999 as Infinity: the gait names the stride.
+    rejects(() => Character.fromJSON(read('penguin').replace('"stride": 0.14', '"stride": 1e999')), /^gait: stride must be a finite number, got Infinity$/, 'character stride 1e999');
+    rejects(() => Character.fromJSON('{"name": "x", "skeleton": {"joints": [], "bones": []}, "body": {"sources": []}}'), /^skeleton: a skeleton needs at least 2 joints and 1 bone$/, 'character empty skeleton');
     other.dispose();
     c.dispose();
   });
@@ -268,8 +283,9 @@ describe('a Rust panic (trap) inside WASM', () => {
     expect(message).not.toContain('wasm-function');
     // The object whose method trapped stays borrowed by wasm-bindgen: every later call on it
     // is refused with an Error (never a second trap); it cannot even be freed.
-    rejects(() => victim.step(), /recursive use of an object|unsafe aliasing/, 'the trapped object afterwards');
-    rejects(() => victim.positions(), /recursive use of an object|unsafe aliasing/, 'the trapped object afterwards');
+    const ALIASING = /^recursive use of an object detected which would lead to unsafe aliasing in rust$/;
+    rejects(() => victim.step(), ALIASING, 'the trapped object afterwards');
+    rejects(() => victim.positions(), ALIASING, 'the trapped object afterwards');
     // The free test hook is not wrapped: it shows the bare trap.
     expect(() => debugPanic('bare')).toThrow(WebAssembly.RuntimeError);
 

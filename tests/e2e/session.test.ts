@@ -194,17 +194,35 @@ describe('the session', () => {
     });
     await dragJoint(page, 'head', -20, -20);
     const sent = JSON.parse(await stateJson(page)) as Record<string, unknown>;
-    // Through the File menu, as a user does it.
+    // Through the File menu, as a user does it: once with the clipboard allowed (the link is
+    // copied, the address bar left alone), once with it denied (the link waits in the address bar).
+    const origin = new URL(app.server.url).origin;
+    const context = page.context();
+    const cdp = await context.newCDPSession(page);
+    const share = async () => {
+      await page.evaluate(() => (document.getElementById('status')!.textContent = ''));
+      await page.locator('button', { hasText: 'share: a link' }).click();
+      await page.waitForFunction(() => (document.getElementById('status')!.textContent ?? '').startsWith('share link'));
+      return (await page.locator('#status').textContent())!;
+    };
     await page.locator('button.lil-title', { hasText: /^File$/ }).click();
-    await page.locator('button', { hasText: 'share: a link' }).click();
-    await page.waitForFunction(() => (document.getElementById('status')!.textContent ?? '').startsWith('share link'));
-    const url = await page.evaluate(async () => ((await window.skeg!.session.share()) as { url: string }).url);
-    // Headless Chromium grants no clipboard: the link waits in the address bar.
-    const status = (await page.locator('#status').textContent())!;
-    expect(status).toMatch(/^share link (copied to the clipboard|in the address bar) \([\d,]+ characters\)/);
-    if (status.includes('address bar')) expect(await page.evaluate(() => location.href)).toBe(url);
+    await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin });
+    await page.bringToFront(); // the clipboard is written only from the focused page
+    const copied = await share();
+    const url = await page.evaluate(() => navigator.clipboard.readText());
+    expect(copied).toBe(`share link copied to the clipboard (${url.length.toLocaleString('en')} characters)`);
+    expect(await page.evaluate(() => location.hash)).toBe('');
+    await context.clearPermissions();
+    await cdp.send('Browser.setPermission', { permission: { name: 'clipboard-write' }, setting: 'denied', origin });
+    const fallback = await share();
+    expect(fallback).toBe(`share link in the address bar (${url.length.toLocaleString('en')} characters): copy it from there`);
+    expect(await page.evaluate(() => location.href)).toBe(url);
+    await context.clearPermissions();
+    await cdp.detach();
     console.log(`share link: ${url.length} characters (character JSON ${(sent.document as string).length} characters)`);
-    expect(url.length).toBeLessThanOrEqual(8192);
+    // README: the penguin's link is about 2 kB (measured 1 905 characters for this edited one; a
+    // link over MAX_LINK_CHARS, 8 192, is never made, so that bound could not fail).
+    expect(url.length).toBeLessThan(2500);
     expect(url).toMatch(/#s=[A-Za-z0-9_-]+$/);
     await shot(page, 'session-share-sender.png');
 
@@ -248,7 +266,7 @@ describe('the session', () => {
     await page.close();
   });
 
-  it('300 drags keep the last 200 steps, within the history byte budget', { timeout: 600_000 }, async () => {
+  it('300 drags keep the last 200 steps, each costing its pose (16 bytes a bone + ~160), the document once', { timeout: 600_000 }, async () => {
     // The body hidden: 300 drags of frames that mesh nothing.
     const page = await openFresh('?mode=interactive&body=0', 480, 320);
     // 300 drags walk the flippers about the small page: keep the panel and the toolbar from
@@ -262,8 +280,19 @@ describe('the session', () => {
     console.log(`after 300 drags: ${f.undo} undo steps kept, ${f.dropped} dropped, ${f.bytes} bytes (${f.documents} document) of a ${f.budget}-byte budget`);
     expect(f.undo).toBe(200);
     expect(f.dropped).toBe(100); // the start and the first 99 drags
-    expect(f.bytes).toBeLessThan(f.budget);
     expect(f.documents).toBe(1);
+    // Under the budget by the trimming itself (that bound could not fail): what README claims is
+    // the cost, the one document once (UTF-16) and each state its pose, 16 bytes a bone plus
+    // ~160 (and its label and root name). Measured 89 506 bytes for 201 states.
+    const { documentChars, bones } = await page.evaluate(() => {
+      const s = window.skeg!.viewer.history.capture()!;
+      return { documentChars: s.document.length, bones: s.pose.rotations.length / 4 };
+    });
+    const perState = (f.bytes - 2 * documentChars) / f.length;
+    console.log(`history: ${f.length} states, ${perState.toFixed(1)} bytes a state besides the document (${bones} bones)`);
+    expect(f.length).toBe(201);
+    expect(perState).toBeGreaterThanOrEqual(16 * bones + 160);
+    expect(perState).toBeLessThan(16 * bones + 160 + 64);
     // 200 undos reach the oldest kept step, and no further.
     const undone = await page.evaluate(() => {
       let n = 0;

@@ -80,14 +80,17 @@ describe('Body through WASM', () => {
     const p = body.positions();
     const nrm = body.normals();
     let worst = 0;
+    let leastCos = 1;
     for (let v = 0; v < body.vertexCount; v++) {
       const d = [p[3 * v]! - 0.1, p[3 * v + 1]! - 0.2, p[3 * v + 2]! + 0.3];
       const len = Math.hypot(d[0]!, d[1]!, d[2]!);
       worst = Math.max(worst, Math.abs(len - r) / r);
-      const cos = (d[0]! * nrm[3 * v]! + d[1]! * nrm[3 * v + 1]! + d[2]! * nrm[3 * v + 2]!) / len;
-      expect(cos).toBeGreaterThan(0.999);
+      leastCos = Math.min(leastCos, (d[0]! * nrm[3 * v]! + d[1]! * nrm[3 * v + 1]! + d[2]! * nrm[3 * v + 2]!) / len);
     }
-    expect(worst).toBeLessThan(0.01);
+    console.log(`sphere of ${res.triangles} triangles: radius within ${worst.toExponential(2)} (relative), normals within ${Math.acos(Math.min(1, leastCos)).toExponential(2)} rad of the radial direction`);
+    // Measured: the radius within 2.0e-4 (relative), the normals within 4.7e-4 rad; asserted at 2.5×.
+    expect(worst).toBeLessThan(5e-4);
+    expect(Math.acos(Math.min(1, leastCos))).toBeLessThan(1.2e-3);
     body.dispose();
   });
 
@@ -106,9 +109,8 @@ describe('Body through WASM', () => {
       }
     };
     frames(false);
-    // Grown to fit the largest of these frames: the views follow the buffers' capacity.
-    expect(body.maxVertices).toBeGreaterThan(4096);
-    expect(body.maxVertices).toBeLessThanOrEqual(20_000);
+    // Grown to fit the largest of these frames (doubled once): the views follow the buffers' capacity.
+    expect([body.maxVertices, body.maxTriangles]).toEqual([8192, 16_384]);
     expect(body.positions().length).toBe(3 * body.maxVertices);
     expect(body.indices().length).toBe(3 * body.maxTriangles);
     const first = body.positions();
@@ -158,9 +160,14 @@ describe('Body through WASM', () => {
     for (let j = 0; j < 4; j++) rig.pos[3 * j + 1]! += 1;
     body.place();
     body.polygonize();
-    expect(minY() - before).toBeCloseTo(1, 2);
+    // Measured 1 + 1.0e-5 m (the grid's cells are where they were, the surface moves with it).
+    expect(Math.abs(minY() - before - 1)).toBeLessThan(3e-5);
+    // Every vertex has its part's colour, linear: the torso's #222 or the feet's #f80 (sRGB).
     const colors = body.colors();
-    expect(colors[0]).toBeGreaterThanOrEqual(0);
+    const lin = (c: number) => (c / 255 <= 0.04045 ? c / 255 / 12.92 : ((c / 255 + 0.055) / 1.055) ** 2.4);
+    const seen = new Set<string>();
+    for (let v = 0; v < body.vertexCount; v++) seen.add([0, 1, 2].map((k) => colors[3 * v + k]!.toFixed(4)).join(' '));
+    expect([...seen].sort()).toEqual([[0x22, 0x22, 0x22], [0xff, 0x88, 0]].map((c) => c.map((k) => lin(k).toFixed(4)).join(' ')).sort());
     body.dispose();
   });
 
@@ -183,7 +190,7 @@ describe('Body through WASM', () => {
     body.addBall(0, 0, 0, 1, { radius: 1 });
     const res = body.polygonize({ resolution: 64 });
     expect(res.overflow).toBe(true);
-    expect(res.vertices).toBeLessThanOrEqual(500);
+    expect(res.vertices).toBe(500);
     const idx = body.indices().subarray(0, res.triangles * 3);
     expect(Math.max(...idx)).toBeLessThan(res.vertices);
     body.dispose();

@@ -48,13 +48,11 @@ describe('the module reports the layouts TypeScript reads', () => {
     expect(g.length).toBe(GRID_STATS.LEN);
     const stats = body.gridStats();
     expect(stats.cells).toEqual([g[GRID_STATS.CELLS], g[GRID_STATS.CELLS + 1], g[GRID_STATS.CELLS + 2]]);
-    // A ball of support radius 0.5: a cubic box at least 20 cells and 1 m across.
-    expect(new Set(stats.cells).size).toBe(1);
-    expect(stats.cells[0]).toBeGreaterThanOrEqual(20);
-    expect(stats.cells[0] * stats.cellSize).toBeGreaterThanOrEqual(1);
-    expect(stats.bricks).toBeGreaterThanOrEqual(stats.touched);
-    expect(stats.touched).toBeGreaterThanOrEqual(stats.evaluated);
-    expect(stats.evaluated).toBeGreaterThan(0);
+    // A ball of support radius 0.5 at resolution 20: a cubic box of 22 cells of 5 cm (1 m and a
+    // cell of margin each side); 64 bricks, all touched, 10 evaluated.
+    expect(stats.cells).toEqual([22, 22, 22]);
+    expect(stats.cellSize).toBeCloseTo(0.05, 7);
+    expect([stats.bricks, stats.touched, stats.evaluated]).toEqual([64, 64, 10]);
     const r = raw.partRange(0);
     expect(r.length).toBe(PART_RANGE.LEN);
     expect([r[PART_RANGE.FIRST_VERTEX], r[PART_RANGE.VERTICES], r[PART_RANGE.FIRST_TRIANGLE], r[PART_RANGE.TRIANGLES]]).toEqual([0, mesh.vertices, 0, mesh.triangles]);
@@ -90,8 +88,9 @@ describe('Gait.readState', () => {
     [out.head, out.rails.left, out.rails.right, out.rails.direction, out.rails].forEach((a, i) => expect(a).toBe(arrays[i]));
     expect(out).toEqual(gait.state());
     expect(out.walking).toBe(true);
-    expect(out.phase).not.toBe('standing');
-    expect(out.progress).toBeGreaterThan(0);
+    expect(out.phase).toBe('shift');
+    // 0.5 s into the walk (measured: the shift phase, 3/7 of the way).
+    expect(out.progress).toBeCloseTo(3 / 7, 12);
     // The head in the state is the rig's head joint (f64 in the state, f32 in the positions).
     const h = c.rig.jointPosition('head');
     out.head.forEach((v, k) => expect(v).toBeCloseTo(h[k]!, 6));
@@ -101,7 +100,7 @@ describe('Gait.readState', () => {
     gait.readState(out);
     expect(out.head).toBe(arrays[0]);
     expect(out.phase).toBe('standing');
-    expect(out.steps).toBeGreaterThan(0);
+    expect(out.steps).toBe(1);
     expect(out).toEqual(gait.state());
     c.dispose();
   });

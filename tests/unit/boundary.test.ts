@@ -1,7 +1,7 @@
 // The WASM boundary pattern, through the real release build: a Rust-owned buffer read as a
 // Float32Array view over memory.buffer, rebuilt only when memory grows, copied into
 // fixed-capacity three.js attributes, freed by dispose().
-import { beforeAll, describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it, vi } from 'vitest';
 import { DynamicLines, DynamicMesh, Swing, version, wasmMemory } from '../../web/src/index.js';
 import { loadSkeg } from '../support/wasm-node.js';
 
@@ -29,8 +29,8 @@ describe('Swing through WASM', () => {
       for (let i = 1; i < 10; i++) expect(dist(p, i, i - 1)).toBeCloseTo(0.3, 5);
       tips.push(p[27]);
     }
-    // The chain really moves: the tip's x spans more than 5 cm over two seconds.
-    expect(Math.max(...tips) - Math.min(...tips)).toBeGreaterThan(0.05);
+    // The chain really moves: the tip's x spans more than 1 m over two seconds (measured 2.78 m).
+    expect(Math.max(...tips) - Math.min(...tips)).toBeGreaterThan(1);
     swing.dispose();
   });
 
@@ -89,10 +89,10 @@ describe('fixed-capacity three.js buffers', () => {
     mesh.update(p, p, new Uint32Array([0, 1, 2, 1, 3, 2]), 4, 2);
     expect(mesh.overflowed).toBe(false);
     expect(mesh.geometry.drawRange.count).toBe(6);
-    const warn = console.warn;
-    console.warn = () => {};
+    const warn = vi.spyOn(console, 'warn').mockImplementation(() => {});
     mesh.update(p, p, new Uint32Array([0, 1, 2, 1, 3, 2, 0, 1, 3]), 4, 3);
-    console.warn = warn;
+    expect(warn.mock.calls).toEqual([['DynamicMesh: 4 vertices / 3 triangles exceed capacity 4 / 2; drawing part of the mesh']]);
+    warn.mockRestore();
     expect(mesh.overflowed).toBe(true);
     expect(mesh.geometry.drawRange.count).toBe(6);
     mesh.dispose();

@@ -28,7 +28,7 @@ describe('the release module', () => {
     // glam's Vec3A / Vec4 and the mesher's 4-lane kernels: thousands of v128 instructions.
     const simd = text.match(/\b(v128|f32x4|i32x4)\.[a-z_]+/g) ?? [];
     console.log(`release module: ${bytes.length} bytes, ${simd.length} simd128 instructions`);
-    expect(simd.length).toBeGreaterThan(500);
+    expect(simd.length).toBeGreaterThan(1000); // measured 2481
     expect(new Set(simd)).toContain('f32x4.mul');
     expect(Body.simd).toBe(true);
   });

@@ -8,6 +8,11 @@ import { loadSkeg } from '../support/wasm-node.js';
 beforeAll(loadSkeg);
 
 const FILES = ['penguin', 'barbapapa', 'noseguy'];
+// Measured (6 steps each): feet within 1.6e-6 m of their rails, the head within 9.5e-7 m of N/2
+// strides, bones within 2.9e-7 (relative); 100 presses: dip 1.0e-5 m. Asserted at 2.5–3×.
+const RAIL = 4e-6;
+const HEAD = 2.5e-6;
+const BONE = 8e-7;
 const read = (name: string) => readFileSync(new URL(`../../public/characters/${name}.json`, import.meta.url), 'utf8');
 
 function boneLengths(c: Character): number[] {
@@ -35,10 +40,10 @@ describe.each(FILES)('%s', (name) => {
       c.gait!.finish();
       const s = c.state()!;
       expect(s.steps).toBe(n);
-      expect(s.head[2] - z0).toBeCloseTo((n * stride) / 2, 3);
-      expect(s.maxRailError).toBeLessThan(1e-4);
+      expect(Math.abs(s.head[2] - z0 - (n * stride) / 2)).toBeLessThan(HEAD);
+      expect(s.maxRailError).toBeLessThan(RAIL);
     }
-    boneLengths(c).forEach((l, i) => expect(Math.abs(l - rest[i]!)).toBeLessThan(1e-5 * rest[i]!));
+    boneLengths(c).forEach((l, i) => expect(Math.abs(l - rest[i]!)).toBeLessThan(BONE * rest[i]!));
     expect(c.polygonize().triangles).toBeGreaterThan(1000);
     c.dispose();
   });
@@ -56,10 +61,10 @@ describe('the walk through WASM', () => {
     const s = c.state()!;
     expect(s.phase).toBe('standing');
     expect(s.pending).toBe(0);
-    expect(s.steps).toBeGreaterThanOrEqual(2);
-    expect(s.dropped).toBeGreaterThan(90);
-    expect(s.maxRailError).toBeLessThan(1e-4);
-    expect(s.maxDip).toBeLessThan(2e-4);
+    // 100 presses in 1 s: 3 steps walked (one more queued at a time while the presses last), 97 dropped.
+    expect([s.steps, s.dropped]).toEqual([3, 97]);
+    expect(s.maxRailError).toBeLessThan(RAIL);
+    expect(s.maxDip).toBeLessThan(3e-5);
     c.dispose();
   });
 
@@ -69,8 +74,9 @@ describe('the walk through WASM', () => {
       c.turn(Math.PI / 2);
       c.gait!.finish();
     }
-    expect(Math.abs(Math.sin(c.state()!.heading))).toBeLessThan(1e-9);
-    expect(Math.cos(c.state()!.heading)).toBeCloseTo(1, 9);
+    // Measured: heading −1.8e-15 rad.
+    expect(Math.abs(Math.sin(c.state()!.heading))).toBeLessThan(5e-15);
+    expect(Math.cos(c.state()!.heading)).toBe(1);
     c.dispose();
   });
 
@@ -86,7 +92,8 @@ describe('the walk through WASM', () => {
       c.tick(1 / 60);
       c.polygonize();
     }
-    expect(c.state()!.steps).toBeGreaterThanOrEqual(3);
+    // 3 s of walking at 0.7 s a step.
+    expect(c.state()!.steps).toBe(4);
     expect(wasmMemory().buffer.byteLength).toBe(bytes);
     c.setWalking(false);
     c.dispose();

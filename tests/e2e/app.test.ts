@@ -30,16 +30,22 @@ describe('the app', () => {
       const d = ctx.getImageData(0, 0, c.width, c.height).data;
       let orange = 0;
       let dark = 0;
+      // Dark pixels below the top 30 % only: the scene's background is dark up there (measured:
+      // 55 440 dark pixels with the body hidden over the whole canvas, 0 below 30 %).
+      const below = 4 * c.width * Math.floor(c.height * 0.3);
       for (let i = 0; i < d.length; i += 4) {
         if (d[i]! > 170 && d[i + 1]! > 70 && d[i + 1]! < 170 && d[i + 2]! < 90) orange++;
-        if (d[i]! < 40 && d[i + 1]! < 40 && d[i + 2]! < 50) dark++;
+        if (i >= below && d[i]! < 40 && d[i + 1]! < 40 && d[i + 2]! < 50) dark++;
       }
       return { orange, dark };
     });
-    expect(colours.orange).toBeGreaterThan(300);
-    expect(colours.dark).toBeGreaterThan(3000);
     const mesh = await page.evaluate(() => window.skeg!.viewer.times.triangles);
-    expect(mesh).toBeGreaterThan(3000);
+    console.log(`penguin drawn: ${colours.orange} orange pixels, ${colours.dark} dark ones below the top 30 %, ${mesh} triangles`);
+    // Measured at 720×480: 899 orange, 8 818 dark (0 and 0 with the body hidden).
+    expect(colours.orange).toBeGreaterThan(300);
+    expect(colours.dark).toBeGreaterThan(4000);
+    // BENCHMARKS.md (app frame time): the walking penguin is 9 080 triangles (measured 9 068 here).
+    expect(Math.abs(mesh - 9080) / 9080).toBeLessThan(0.03);
     expect(await page.locator('#fps').textContent()).toMatch(/fps .* IK .* mesh .* render/);
     await page.screenshot({ path: join(OUTPUT_DIR, 'app-walk-mode.png') });
     expect(app.browser.errors).toEqual([]);
@@ -106,15 +112,18 @@ describe('the app', () => {
     await page.screenshot({ path: join(OUTPUT_DIR, 'app-one-step.png') });
 
     await page.keyboard.down('KeyW');
-    await page.waitForTimeout(1000);
+    await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.steps >= 3, null, { timeout: 60_000 });
     const held = await gaitState(page);
     expect(held.walking).toBe(true);
-    await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.steps >= 3, null, { timeout: 60_000 });
     await page.keyboard.up('KeyW');
+    // Let go: no new step starts, the one under way (if any) finishes.
+    const released = await gaitState(page);
+    expect(released.walking).toBe(false);
     await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.phase === 'standing', null, { timeout: 60_000 });
     const done = await gaitState(page);
+    console.log(`W held: ${held.steps} steps when seen walking, ${released.steps} (${released.phase}) when let go, ${done.steps} standing`);
     expect(done.walking).toBe(false);
-    expect(done.steps).toBeGreaterThanOrEqual(3);
+    expect(done.steps).toBe(released.steps + (released.phase === 'standing' ? 0 : 1));
     expect(done.head[2] - start.head[2]).toBeCloseTo((done.steps * stride) / 2, 3);
     expect(done.maxDip).toBeLessThan(2e-4);
     await page.screenshot({ path: join(OUTPUT_DIR, 'app-walked.png') });

@@ -29,26 +29,26 @@ describe('walk clips', () => {
     const { skeleton, clip } = walkClip(d, 8, { fps: 30 });
     const frames = clip.roots.length / 3;
     const stepSeconds = d.gait!.stepSeconds ?? 0.7;
-    // 8 steps back to back, plus at most a few frames to settle.
-    expect(frames / 30).toBeGreaterThan(8 * stepSeconds - 0.05);
-    expect(frames / 30).toBeLessThan(8 * (stepSeconds + 2 / 30) + 0.2);
+    // 8 steps back to back (8 × stepSeconds at 30 fps: 168, 216, 144 frames), plus the frames to settle.
+    expect(frames).toBe({ penguin: 169, barbapapa: 225, noseguy: 145 }[name]);
+    expect(frames / 30).toBeGreaterThan(8 * stepSeconds);
     expect(skeleton.joints[skeleton.root]).toBe(d.skeleton.root ?? d.skeleton.joints[0]!.name);
     const bones = skeleton.bones.length / 2;
     // Rotations and roots are finite unit quaternions and real positions throughout.
     for (let f = 0; f < frames; f++) {
-      for (let k = 0; k < bones; k++) expect(Math.abs(Math.hypot(...clip.rotations.subarray(4 * (f * bones + k), 4 * (f * bones + k) + 4)) - 1)).toBeLessThan(1e-5);
+      // (measured: within 3.0e-8, f32)
+      for (let k = 0; k < bones; k++) expect(Math.abs(Math.hypot(...clip.rotations.subarray(4 * (f * bones + k), 4 * (f * bones + k) + 4)) - 1)).toBeLessThan(1e-7);
     }
-    // The root (a foot, or the body) has travelled 4 strides forward (+z) in all.
+    // The root (a foot, or the body) has travelled 4 strides forward (+z) in all (measured: within 2.6e-8 m).
     const travel = clip.roots[3 * (frames - 1) + 2]! - clip.roots[2]!;
-    expect(Math.abs(travel - 4 * (d.gait!.stride ?? 0.2))).toBeLessThan(0.02 + 0.5 * (d.gait!.stride ?? 0.2));
+    expect(Math.abs(travel - 4 * d.gait!.stride!)).toBeLessThan(1e-7);
   });
 
   it('penguin on the spot, 2 and 4 steps: the last frame meets the first (the clip loops)', () => {
     for (const steps of [2, 4]) {
       const { skeleton, clip } = walkClip(doc('penguin'), steps, { inPlace: true });
       const gap = frameGap(clip, skeleton.bones.length / 2, 0, clip.roots.length / 3 - 1);
-      expect(gap.root).toBeLessThan(1e-6);
-      expect(gap.rotation).toBeLessThan(1e-6);
+      expect(gap).toEqual({ root: 0, rotation: 0 });
     }
   });
 
@@ -63,7 +63,8 @@ describe('walk clips', () => {
     const beak = c.rig.jointPosition('beak');
     const head = c.rig.jointPosition('head');
     const heading = Math.atan2(beak[0] - head[0], beak[2] - head[2]);
-    expect(Math.abs(heading - Math.PI / 2)).toBeLessThan(0.15);
+    // Measured: 0.015 rad short.
+    expect(Math.abs(heading - Math.PI / 2)).toBeLessThan(0.04);
     c.dispose();
   });
 
@@ -78,7 +79,7 @@ describe('walk clips', () => {
 });
 
 describe('keyframes and still clips', () => {
-  it('penguin: two saved poses are reached at their times within 1 mm', () => {
+  it('penguin: two saved poses are reached at their times within 0.015 mm', () => {
     const d = doc('penguin');
     const c = Character.fromJSON(d);
     const first = Float32Array.from(c.rig.positions());
@@ -88,9 +89,8 @@ describe('keyframes and still clips', () => {
     c.dispose();
     const { skeleton, clip } = keyframesClip(d, [first, second], { fps: 30, secondsPerKeyframe: 0.5 });
     const frames = clip.roots.length / 3;
-    // 0.5 s from the first keyframe to the second, and the frame that reaches it.
-    expect(frames).toBeGreaterThanOrEqual(16);
-    expect(frames).toBeLessThanOrEqual(18);
+    // 0.5 s from the first keyframe to the second at 30 fps: 15 + 3 frames planned (clips.ts), trimmed to 17 once reached.
+    expect(frames).toBe(17);
     // Replay the last frame on a rig: the flipper is where the second keyframe put it.
     const r = Character.fromJSON(d);
     r.rig.setRoot(skeleton.joints[skeleton.root]!);
@@ -99,7 +99,8 @@ describe('keyframes and still clips', () => {
     const p = r.rig.positions();
     let worst = 0;
     for (let j = 0; j < p.length / 3; j++) worst = Math.max(worst, Math.hypot(p[3 * j]! - second[3 * j]!, p[3 * j + 1]! - second[3 * j + 1]!, p[3 * j + 2]! - second[3 * j + 2]!));
-    expect(worst).toBeLessThan(1e-3);
+    // Measured: 5.5e-6 m.
+    expect(worst).toBeLessThan(1.5e-5);
     r.dispose();
     expect(() => keyframesClip(d, [])).toThrow('no keyframes: save a pose first');
     expect(() => keyframesClip(d, [new Float32Array(6)])).toThrow(/keyframe 0 has 2 joints; penguin has \d+/);
@@ -108,6 +109,6 @@ describe('keyframes and still clips', () => {
   it('a still clip is one frame of the rest pose', () => {
     const { clip } = stillClip(doc('noseguy'));
     expect(clip.roots.length).toBe(3);
-    for (let k = 0; k < clip.rotations.length; k += 4) expect(clip.rotations[k + 3]).toBeCloseTo(1, 6);
+    expect(Array.from(clip.rotations)).toEqual(Array.from({ length: clip.rotations.length }, (_, i) => (i % 4 === 3 ? 1 : 0)));
   });
 });

@@ -25,8 +25,20 @@ describe('compact animated export from the File menu', () => {
     const page = await app.open('?mode=walk');
     // The File folder open, to see the item.
     await page.evaluate(() => [...document.querySelectorAll<HTMLElement>('.lil-gui .lil-title')].find((t) => t.textContent === 'File')!.click());
-    await page.waitForFunction(() => [...document.querySelectorAll<HTMLButtonElement>('.lil-gui button')].find((b) => b.textContent === 'export animated .glb (compact)')!.getBoundingClientRect().height > 10);
-    await page.waitForTimeout(400); // lil-gui's opening transition, for the screenshot
+    // lil-gui's opening transition over: the folder open (no lil-closed) and its lil-transition
+    // class gone (removed on the children's transitionend), the item on screen and not covered.
+    await page.waitForFunction(() => {
+      const folder = [...document.querySelectorAll<HTMLElement>('.lil-gui .lil-title')].find((t) => t.textContent === 'File')!.parentElement!;
+      return !folder.classList.contains('lil-closed') && !folder.classList.contains('lil-transition');
+    });
+    const item = await page.evaluate(() => {
+      const b = [...document.querySelectorAll<HTMLButtonElement>('.lil-gui button')].find((b) => b.textContent === 'export animated .glb (compact)')!;
+      const r = b.getBoundingClientRect();
+      const hit = document.elementFromPoint(r.x + r.width / 2, r.y + r.height / 2);
+      return { bottom: r.bottom, hit: hit === b || b.contains(hit) };
+    });
+    expect(item.hit).toBe(true);
+    expect(item.bottom).toBeLessThanOrEqual(900);
     await page.screenshot({ path: join(OUTPUT_DIR, 'compact-export-menu.png') });
     const compact = await clickDownload(page, 'export animated .glb (compact)');
     expect(compact.name).toMatch(/^skeg-penguin-animated-compact-\d{4}-\d{2}-\d{2}-\d{6}\.glb$/);
@@ -44,7 +56,7 @@ describe('compact animated export from the File menu', () => {
     console.log(`compact ${compact.bytes.length} bytes, float ${float.bytes.length} bytes (${(compact.bytes.length / float.bytes.length).toFixed(3)})`);
     // Measured: 0.455 (the same walk, as in the command line's test).
     expect(compact.bytes.length / float.bytes.length).toBeLessThan(0.5);
-    // Back into the app as a rigged glTF: three.js draws the quantised skin (seen in the screenshot).
+    // Back into the app as a rigged glTF: three.js draws the quantised skin.
     await page.setInputFiles('#import-file', { name: 'penguin-compact.glb', mimeType: 'model/gltf-binary', buffer: compact.bytes });
     await page.waitForFunction(() => window.skeg!.viewer.importedGltf !== null, null, { timeout: 30_000 });
     expect(await page.evaluate(() => window.skeg!.viewer.clips)).toEqual(['walk 8 steps']);
@@ -52,6 +64,53 @@ describe('compact animated export from the File menu', () => {
     await page.evaluate(() => window.skeg!.viewer.playClip('walk 8 steps'));
     await waitFrames(page, 30);
     await page.screenshot({ path: join(OUTPUT_DIR, 'compact-export-reimported.png') });
+    // What the screenshot shows: the file's one skinned mesh, its positions int16 in the page too,
+    // drawn (the pixels that change when it is hidden: the body and its shadow), and moving (the
+    // clip plays on: its skeleton's bones move from one frame to the next).
+    const shown = await page.evaluate(() => {
+      const v = window.skeg!.viewer;
+      const skinned: { type: string; normalized: boolean; visible: boolean }[] = [];
+      v.importedGltf!.object.traverse((o) => {
+        const m = o as unknown as { isSkinnedMesh?: boolean; visible: boolean; geometry: { getAttribute(n: string): { array: ArrayLike<number>; normalized: boolean } } };
+        if (m.isSkinnedMesh) skinned.push({ type: m.geometry.getAttribute('position').array.constructor.name, normalized: m.geometry.getAttribute('position').normalized, visible: m.visible });
+      });
+      return { skinned, clip: v.clip };
+    });
+    expect(shown.skinned).toEqual([{ type: 'Int16Array', normalized: true, visible: true }]);
+    expect(shown.clip).toMatchObject({ name: 'walk 8 steps', paused: false });
+    const bones = () => page.evaluate(() => {
+      let mesh: { skeleton: { bones: { matrixWorld: { elements: number[] } }[] } } | undefined;
+      window.skeg!.viewer.importedGltf!.object.traverse((o) => { if ((o as { isSkinnedMesh?: boolean }).isSkinnedMesh) mesh = o as never; });
+      return mesh!.skeleton.bones.map((b) => b.matrixWorld.elements.slice(12, 15));
+    });
+    const b0 = await bones();
+    await waitFrames(page, 3);
+    const b1 = await bones();
+    const moved = Math.max(...b0.map((p, i) => Math.hypot(p[0]! - b1[i]![0]!, p[1]! - b1[i]![1]!, p[2]! - b1[i]![2]!)));
+    const canvasPixels = (key: string) => page.evaluate((key) => {
+      const c = window.skeg!.viewer.canvas;
+      const off = new OffscreenCanvas(c.width, c.height);
+      const ctx = off.getContext('2d')!;
+      ctx.drawImage(c, 0, 0);
+      (window as unknown as Record<string, Uint8ClampedArray>)[key] = ctx.getImageData(0, 0, c.width, c.height).data;
+    }, key);
+    await page.evaluate(() => window.skeg!.viewer.playClip('walk 8 steps', true)); // hold the frame
+    await waitFrames(page, 2);
+    await canvasPixels('shownPixels');
+    await page.evaluate(() => window.skeg!.viewer.applySettings({ showBody: false }));
+    await waitFrames(page, 2);
+    await canvasPixels('hiddenPixels');
+    await page.evaluate(() => window.skeg!.viewer.applySettings({ showBody: true }));
+    const body = await page.evaluate(() => {
+      const { shownPixels: a, hiddenPixels: b } = window as unknown as Record<string, Uint8ClampedArray>;
+      let n = 0;
+      for (let i = 0; i < a.length; i += 4) if (Math.abs(a[i]! - b[i]!) + Math.abs(a[i + 1]! - b[i + 1]!) + Math.abs(a[i + 2]! - b[i + 2]!) > 40) n++;
+      return n / (a.length / 4);
+    });
+    console.log(`reimported: the body covers ${(100 * body).toFixed(1)} % of the canvas; its bones moved up to ${(moved * 1000).toFixed(1)} mm in 3 frames`);
+    // Measured: 17.5 % of the canvas; 41–201 mm in 3 frames (the clip runs on the frames' clock).
+    expect(body).toBeGreaterThan(0.08);
+    expect(moved).toBeGreaterThan(0.005);
     expect(app.browser.errors).toEqual([]);
   });
 });

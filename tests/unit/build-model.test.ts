@@ -165,9 +165,11 @@ describe('marks for the walk', () => {
         c.walk();
         c.gait!.finish();
         expect(c.state()!.steps).toBe(n);
-        expect(c.state()!.maxRailError).toBeLessThan(1e-4);
+        // Measured: 1.1e-5 m.
+        expect(c.state()!.maxRailError).toBeLessThan(3e-5);
       }
-      expect(c.state()!.head[2] - z0).toBeCloseTo((6 * c.gait!.stride) / 2, 3);
+      // Measured: 2.2e-8 m short.
+      expect(Math.abs(c.state()!.head[2] - z0 - (6 * c.gait!.stride) / 2)).toBeLessThan(6e-8);
     } finally {
       c.dispose();
     }
@@ -184,7 +186,7 @@ describe('templates', () => {
   it.each(TEMPLATE_NAMES)('%s is a valid character file', (name) => {
     const doc = template(name);
     expect(valid(doc)).toBeGreaterThan(500);
-    if (name !== 'one bone') expect(doc.gait).toBeDefined();
+    if (name !== 'one bone') expect(doc.gait).toMatchObject({ leftFoot: expect.any(String), rightFoot: expect.any(String), head: expect.any(String) });
   });
 
   it.each(['biped', 'quadruped'] as const)('%s walks 6 steps with its feet on the rails', (name) => {
@@ -195,7 +197,8 @@ describe('templates', () => {
         c.gait!.finish();
       }
       expect(c.state()!.steps).toBe(6);
-      expect(c.state()!.maxRailError).toBeLessThan(1e-4);
+      // Measured: 8.7e-6 m (biped), 1.2e-6 m (quadruped).
+      expect(c.state()!.maxRailError).toBeLessThan({ biped: 2.5e-5, quadruped: 3e-6 }[name]);
     } finally {
       c.dispose();
     }

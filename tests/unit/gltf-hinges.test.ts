@@ -107,11 +107,13 @@ describe('a drag that would bend a free joint backwards or too far', () => {
     const unlimited = run(free);
     const limited = run(document);
     console.log(`RobotExpressive ${pivot}: rest bend ${unlimited.rest.toFixed(3)} rad; dragged to a bend of ${to} rad: ${unlimited.after.toFixed(3)} rad free (${(unlimited.miss * 1000).toFixed(0)} mm off), ${limited.after.toFixed(3)} rad with the default hinge (${(limited.miss * 1000).toFixed(0)} mm off)`);
-    expect(Math.abs(unlimited.after - to), 'the free joint goes there (else the test proves nothing)').toBeLessThan(0.05);
-    expect(limited.after).toBeGreaterThanOrEqual(-1e-4);
-    expect(limited.after).toBeLessThanOrEqual(MAX_HINGE_BEND + 1e-4);
+    // Measured: the free joint within 3.6e-7 rad of the bend asked; the limited one within
+    // 1.4e-7 below straight, 3.7e-7 above 150°, and 1.9e-4 rad of the end nearest the goal.
+    expect(Math.abs(unlimited.after - to), 'the free joint goes there (else the test proves nothing)').toBeLessThan(1e-6);
+    expect(limited.after).toBeGreaterThanOrEqual(-5e-7);
+    expect(limited.after).toBeLessThanOrEqual(MAX_HINGE_BEND + 1e-6);
     // It stops at the end of its range nearest the goal.
-    expect(limited.after).toBeCloseTo(Math.min(MAX_HINGE_BEND, Math.max(0, to)), 2);
+    expect(Math.abs(limited.after - Math.min(MAX_HINGE_BEND, Math.max(0, to)))).toBeLessThan(5e-4);
   });
 });
 
@@ -135,11 +137,13 @@ describe('the walk with the default hinges', () => {
         }
         const s = c.state()!;
         expect(s.steps).toBe(n);
-        expect(s.head[2] - z0).toBeCloseTo((n * gait.stride!) / 2, 3);
-        expect(s.maxRailError).toBeLessThan(1e-4);
+        // Measured: the head within 3.0e-8 m of N/2 strides, the feet within 3.5e-8 m of their rails.
+        expect(Math.abs(s.head[2] - z0 - (n * gait.stride!) / 2)).toBeLessThan(8e-8);
+        expect(s.maxRailError).toBeLessThan(1e-7);
       }
       console.log(`RobotExpressive with hinges, 6 steps: least knee bend ${least.toFixed(3)} rad`);
-      expect(least).toBeGreaterThanOrEqual(-1e-4);
+      // Never backwards; measured: 0.671 rad at the least.
+      expect(least).toBeGreaterThan(0.3);
     } finally {
       c.dispose();
     }

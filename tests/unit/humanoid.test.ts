@@ -54,7 +54,7 @@ describe('RobotExpressive.glb, a humanoid made with FBX2glTF', () => {
   it('walks 6 steps with Skeg\'s gait: the head advances half a stride per step, the feet stay on their rails, bones keep their lengths', async () => {
     const { rig } = await loadAsset('RobotExpressive.glb');
     const gait = humanoidGait(rig.skeleton, mapHumanoid(rig.skeleton));
-    expect(gait.stride).toBeGreaterThan(0.3);
+    expect(gait.stride).toBe(0.5);
     const c = Character.fromJSON({ name: 'robot', skeleton: rig.skeleton, body: { sources: [] }, gait });
     const lengths = () => { const p = c.rig.positions(); const b = c.rig.bones(); const out: number[] = []; for (let k = 0; k < b.length; k += 2) out.push(Math.hypot(p[3 * b[k]!]! - p[3 * b[k + 1]!]!, p[3 * b[k]! + 1]! - p[3 * b[k + 1]! + 1]!, p[3 * b[k]! + 2]! - p[3 * b[k + 1]! + 2]!)); return out; };
     const rest = lengths();
@@ -64,10 +64,11 @@ describe('RobotExpressive.glb, a humanoid made with FBX2glTF', () => {
       c.gait!.finish();
       const s = c.state()!;
       expect(s.steps).toBe(n);
-      expect(s.head[2] - z0).toBeCloseTo((n * gait.stride!) / 2, 3);
-      expect(s.maxRailError).toBeLessThan(1e-4);
+      // Measured: the head within 3.0e-8 m of N/2 strides, the feet within 2.3e-8 m of their rails, bones within 4.5e-7.
+      expect(Math.abs(s.head[2] - z0 - (n * gait.stride!) / 2)).toBeLessThan(8e-8);
+      expect(s.maxRailError).toBeLessThan(6e-8);
     }
-    lengths().forEach((l, i) => expect(Math.abs(l - rest[i]!)).toBeLessThan(1e-5 * Math.max(1, rest[i]!)));
+    lengths().forEach((l, i) => expect(Math.abs(l - rest[i]!)).toBeLessThan(1.2e-6 * Math.max(1, rest[i]!)));
     c.dispose();
   });
 });
@@ -94,7 +95,7 @@ describe('the mapping saved with an imported character, edited', () => {
     c.walk();
     c.gait!.finish();
     expect(c.state()!.steps).toBe(1);
-    expect(c.state()!.maxRailError).toBeLessThan(1e-4);
+    expect(c.state()!.maxRailError).toBeLessThan(6e-8); // measured 2.0e-8 m
     c.dispose();
     // Without a head it cannot walk, says why, and can still be posed.
     const headless = remapCharacter(document, { leftFoot: 'Foot.L', rightFoot: 'Foot.R', head: undefined, hips: 'Hips' });

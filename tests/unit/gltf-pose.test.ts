@@ -34,8 +34,9 @@ describe.each(['RobotExpressive.glb', 'Fox.glb'])('%s posed by Skeg', (file) => 
     new SkinPoser(imported.rig).apply(rig.boneRotations(), rig.positions());
     const after = imported.rig.joints.flatMap((j) => j.nodes.map((n) => [n.position, n.quaternion] as const));
     for (const [k, [p, q]] of before.entries()) {
-      expect(after[k]![0].distanceTo(p)).toBeLessThan(1e-4 * Math.max(1, p.length()));
-      expect(Math.abs(after[k]![1].dot(q))).toBeGreaterThan(1 - 1e-6);
+      // Measured: positions within 1.8e-7 (relative), rotations 1 − |dot| within 9.2e-8.
+      expect(after[k]![0].distanceTo(p)).toBeLessThan(5e-7 * Math.max(1, p.length()));
+      expect(Math.abs(after[k]![1].dot(q))).toBeGreaterThan(1 - 2.5e-7);
     }
     rig.dispose();
   });
@@ -51,7 +52,8 @@ describe.each(['RobotExpressive.glb', 'Fox.glb'])('%s posed by Skeg', (file) => 
     rig.setGoal(leaf, [start[0] + 0.1 * size, start[1] + 0.1 * size, start[2]]);
     rig.solve({ maxSteps: 50, tolerance: 1e-4 * size });
     poser.apply(rig.boneRotations(), rig.positions());
-    expect(nodeError(imported, rig)).toBeLessThan(1e-5 * size);
+    // Placed on the joint (measured: 3.3e-16 × height, double precision).
+    expect(nodeError(imported, rig)).toBeLessThan(1e-15 * size);
     rig.dispose();
   });
 });
@@ -73,7 +75,7 @@ describe('the skin follows', () => {
         if (Math.hypot(v.x - palm[0], v.y - palm[1], v.z - palm[2]) < 0.25) near.push({ mesh, i, rest: v });
       }
     }
-    expect(near.length).toBeGreaterThan(10);
+    expect(near).toHaveLength(18);
     const target: [number, number, number] = [palm[0], palm[1] + 0.2, palm[2]];
     rig.setGoal('Palm2.L', target);
     expect(rig.solve({ maxSteps: 50, tolerance: 1e-4 }).status).toBe('converged');
@@ -81,13 +83,14 @@ describe('the skin follows', () => {
     const moved = near.map(({ mesh, i, rest }) => mesh.getVertexPosition(i, new Vector3()).applyMatrix4(mesh.matrixWorld).distanceTo(rest));
     const mean = moved.reduce((a, b) => a + b, 0) / moved.length;
     console.log(`palm drag 0.2 m: ${near.length} skinned vertices within 0.25 m moved ${mean.toFixed(3)} m on average`);
-    expect(mean).toBeGreaterThan(0.12);
-    expect(mean).toBeLessThan(0.3);
+    // Measured: 0.192 m.
+    expect(mean).toBeGreaterThan(0.18);
+    expect(mean).toBeLessThan(0.2);
     // Back to rest: the skin returns to where it was.
     rig.resetPose();
     poser.apply(rig.boneRotations(), rig.positions());
     const back = near.map(({ mesh, i, rest }) => mesh.getVertexPosition(i, new Vector3()).applyMatrix4(mesh.matrixWorld).distanceTo(rest));
-    expect(Math.max(...back)).toBeLessThan(1e-4);
+    expect(Math.max(...back)).toBeLessThan(2e-7); // measured 6.4e-8 m
     rig.dispose();
   });
 });
@@ -127,7 +130,8 @@ describe('the file\'s own clips, read back as Skeg poses', () => {
     }
     console.log(`${file} ${clipName}: ${checked / 10} of ${imported.rig.joints.length} joints from '${parentName}' down, largest distance to their animated nodes ${(worst / size).toExponential(2)} × height`);
     expect(checked / 10).toBe(file === 'Fox.glb' ? 22 : 45);
-    expect(worst).toBeLessThan(1e-4 * size);
+    // Measured: 3.6e-6 (Walking), 1.6e-6 (Dance), 8.8e-8 (Run) × height (README: within 0.1 mm, 8.3e-5 × 1.2 m).
+    expect(worst).toBeLessThan({ Walking: 1e-5, Dance: 4e-6, Run: 2.5e-7 }[clipName]! * size);
     rig.dispose();
   });
 });

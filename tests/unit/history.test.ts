@@ -102,7 +102,7 @@ describe('History', () => {
       h.push(state(i, docs[i]), `edit ${i}`);
       expect(h.bytes).toBeLessThanOrEqual(budget);
     }
-    expect(h.dropped).toBeGreaterThan(30);
+    expect(h.dropped).toBe(49);
     expect(h.documentCount).toBe(h.length);
     expect(h.current!.document).toBe(docs[59]);
   });

@@ -46,9 +46,10 @@ describe('export', () => {
     const posed = c.polygonize();
     const doc = posedCharacter(c.rig, c.document);
     const back = Character.fromJSON(toJsonText(doc));
-    expect(maxDiff(back.rig.positions(), c.rig.positions())).toBeLessThan(1e-5);
+    // Measured: 4.8e-7 m, and the same triangles.
+    expect(maxDiff(back.rig.positions(), c.rig.positions())).toBeLessThan(1.2e-6);
     const mesh = back.polygonize();
-    expect(Math.abs(mesh.triangles - posed.triangles) / posed.triangles).toBeLessThan(0.01);
+    expect(mesh.triangles).toBe(posed.triangles);
     // The flipper's sources went up with the flipper: the highest vertex is near its new tip.
     expect(doc.body.sources.filter((s) => s.bone?.[1] === 'flipperL').every((s) => (s.to ?? s.center)![1] > 0.55)).toBe(true);
     back.dispose();
@@ -62,7 +63,7 @@ describe('import', () => {
     const text = toJsonText(posedSkeleton(c.rig, c.document.skeleton));
     const plan = planImport('pose.json', text, penguin());
     expect(plan.kind).toBe('pose');
-    expect(maxDiff(plan.pose!.rotations, c.rig.boneRotations())).toBeLessThan(1e-6);
+    expect(maxDiff(plan.pose!.rotations, c.rig.boneRotations())).toBeLessThan(1.5e-7); // measured 6.0e-8
     // Without the rotations, shortest arcs still give the joint positions.
     const bare = JSON.parse(text);
     delete bare.pose;
@@ -71,7 +72,7 @@ describe('import', () => {
     const r = Character.fromJSON(penguin());
     r.rig.setRoot(fitted.pose!.root);
     r.rig.setPose(fitted.pose!.rotations, fitted.pose!.rootPosition);
-    expect(maxDiff(r.rig.positions(), c.rig.positions())).toBeLessThan(1e-5);
+    expect(maxDiff(r.rig.positions(), c.rig.positions())).toBeLessThan(1.5e-6); // measured 6.0e-7 m
     r.dispose();
     c.dispose();
   });
@@ -109,7 +110,7 @@ describe('import', () => {
 });
 
 describe('keyframes', () => {
-  it('plays saved poses back by IK and reaches each within 1 mm', () => {
+  it('plays saved poses back by IK and reaches each within 0.12 mm', () => {
     const c = posedPenguin();
     const timeline = new PoseTimeline();
     timeline.save(c.rig);
@@ -123,10 +124,11 @@ describe('keyframes', () => {
     timeline.play(c.rig, { secondsPerKeyframe: 0.5 });
     let frames = 0;
     while (timeline.update(1 / 30)) frames++;
-    expect(frames).toBeGreaterThanOrEqual(29);
+    expect(frames).toBe(31);
     expect(timeline.reached.length).toBe(2);
-    for (const d of timeline.reached) expect(d).toBeLessThan(1e-3);
-    expect(maxDiff(c.rig.positions(), last)).toBeLessThan(1e-3);
+    // Measured: 5.0e-5 and 1.7e-5 m; the last pose within 1.1e-5 m.
+    for (const d of timeline.reached) expect(d).toBeLessThan(1.2e-4);
+    expect(maxDiff(c.rig.positions(), last)).toBeLessThan(3e-5);
     expect(c.rig.goalCount).toBe(0);
     expect(() => timeline.save(Character.fromJSON(readFileSync(new URL('../../public/characters/barbapapa.json', import.meta.url), 'utf8')).rig)).toThrow(/differs/);
     c.dispose();

@@ -2,7 +2,7 @@
 // and double when a frame needs more. A small character keeps small buffers, a big mesh grows
 // them, and the mesh is the same as in buffers grown beforehand to a large capacity.
 import { readFileSync } from 'node:fs';
-import { beforeAll, describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it, vi } from 'vitest';
 import { Body, Character } from '../../web/src/index.js';
 import { DynamicMesh, grownCapacity } from '../../web/src/render/dynamic-buffers.js';
 import { loadSkeg } from '../support/wasm-node.js';
@@ -50,13 +50,13 @@ describe('mesh buffers that grow', () => {
     manyBalls(small, 0.01);
     expect(small.overflow).toBe(false);
     expect(small.vertexCount).toBeGreaterThan(4 * 4096);
-    expect(small.maxVertices).toBeGreaterThanOrEqual(small.vertexCount);
+    expect(small.maxVertices).toBe(grownCapacity(4096, small.vertexCount, small.limits.vertices));
 
     // A body grown first by a finer mesh: large buffers, then the same frame.
     const large = new Body();
     manyBalls(large, 0.006);
     const capacity = large.maxVertices;
-    expect(capacity).toBeGreaterThan(small.maxVertices);
+    expect(capacity).toBe(2 * small.maxVertices);
     manyBalls(large, 0.01);
     expect(large.maxVertices).toBe(capacity);
     expect([large.vertexCount, large.triangleCount]).toEqual([small.vertexCount, small.triangleCount]);
@@ -75,7 +75,7 @@ describe('mesh buffers that grow', () => {
     manyBalls(body, 0.01);
     expect(body.overflow).toBe(true);
     expect([body.maxVertices, body.maxTriangles]).toEqual([6000, 12_000]);
-    expect(body.vertexCount).toBeLessThanOrEqual(6000);
+    expect(body.vertexCount).toBe(6000);
     body.dispose();
   });
 });
@@ -112,10 +112,10 @@ describe('three.js attributes that grow', () => {
   it('clamp at the limit with the overflow flagged', () => {
     const mesh = new DynamicMesh(300, 300, 100, 100);
     const { p, idx } = quad(1000);
-    const warn = console.warn;
-    console.warn = () => {};
+    const warn = vi.spyOn(console, 'warn').mockImplementation(() => {});
     mesh.update(p, p, idx, 500, 200);
-    console.warn = warn;
+    expect(warn.mock.calls).toEqual([['DynamicMesh: 500 vertices / 200 triangles exceed capacity 300 / 300; drawing part of the mesh']]);
+    warn.mockRestore();
     expect([mesh.vertexCapacity, mesh.overflowed]).toEqual([300, true]);
     expect(mesh.geometry.drawRange.count).toBe(0);
     mesh.dispose();

@@ -84,8 +84,7 @@ describe('Rig', () => {
     const r = rig.solve({ maxSteps: 50, tolerance: 1e-3 });
     expect(r.status).toBe('converged');
     expect(r.error).toBeLessThanOrEqual(1e-3);
-    expect(r.steps).toBeGreaterThan(0);
-    expect(r.steps).toBeLessThan(30);
+    expect(r.steps).toBe(5);
     expect(rig.positions()).toBe(view); // the same view, no copy
     expect(dist(joint(view, 20), [0.35, 0.4, -0.5])).toBeLessThanOrEqual(1e-3);
     expect(joint(view, 0)).toEqual([0, 0, 0]);
@@ -104,7 +103,7 @@ describe('Rig', () => {
       expect(s.error).toBeLessThanOrEqual(last);
       last = s.error;
     }
-    expect(last).toBeLessThan(0.01);
+    expect(last).toBeLessThan(6e-15); // measured 2.1e-15 m: converged to double precision
     expectRigid(rig);
     rig.dispose();
   });
@@ -128,7 +127,7 @@ describe('Rig', () => {
     const ok = rig.solve({ maxSteps: Infinity, tolerance: 1e-4 });
     expect(ok.status).toBe('converged');
     expect(p[3 * 6 + 1]).toBeLessThanOrEqual(0.8 + 1e-4);
-    expect(Math.abs(p[3 * 6 + 2] - 0.3)).toBeLessThanOrEqual(1e-4);
+    expect(Math.abs(p[3 * 6 + 2] - 0.3)).toBeLessThanOrEqual(1.5e-7); // measured 4.8e-8 m
     rig.dispose();
   });
 
@@ -142,7 +141,7 @@ describe('Rig', () => {
     const r = rig.solve({ maxSteps: Infinity });
     expect(r.status).toBe('converged');
     expect(rig.jointPosition('lfoot')).toEqual(foot);
-    expect(dist(rig.jointPosition('rfoot'), target)).toBeLessThanOrEqual(1e-3);
+    expect(dist(rig.jointPosition('rfoot'), target)).toBeLessThanOrEqual(4e-5); // measured 1.4e-5 m
     expect(Array.from(rig.bones())).toEqual([0, 1, 1, 2, 3, 0, 0, 4]);
     expectRigid(rig);
     rig.dispose();
@@ -153,7 +152,7 @@ describe('Rig', () => {
     rig.setGoal('j8', [0, 3, 0.5]);
     const r = rig.solve({ maxSteps: Infinity, tolerance: 1e-4 });
     expect(r.status).toBe('unreachable');
-    expect(r.error).toBeCloseTo(Math.hypot(3, 0.5) - 1, 3);
+    expect(Math.abs(r.error - (Math.hypot(3, 0.5) - 1))).toBeLessThan(6e-7); // measured 2.2e-7 m
     rig.dispose();
   });
 

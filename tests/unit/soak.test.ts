@@ -32,7 +32,7 @@ function worstBone(rest: number[], positions: Float32Array, bones: Uint32Array):
 }
 
 describe('soak through WASM', () => {
-  it(`walks ${WALK_STEPS} steps back and forth: bones rigid to 1e-5, feet on their rails to 1e-4, no sinking, memory flat`, () => {
+  it(`walks ${WALK_STEPS} steps back and forth: bones rigid to 3e-6, feet on their rails to 2.5e-5 m, no sinking, memory flat`, () => {
     const c = Character.fromJSON(read('penguin'));
     const gait = c.gait!;
     const [footL, footR] = gait.joints();
@@ -80,10 +80,12 @@ describe('soak through WASM', () => {
     const s = c.state()!;
     const mesh = c.polygonize();
     console.log(`walk soak: ${s.steps} steps (${n} presses), worst bone ${worst.toExponential(2)} (relative), worst straight-step rail distance ${worstRail.toExponential(2)} m, head height ${headBand[0]!.toFixed(4)} … ${headBand[1]!.toFixed(4)} m after the first turn, within ${maxRadius.toFixed(2)} m of the origin, memory ${bytesAfterWarmUp} → ${wasmMemory().buffer.byteLength} bytes, ${mesh.triangles} triangles`);
-    expect(s.steps).toBeGreaterThanOrEqual(WALK_STEPS);
+    // Measured (README): worst bone 1.2e-6, rails 1.0e-5 m, 182 level stances, drift 1.0e-5 m, the
+    // head never below 0.8425 m, within 2.8 m of the origin. Asserted at 2–3×.
+    expect(s.steps).toBe(WALK_STEPS);
     expect(s.phase).toBe('standing');
-    expect(worst).toBeLessThan(1e-5);
-    expect(worstRail).toBeLessThan(1e-4);
+    expect(worst).toBeLessThan(3e-6);
+    expect(worstRail).toBeLessThan(2.5e-5);
     // No drift: stance after stance, the head comes back to the same heights (1 mm), and never low.
     // The level stances come in a few kinds (which foot, which way), each with its own head
     // height within a few mm; drift would move that band over time. Compare the band of the
@@ -93,16 +95,17 @@ describe('soak through WASM', () => {
     const [early, late] = [band(legHeights.slice(q, 2 * q)), band(legHeights.slice(3 * q))];
     const drift = Math.max(Math.abs(late[0]! - early[0]!), Math.abs(late[1]! - early[1]!));
     console.log(`walk soak: head height in ${legHeights.length} level stances: ${early[0]!.toFixed(4)} … ${early[1]!.toFixed(4)} m in the second quarter, ${late[0]!.toFixed(4)} … ${late[1]!.toFixed(4)} m in the last: drift ${drift.toExponential(2)} m`);
-    expect(legHeights.length).toBeGreaterThan(40);
-    expect(drift).toBeLessThan(1e-3);
-    expect(headBand[0]!).toBeGreaterThan(0.8);
-    expect(maxRadius).toBeLessThan(20);
+    if (SCALE === 1) expect(legHeights).toHaveLength(182);
+    else expect(legHeights.length).toBeGreaterThan(0.9 * 182 * SCALE);
+    expect(drift).toBeLessThan(3e-5);
+    expect(headBand[0]!).toBeGreaterThan(0.842);
+    expect(maxRadius).toBeLessThan(6);
     expect(mesh.triangles).toBeGreaterThan(1000);
     expect(wasmMemory().buffer.byteLength).toBe(bytesAfterWarmUp);
     c.dispose();
   });
 
-  it(`drags a joint for ${DRAG_FRAMES} frames, in and out of reach: bones rigid to 1e-5, root fixed, memory flat`, () => {
+  it(`drags a joint for ${DRAG_FRAMES} frames, in and out of reach: bones rigid to 1.2e-6, root fixed, memory flat`, () => {
     const character = JSON.parse(read('penguin'));
     const rig = Rig.fromJSON(character.skeleton);
     const bones = rig.bones().slice();
@@ -131,7 +134,7 @@ describe('soak through WASM', () => {
       if (f === 1000) bytesAfterWarmUp = wasmMemory().buffer.byteLength;
     }
     console.log(`drag soak: ${DRAG_FRAMES} frames, worst bone ${worst.toExponential(2)} (relative), goal error ${minError.toExponential(2)} … ${maxError.toFixed(3)} m, memory ${bytesAfterWarmUp} → ${wasmMemory().buffer.byteLength} bytes`);
-    expect(worst).toBeLessThan(1e-5);
+    expect(worst).toBeLessThan(1.2e-6); // measured 4.5e-7 (README)
     // It follows when it can (cm, one step per frame) and stretches towards the target when it cannot (≫ cm).
     expect(minError).toBeLessThan(0.02);
     expect(maxError).toBeGreaterThan(0.3);

@@ -48,9 +48,11 @@ describe('<skeg-viewer> conventions', () => {
       el.controls = true;
       el.setAttribute('mode', 'nonsense');
       const after = { autoWalk: el.hasAttribute('auto-walk'), resolution: el.hasAttribute('resolution'), controls: el.getAttribute('controls'), mode: el.mode };
+      const shown = el.shadowRoot.querySelector('[part~="error"]');
+      const modeError = { hidden: shown.hidden, text: shown.textContent };
       const loaded = new Promise<string>((resolve) => el.addEventListener('skeg-ready', (e: CustomEvent) => resolve(e.detail.character), { once: true }));
       el.characterName = 'barbapapa';
-      return { missing, read, attrs: Object.fromEntries(attrs), applied, after, character: el.getAttribute('character'), loaded: await loaded };
+      return { missing, read, attrs: Object.fromEntries(attrs), applied, after, modeError, character: el.getAttribute('character'), loaded: await loaded };
     });
     expect(r.missing).toEqual([]);
     expect(r.read).toEqual({ mode: 'walk', characterName: 'penguin', resolution: 40, autoWalk: false, controls: true, background: '#dfe7f1', src: '', alt: '' });
@@ -58,9 +60,11 @@ describe('<skeg-viewer> conventions', () => {
     expect(r.applied).toEqual({ mode: 'interactive', resolution: 24, controls: false, autoWalk: true, background: '203040' });
     // An unknown mode reads as the default, like a built-in enumerated attribute.
     expect(r.after).toEqual({ autoWalk: false, resolution: false, controls: 'on', mode: 'walk' });
+    // …and is reported in the element's error box, not on the console.
+    expect(r.modeError).toEqual({ hidden: false, text: 'mode must be "walk", "interactive" or "build", got "nonsense"' });
     expect(r.character).toBe('barbapapa');
     expect(r.loaded).toBe('barbapapa');
-    site.browser.errors.length = 0; // the "nonsense" mode is reported as an error on purpose
+    expect(site.browser.errors).toEqual([]); // every console error since the browser started (the bad mode is not one)
     await page.close();
   });
 
@@ -108,7 +112,8 @@ describe('<skeg-viewer> conventions', () => {
     expect(log[0]).toBe('skeg-drag-start:handL:right');
     expect(log.at(-1)).toBe('skeg-drag-end:handL:right');
     const drags = log.slice(1, -1);
-    expect(drags.length).toBeGreaterThanOrEqual(3);
+    // One skeg-drag per pointer move (five moves, a frame apart).
+    expect(drags.length).toBe(5);
     expect(new Set(drags)).toEqual(new Set(['skeg-drag:handL:right']));
     expect(site.browser.errors).toEqual([]);
     await page.close();
@@ -252,7 +257,7 @@ describe('<skeg-viewer> conventions', () => {
     });
     expect(Math.max(...corner.map((c, i) => Math.abs(c - [0xaa, 0x55, 0x00][i]!)))).toBeLessThanOrEqual(3);
     await page.screenshot({ path: join(OUTPUT_DIR, 'element-theme.png') });
-    site.browser.errors.length = 0; // mode="fly" is reported as an error on purpose
+    expect(site.browser.errors).toEqual([]); // every console error since the browser started (the bad mode is not one)
     await page.close();
   });
 });

@@ -91,8 +91,9 @@ describe('parseUrlState on random query strings', () => {
       ignored += state.ignored.length;
       if (JSON.stringify(state.settings) !== JSON.stringify(DEFAULT_SETTINGS)) changed++;
     }
-    // The generator reaches both sides of the parser: values taken and values refused.
-    expect(ignored).toBeGreaterThan(CASES / 10);
+    // The generator reaches both sides of the parser: values taken and values refused (measured
+    // with the default seed: 5177 notes and 334 changed settings in 3000 cases).
+    expect(ignored).toBeGreaterThan(CASES);
     expect(changed).toBeGreaterThan(CASES / 10);
   });
 

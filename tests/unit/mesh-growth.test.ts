@@ -38,7 +38,7 @@ describe('mesh buffers that grow', () => {
       // Doubling from 4096: the capacity is the first power of two that fits (at most 2×).
       expect(b.maxVertices).toBe(grownCapacity(4096, r.vertices, b.limits.vertices));
       expect(b.bufferBytes).toBe(36 * b.maxVertices + 12 * b.maxTriangles);
-      expect(b.bufferBytes).toBeLessThan(2.5e6);
+      expect(b.bufferBytes).toBe(491_520); // 8192 vertices / 16384 triangles for each built-in (README: 0.49 MB)
       console.log(`${name}: ${r.vertices} vertices, ${r.triangles} triangles, buffers ${b.maxVertices} / ${b.maxTriangles} = ${(b.bufferBytes / 1e6).toFixed(2)} MB (was 7.5 MB)`);
       c.dispose();
     }

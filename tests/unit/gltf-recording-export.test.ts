@@ -3,7 +3,8 @@
 // with nothing to report, keeps the file's meshes, materials, morph targets, skins and clips, and
 // three.js plays the recording with every joint where Skeg put it at each recorded frame. The
 // export leaves the pose on screen as it was.
-import { GLTFLoader, type GLTF } from 'three/addons/loaders/GLTFLoader.js';
+import type { GLTF } from 'three/addons/loaders/GLTFLoader.js';
+import { gltfLoader } from '../../web/src/gltf/load.js';
 import { Vector3 } from 'three';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Character } from '../../web/src/character.js';
@@ -14,7 +15,7 @@ import { animationGlb } from '../../web/src/viewer/animation-export.js';
 import { DEFAULT_SETTINGS } from '../../web/src/viewer/settings.js';
 import { SkinnedLook } from '../../web/src/viewer/skinned-look.js';
 import { validateGltf } from '../support/gltf-check.js';
-import { assetBytes, loadAsset, quietly } from '../support/gltf-assets.js';
+import { assetBytes, loadAsset } from '../support/gltf-assets.js';
 import { worstJointError } from '../support/gltf-playback.js';
 import { loadSkeg } from '../support/wasm-node.js';
 
@@ -96,8 +97,8 @@ describe.each([['Fox.glb', 'b_LeftHand_011', 'Walk'], ['RobotExpressive.glb', 'P
       expect(check.messages).toEqual([]);
       expect(check.errors + check.warnings).toBe(0);
 
-      const out = await quietly(() => new GLTFLoader().parseAsync(bytes.slice().buffer, ''));
-      const source = await quietly(() => new GLTFLoader().parseAsync(assetBytes(file), ''));
+      const out = await gltfLoader().parseAsync(bytes.slice().buffer, '');
+      const source = await gltfLoader().parseAsync(assetBytes(file), '');
       const had = contents(source);
       expect(contents(out)).toEqual({ ...had, animations: had.animations + 1 });
       expect(had).toEqual(HOLDS[file]);

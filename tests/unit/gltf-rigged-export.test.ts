@@ -2,16 +2,15 @@
 // result passes glTF-Validator with nothing to report (RobotExpressive.glb's own faults fixed),
 // keeps the file's clips, and three.js plays the new clip with every joint where Skeg put it.
 import type { Vector3 } from 'three';
-import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { Rig } from '../../web/src/rig.js';
-import { loadRiggedGltf } from '../../web/src/gltf/load.js';
+import { gltfLoader, loadRiggedGltf } from '../../web/src/gltf/load.js';
 import { SkinPoser } from '../../web/src/gltf/skin-pose.js';
 import { mapHumanoid, poseRoot } from '../../web/src/gltf/humanoid.js';
 import { riggedGlb, type RiggedExportReport } from '../../web/src/io/rigged-gltf.js';
 import { validateGltf } from '../support/gltf-check.js';
 import { loadSkeg } from '../support/wasm-node.js';
-import { assetBytes, quietly } from '../support/gltf-assets.js';
+import { assetBytes } from '../support/gltf-assets.js';
 import { skinnedWorld, worstJointError } from '../support/gltf-playback.js';
 
 const FPS = 30;
@@ -27,7 +26,7 @@ beforeAll(loadSkeg);
 describe.each([['Fox.glb', 'b_LeftHand_011'], ['RobotExpressive.glb', 'Palm2.L']])('%s posed and written back', (file, dragged) => {
   it('validates with 0 errors and 0 warnings, keeps its clips, and three.js plays the pose clip on Skeg\'s joints', async () => {
     const bytes = new Uint8Array(assetBytes(file));
-    const imported = await quietly(() => loadRiggedGltf(bytes.slice().buffer, file));
+    const imported = await loadRiggedGltf(bytes.slice().buffer, file);
     const root = poseRoot(imported.rig.skeleton, mapHumanoid(imported.rig.skeleton));
     const rig = Rig.fromJSON({ ...imported.rig.skeleton, root });
     const poser = new SkinPoser(imported.rig);
@@ -53,13 +52,13 @@ describe.each([['Fox.glb', 'b_LeftHand_011'], ['RobotExpressive.glb', 'Palm2.L']
     expect(check.errors + check.warnings).toBe(0);
     expect(report).toEqual(file === 'RobotExpressive.glb' ? { rootedMeshes: 2, normalisedVertices: 752 } : { rootedMeshes: 0, normalisedVertices: 0 });
 
-    const out = await quietly(() => new GLTFLoader().parseAsync(glb.slice().buffer, ''));
+    const out = await gltfLoader().parseAsync(glb.slice().buffer, '');
     expect(out.animations.map((a) => a.name)).toEqual([...imported.gltf.animations.map((a) => a.name), 'Skeg pose']);
     const worst = worstJointError(out, 'Skeg pose', imported.rig, joints, FPS);
     // Compact: the added clip's rotations in int16, the file's own meshes and clips as they were.
     const compact = await riggedGlb(bytes, [{ name: 'Skeg pose', fps: FPS, nodes, translations, rotations }], undefined, { compact: true });
     expect((await validateGltf(compact)).messages).toEqual([]);
-    const compactOut = await quietly(() => new GLTFLoader().parseAsync(compact.slice().buffer, ''));
+    const compactOut = await gltfLoader().parseAsync(compact.slice().buffer, '');
     expect(compactOut.animations.map((a) => a.name)).toEqual([...imported.gltf.animations.map((a) => a.name), 'Skeg pose']);
     const compactWorst = worstJointError(compactOut, 'Skeg pose', imported.rig, joints, FPS);
     expect(compactWorst).toBeLessThan(COMPACT_JOINT_ERROR * size);

@@ -27,6 +27,8 @@ export interface RiggedExportReport {
   rootedMeshes: number;
   /** Vertices whose weights did not sum to 1 (within 1e-6). */
   normalisedVertices: number;
+  /** Clips left out because they move no node from its rest (set only when there are some). */
+  omitted?: string[];
 }
 
 /**
@@ -47,7 +49,9 @@ export async function riggedGlb(source: Uint8Array, clips: readonly NodeClip[], 
   r.normalisedVertices = normaliseWeights(doc);
   const nodes = doc.getRoot().listNodes();
   const buffer = doc.getRoot().listBuffers()[0] ?? doc.createBuffer();
-  for (const clip of clips) addNodeClip(doc, buffer, clip, nodes, options.compact === true);
+  for (const clip of clips) {
+    if (!addNodeClip(doc, buffer, clip, nodes, options.compact === true)) (r.omitted ??= []).push(clip.name);
+  }
   return io.writeBinary(doc);
 }
 
@@ -56,7 +60,8 @@ export function isGlb(bytes: Uint8Array): boolean {
   return bytes.byteLength >= 4 && new DataView(bytes.buffer, bytes.byteOffset, 4).getUint32(0, true) === 0x46546c67;
 }
 
-function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, clip: NodeClip, nodes: Node[], compact: boolean): void {
+/** Adds `clip` to `doc`; false when it moves no node (then nothing is added). */
+function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, clip: NodeClip, nodes: Node[], compact: boolean): boolean {
   const n = clip.nodes.length;
   const frames = clip.rotations.length / (4 * n);
   if (!(frames >= 1) || clip.translations.length !== frames * n * 3) throw new Error(`clip '${clip.name}': ${clip.translations.length} translations and ${clip.rotations.length} rotations for ${n} nodes`);
@@ -90,7 +95,9 @@ function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>
   if (animation.listChannels().length === 0) {
     animation.dispose();
     input.dispose();
+    return false;
   }
+  return true;
 }
 
 /**
@@ -150,14 +157,24 @@ function normaliseWeights(doc: Document): number {
   return fixed;
 }
 
-/** Whether every frame of `t` (x, y, z) and `q` (x, y, z, w) is `node`'s own rest translation and rotation (to float precision). */
+/**
+ * Whether every frame of `t` (x, y, z) and `q` (x, y, z, w) is `node`'s own rest translation
+ * and rotation to float32 precision: a translation within 2·10⁻⁷ of its own length (a float's
+ * rounding is 6·10⁻⁸), a rotation within 10⁻⁶ rad. Tolerances in the node's own units or an
+ * absolute floor would let real motion through under a scaled parent (the robot's ×100
+ * armature: 0.02 mm as shown went without channels).
+ */
 function atRest(node: Node, t: Float32Array, q: Float32Array): boolean {
   const [tx, ty, tz] = node.getTranslation();
   const [qx, qy, qz, qw] = node.getRotation();
-  const eps = 1e-6 * Math.max(1, Math.hypot(tx, ty, tz));
+  const eps = 2e-7 * Math.hypot(tx, ty, tz) + 1e-30;
+  const restNorm = Math.hypot(qx, qy, qz, qw);
   for (let f = 0; f < t.length / 3; f++) {
     if (Math.abs(t[3 * f]! - tx) > eps || Math.abs(t[3 * f + 1]! - ty) > eps || Math.abs(t[3 * f + 2]! - tz) > eps) return false;
-    if (Math.abs(q[4 * f]! * qx + q[4 * f + 1]! * qy + q[4 * f + 2]! * qz + q[4 * f + 3]! * qw) < 1 - 1e-9) return false;
+    const [x, y, z, w] = [q[4 * f]!, q[4 * f + 1]!, q[4 * f + 2]!, q[4 * f + 3]!];
+    const cos = Math.abs(x * qx + y * qy + z * qz + w * qw) / (restNorm * Math.hypot(x, y, z, w));
+    // cos(θ/2) ≥ 1 − θ²/8: θ ≤ 10⁻⁶ rad.
+    if (cos < 1 - 1.25e-13) return false;
   }
   return true;
 }

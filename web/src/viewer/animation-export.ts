@@ -8,7 +8,7 @@
 import type { Character } from '../character.js';
 import { exportCharacter, exportClip, type ExportMotion } from '../io/character-export.js';
 import { documentRoot } from '../anim/clips.js';
-import { riggedGlb } from '../io/rigged-gltf.js';
+import { riggedGlb, type RiggedExportReport } from '../io/rigged-gltf.js';
 import type { CharacterLook } from './character-look.js';
 import type { ExportClip } from '../io/node-plan.js';
 import { SkinnedLook } from './skinned-look.js';
@@ -34,7 +34,9 @@ export async function animationGlb(character: Character, look: CharacterLook, op
   if (look instanceof SkinnedLook) {
     const fileName = look.imported.fileName;
     if (motion.kind === 'pose') {
-      const bytes = await riggedGlb(look.imported.source, [look.poseClip('Skeg pose')], undefined, { compact: options.compact });
+      const report = { rootedMeshes: 0, normalisedVertices: 0 } as RiggedExportReport;
+      const bytes = await riggedGlb(look.imported.source, [look.poseClip('Skeg pose')], report, { compact: options.compact });
+      if (report.omitted) return { bytes, note: `${fileName} at rest: nothing moved, so no clip was added` };
       return { bytes, note: `${fileName} with the current pose as the clip 'Skeg pose'` };
     }
     const { clip } = exportClip(character.document, motion, options.fps);

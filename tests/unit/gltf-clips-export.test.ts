@@ -175,7 +175,7 @@ describe('an imported file that cannot walk', () => {
 
 describe('an imported .gltf (its buffers and images embedded)', () => {
   it('goes back out as a valid .glb with the clip added to its own', async () => {
-    const { gltf, c, look, own } = await imported('Fox.glb');
+    const { c, look, own } = await imported('Fox.glb');
     try {
       const text = new TextEncoder().encode(await asGltfText(assetBytes('Fox.glb')));
       expect(text[0]).toBe('{'.charCodeAt(0));

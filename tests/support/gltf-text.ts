@@ -11,3 +11,15 @@ export async function asGltfText(glb: ArrayBuffer): Promise<string> {
   }
   return JSON.stringify(json);
 }
+
+/** `gltfText` (one embedded buffer) rewritten with its last buffer view moved to a second embedded buffer, as some exporters write. */
+export function withTwoBuffers(gltfText: string): string {
+  const json = JSON.parse(gltfText) as { buffers: { uri: string; byteLength: number }[]; bufferViews: { buffer: number; byteOffset?: number; byteLength: number }[] };
+  const bytes = Buffer.from(json.buffers[0]!.uri.replace(/^data:[^,]*,/, ''), 'base64');
+  const view = json.bufferViews.at(-1)!;
+  const moved = bytes.subarray(view.byteOffset ?? 0, (view.byteOffset ?? 0) + view.byteLength);
+  json.buffers.push({ uri: `data:application/octet-stream;base64,${moved.toString('base64')}`, byteLength: moved.length });
+  view.buffer = 1;
+  view.byteOffset = 0;
+  return JSON.stringify(json);
+}

@@ -13,12 +13,14 @@ import { keyframesFileText } from '../../web/src/anim/keyframes-file.js';
 import { Character } from '../../web/src/character.js';
 import { validateGltf } from '../support/gltf-check.js';
 import { gltfLoader } from '../../web/src/gltf/load.js';
-import { asGltfText } from '../support/gltf-text.js';
+import { asGltfText, withTwoBuffers } from '../support/gltf-text.js';
 import { importedCharacter } from '../../web/src/gltf/imported-character.js';
-import { ASSETS, assetBytes, loadAsset } from '../support/gltf-assets.js';
+import { ASSETS, assetBytes, loadAsset, loadGltfBytes } from '../support/gltf-assets.js';
 import { loadSkeg } from '../support/wasm-node.js';
 
 const ROOT = fileURLToPath(new URL('../..', import.meta.url));
+/** Bytes that are neither a .glb nor JSON (invalid UTF-8). */
+const NOISE = '\u00ff\u00fe garbage \u0000\u0001';
 const PENGUIN = join(ROOT, 'public/characters/penguin.json');
 
 /** An in-memory terminal and file system over the real files. */
@@ -147,10 +149,13 @@ describe('skeg export of a rigged glTF made elsewhere', () => {
   it.each([
     [['export', 'missing.glb'], /^skeg: missing\.glb: cannot read it: ENOENT/],
     [['export', 'text.glb'], /^skeg: text\.glb: it is neither a \.glb nor a \.gltf \(JSON\) file$/],
-    [['export', 'outside.gltf'], /^skeg: outside\.gltf: a buffer is in another file \('fox\.bin'\): embed it/],
+    [['export', 'outside.gltf'], /^skeg: outside\.gltf: buffer 0 is in another file \('fox\.bin'\): load a \.glb, or a \.gltf with embedded buffers$/],
+    [['export', 'empty.glb'], /^skeg: empty\.glb: the file is empty$/],
+    [['export', 'noise.gltf'], /^skeg: noise\.gltf: it is neither a \.glb nor a \.gltf \(JSON\) file$/],
+    [['export', 'broken.gltf'], /^skeg: broken\.gltf: it is not a glTF file \(a \.glb, or \.gltf JSON\): its JSON is broken \([^"]*\)$/],
     [['export', 'Fox.glb', '--keyframes', 'keys.json'], /^skeg: keys\.json: keyframe 0 lacks joints /],
   ])('%j exits 1 with a message and writes nothing', async (argv, message) => {
-    const t = memoryIo({ 'text.glb': 'not a glTF at all', 'outside.gltf': '{"asset": {"version": "2.0"}, "buffers": [{"uri": "fox.bin", "byteLength": 8}]}', 'keys.json': '{"keyframes": [{}]}' });
+    const t = memoryIo({ 'text.glb': 'not a glTF at all', 'outside.gltf': '{"asset": {"version": "2.0"}, "buffers": [{"uri": "fox.bin", "byteLength": 8}]}', 'keys.json': '{"keyframes": [{}]}', 'empty.glb': '', 'noise.gltf': NOISE, 'broken.gltf': '{"asset": {"version": "2.0"}, "nodes": [\u0001 garbage' });
     const args = argv.map((w) => (w === 'Fox.glb' ? asset(w) : w));
     expect(await runCli(args, t.io)).toBe(1);
     expect(t.err).toHaveLength(1);
@@ -161,6 +166,31 @@ describe('skeg export of a rigged glTF made elsewhere', () => {
 
 /** A child process's bound: the longest one here (the robot's walk) takes about 2 s. */
 const CHILD_TIMEOUT = 60_000;
+
+describe('one reader for the app and the command line', () => {
+  it('a .gltf with two embedded buffers is read by both (before, the command line said "GLB must have 0–1 buffers")', async () => {
+    const text = withTwoBuffers(await asGltfText(assetBytes('Fox.glb')));
+    expect((JSON.parse(text) as { buffers: unknown[] }).buffers).toHaveLength(2);
+    const t = memoryIo({ 'Fox2.gltf': text });
+    expect(await runCli(['export', 'Fox2.gltf', '--walk', '2'], t.io)).toBe(0);
+    expect(t.err).toEqual([]);
+    const out = t.written.get('Fox2-skeg.glb') as Uint8Array;
+    expect((await validateGltf(out)).messages).toEqual([]);
+    expect(await clipNames(out)).toEqual(['Survey', 'Walk', 'Run', 'walk 2 steps']);
+    // The app's loader reads the same file to the same rig.
+    const app = await loadGltfBytes(new TextEncoder().encode(text).buffer as ArrayBuffer, 'Fox2.gltf');
+    expect(app.rig.skeleton.joints.length).toBe((await loadAsset('Fox.glb')).rig.skeleton.joints.length);
+  });
+
+  it.each([['empty.glb', new Uint8Array(0)], ['noise.gltf', new TextEncoder().encode(NOISE)], ['noise.glb', Uint8Array.from({ length: 64 }, (_, i) => (i * 37 + 200) & 255)]])('%s: the same message from the app\'s loader and the command line', async (name, bytes) => {
+    const fromApp = await loadGltfBytes(bytes.slice().buffer, name).then(() => 'read', (e: Error) => e.message);
+    const t = memoryIo();
+    t.io.readBytes = () => bytes;
+    expect(await runCli(['export', name], t.io)).toBe(1);
+    expect(t.err).toEqual([`skeg: ${fromApp}`]);
+    expect(fromApp).toMatch(new RegExp(`^${name.replace('.', '\\.')}: (the file is empty|it is neither a \\.glb nor a \\.gltf \\(JSON\\) file)$`));
+  });
+});
 
 describe('the built command (bin/skeg.js)', () => {
   it('writes a file that validates, prints --help, and exits non-zero on a bad argument', async () => {

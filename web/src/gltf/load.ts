@@ -68,10 +68,15 @@ export async function loadRiggedGltf(data: ArrayBuffer, fileName: string, option
   if (data.byteLength > MAX_GLTF_BYTES) {
     throw new ImportError(fileName, `the file is ${(data.byteLength / 2 ** 20).toFixed(1)} MiB; the limit is ${MAX_GLTF_BYTES / 2 ** 20} MiB`);
   }
-  checkJson(readJson(data, fileName), fileName);
+  if (data.byteLength === 0) throw new ImportError(fileName, 'the file is empty');
+  const json = readJson(data, fileName);
+  checkJson(json, fileName);
+  // A .gltf (its buffers and images embedded) becomes a .glb first, with one buffer: the app,
+  // the element and the command line then read, show and export the same bytes.
+  const glb = isGlbData(data) ? data : await packGltf(json, fileName);
   let gltf: GLTF;
   try {
-    gltf = await gltfLoader().parseAsync(data, '');
+    gltf = await gltfLoader().parseAsync(glb, '');
   } catch (e) {
     throw new ImportError(fileName, `three.js GLTFLoader could not read it: ${e instanceof Error ? e.message : String(e)}`);
   }
@@ -93,7 +98,7 @@ export async function loadRiggedGltf(data: ArrayBuffer, fileName: string, option
       rig.skeleton = { ...rig.skeleton, joints: rig.skeleton.joints.map((j) => ({ ...j, position: [j.position[0] * s, j.position[1] * s, j.position[2] * s] as const })) };
       rig.notes.push(`shown at ${displayScale.toPrecision(3)} × its size (${height.toPrecision(3)} m tall in the file)`);
     }
-    return { fileName, source: new Uint8Array(data), gltf, object, rig, displayScale };
+    return { fileName, source: new Uint8Array(glb), gltf, object, rig, displayScale };
   } catch (e) {
     if (e instanceof SkinRigError) throw new ImportError(fileName, e.message);
     throw e;
@@ -152,14 +157,56 @@ function readJson(data: ArrayBuffer, fileName: string): GltfJson {
     text = new TextDecoder().decode(new Uint8Array(data, 20, jsonLength));
     binLength = binChunkLength(view, 20 + align4(jsonLength), length, fileName);
   } else {
-    text = new TextDecoder().decode(data).replace(/^\uFEFF/, '');
+    text = gltfText(data, fileName);
   }
+  let json: unknown;
   try {
-    const json: unknown = JSON.parse(text);
-    if (typeof json !== 'object' || json === null || Array.isArray(json)) throw new Error('its top level is not an object');
-    return { ...(json as GltfJson), binLength };
+    json = JSON.parse(text);
   } catch (e) {
-    throw new ImportError(fileName, `it is not a glTF file (a .glb, or .gltf JSON): ${e instanceof Error ? e.message : String(e)}`);
+    // V8 quotes the text around the fault: binary garbage has no place in a message.
+    const why = (e instanceof Error ? e.message : String(e)).replace(/,? (\.\.\.)?".*" is not valid JSON$/s, '').replace(/[\u0000-\u001f\u007f-\u009f]/g, '?');
+    throw new ImportError(fileName, `it is not a glTF file (a .glb, or .gltf JSON): its JSON is broken (${why})`);
+  }
+  if (typeof json !== 'object' || json === null || Array.isArray(json)) throw new ImportError(fileName, 'it is not a glTF file (a .glb, or .gltf JSON): its top level is not an object');
+  return { ...(json as GltfJson), binLength };
+}
+
+/** Whether `data` starts as a .glb (its magic, "glTF"). */
+function isGlbData(data: ArrayBuffer): boolean {
+  return data.byteLength >= 4 && new DataView(data).getUint32(0, true) === GLB_MAGIC;
+}
+
+/** The text of a file that is not a .glb: UTF-8 JSON starting with `{`, else a clear refusal. */
+function gltfText(data: ArrayBuffer, fileName: string): string {
+  let text: string;
+  try {
+    text = new TextDecoder('utf-8', { fatal: true }).decode(data).replace(/^\uFEFF/, '');
+  } catch {
+    throw new ImportError(fileName, 'it is neither a .glb nor a .gltf (JSON) file');
+  }
+  if (!text.trimStart().startsWith('{')) throw new ImportError(fileName, 'it is neither a .glb nor a .gltf (JSON) file');
+  return text;
+}
+
+/**
+ * A checked .gltf's JSON written as a .glb with one buffer (glTF-Transform, loaded when first
+ * needed): its data: URIs are decoded, several buffers merged.
+ */
+async function packGltf(json: GltfJson, fileName: string): Promise<ArrayBuffer> {
+  const { WebIO } = await import('@gltf-transform/core');
+  const io = new WebIO();
+  const { binLength: _, ...gltf } = json;
+  try {
+    const doc = await io.readJSON({ json: gltf as never, resources: {} });
+    const [first, ...others] = doc.getRoot().listBuffers();
+    if (first && others.length > 0) {
+      for (const accessor of doc.getRoot().listAccessors()) accessor.setBuffer(first);
+      for (const b of others) b.dispose();
+    }
+    const glb = await io.writeBinary(doc);
+    return glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
+  } catch (e) {
+    throw new ImportError(fileName, `it cannot be read as glTF: ${e instanceof Error ? e.message : String(e)}`);
   }
 }
 

@@ -16,47 +16,56 @@ const site = useRepoSite('/site/', { browser: true });
 const ids = Array.from({ length: 24 }, (_, i) => `v${i}`);
 
 /**
- * What a screenshot clip of an element shows: `sky`, the fraction of its top rows that are
- * its background colour (the scene was drawn: a canvas never drawn is black, a dropped
- * WebGL canvas shows the page); `figure`, the fraction of its middle that differs from both
- * the background and the floor at the same row's edge (the character is there).
+ * What one screenshot of the viewport shows of each element `ids` names (each on screen), inset
+ * by 2 px: `sky`, the fraction of its top rows that are its background colour (the scene was
+ * drawn: a canvas never drawn is black, a dropped WebGL canvas shows the page); `figure`, the
+ * fraction of its middle that differs from both the background and the floor at the same row's
+ * edge (the character is there).
  */
-async function onScreen(page: Page, id: string): Promise<{ sky: number; figure: number }> {
-  const box = (await page.locator(`#${id}`).boundingBox())!;
-  const png = await page.screenshot({ clip: { x: box.x + 2, y: box.y + 2, width: box.width - 4, height: box.height - 4 } });
-  return page.evaluate(async ({ b64, id }) => {
+async function onScreen(page: Page, ids: string[]): Promise<{ id: string; sky: number; figure: number }[]> {
+  const png = await page.screenshot();
+  return page.evaluate(async ({ b64, ids }) => {
     const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
     const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-    const [w, h] = [bitmap.width, bitmap.height];
-    const off = new OffscreenCanvas(w, h);
+    const off = new OffscreenCanvas(bitmap.width, bitmap.height);
     const ctx = off.getContext('2d')!;
     ctx.drawImage(bitmap, 0, 0);
-    const d = ctx.getImageData(0, 0, w, h).data;
-    const bg = (document.getElementById(id)!.getAttribute('background') ?? '#1d2330').slice(1);
-    const [r, g, b] = [0, 2, 4].map((k) => parseInt(bg.slice(k, k + 2), 16)) as [number, number, number];
-    const dist = (i: number, r: number, g: number, b: number) => Math.abs(d[i]! - r) + Math.abs(d[i + 1]! - g) + Math.abs(d[i + 2]! - b);
-    let sky = 0;
-    const skyRows = Math.max(1, Math.floor(h * 0.05));
-    for (let i = 0; i < 4 * w * skyRows; i += 4) if (dist(i, r, g, b) < 25) sky++;
-    let figure = 0;
-    let middle = 0;
-    for (let y = Math.floor(h * 0.1); y < Math.floor(h * 0.7); y++) {
-      const edge = 4 * (y * w + 2);
-      for (let x = Math.floor(w * 0.2); x < Math.floor(w * 0.8); x++) {
-        const i = 4 * (y * w + x);
-        middle++;
-        if (dist(i, r, g, b) > 60 && dist(i, d[edge]!, d[edge + 1]!, d[edge + 2]!) > 60) figure++;
+    return ids.map((id) => {
+      const el = document.getElementById(id)!;
+      const box = el.getBoundingClientRect();
+      const [x0, y0] = [Math.round(box.x) + 2, Math.round(box.y) + 2];
+      const [w, h] = [Math.round(box.width) - 4, Math.round(box.height) - 4];
+      if (x0 < 0 || y0 < 0 || x0 + w > bitmap.width || y0 + h > bitmap.height) throw new Error(`${id} is not on screen`);
+      const d = ctx.getImageData(x0, y0, w, h).data;
+      const bg = (el.getAttribute('background') ?? '#1d2330').slice(1);
+      const [r, g, b] = [0, 2, 4].map((k) => parseInt(bg.slice(k, k + 2), 16)) as [number, number, number];
+      const dist = (i: number, r: number, g: number, b: number) => Math.abs(d[i]! - r) + Math.abs(d[i + 1]! - g) + Math.abs(d[i + 2]! - b);
+      let sky = 0;
+      const skyRows = Math.max(1, Math.floor(h * 0.05));
+      for (let i = 0; i < 4 * w * skyRows; i += 4) if (dist(i, r, g, b) < 25) sky++;
+      let figure = 0;
+      let middle = 0;
+      for (let y = Math.floor(h * 0.1); y < Math.floor(h * 0.7); y++) {
+        const edge = 4 * (y * w + 2);
+        for (let x = Math.floor(w * 0.2); x < Math.floor(w * 0.8); x++) {
+          const i = 4 * (y * w + x);
+          middle++;
+          if (dist(i, r, g, b) > 60 && dist(i, d[edge]!, d[edge + 1]!, d[edge + 2]!) > 60) figure++;
+        }
       }
-    }
-    return { sky: sky / (w * skyRows), figure: figure / middle };
-  }, { b64: png.toString('base64'), id });
+      return { id, sky: sky / (w * skyRows), figure: figure / middle };
+    });
+  }, { b64: png.toString('base64'), ids });
 }
 
-/** Asserts that element `id` shows its scene with the character in it. */
-async function expectDrawn(page: Page, id: string): Promise<void> {
-  const seen = await onScreen(page, id);
-  expect(seen.sky, `${id}: its background at the top`).toBeGreaterThan(0.8);
-  expect(seen.figure, `${id}: the character in the middle`).toBeGreaterThan(0.02);
+/** Asserts that the elements `ids` name show their scenes with their characters in them. */
+async function expectDrawn(page: Page, ...ids: string[]): Promise<void> {
+  const seen = await onScreen(page, ids);
+  // Measured: sky 0.999–1, figure 0.186–0.438 (were bounds 0.8 and 0.02).
+  for (const v of seen) {
+    expect(v.sky, `${v.id}: its background at the top`).toBeGreaterThan(0.95);
+    expect(v.figure, `${v.id}: the character in the middle`).toBeGreaterThan(0.09);
+  }
 }
 
 /** Waits until viewer `id` has its character and has drawn `frames` more frames. */
@@ -86,12 +95,19 @@ describe('many <skeg-viewer> on a page', () => {
     await page.goto(site.url + 'examples/many.html', { waitUntil: 'load' });
     await waitDrawn(page, 'v0');
     let s = await state(page);
+    // Started: the viewers within the 300 px margin below the viewport (640 px), and only those
+    // (rows 0–2 here; row 3, measured at 955 px, is in the 50 px either side left for layout).
+    const near = s.filter((v) => v.top < 640 + 300 - 50);
     const far = s.filter((v) => v.top > 640 + 300 + 50);
-    expect(far.length).toBeGreaterThanOrEqual(9);
+    expect(near.map((v) => v.id)).toEqual(ids.slice(0, 9));
+    expect(far.map((v) => v.id)).toEqual(ids.slice(12));
+    for (const v of near) expect(v.started, v.id).toBe(true);
     for (const v of far) {
       expect(v, v.id).toMatchObject({ started: false, viewer: false, placeholder: true });
     }
-    expect(far.find((v) => v.id === 'v4')?.label ?? 'barbapapa').toBe('barbapapa');
+    // Their placeholders name their characters (the last one has a poster instead).
+    const characters = ['penguin', 'barbapapa', 'noseguy'];
+    expect(far.slice(0, -1).map((v) => v.label)).toEqual(far.slice(0, -1).map((v) => characters[Number(v.id.slice(1)) % 3]));
     expect(wasmRequests.length).toBe(1);
     // Removed before it started: its ready promise settles, nothing loads; put back, it is lazy again.
     const removed = await page.evaluate(async () => {
@@ -99,7 +115,8 @@ describe('many <skeg-viewer> on a page', () => {
       const figure = el.parentElement as HTMLElement;
       const ready = el.ready as Promise<void>;
       el.remove();
-      const outcome = await Promise.race([ready.then(() => 'settled'), new Promise((r) => setTimeout(() => r('pending'), 5000))]);
+      // Settled at once (remove() starts it, start() sees it gone): before the next frame.
+      const outcome = await Promise.race([ready.then(() => 'settled'), new Promise((r) => requestAnimationFrame(() => r('pending')))]);
       figure.prepend(el);
       return { outcome, started: el.started, viewer: el.viewerInstance !== null };
     });
@@ -113,11 +130,9 @@ describe('many <skeg-viewer> on a page', () => {
     for (let row = 0; row < 8; row++) {
       const id = `v${3 * row}`;
       await page.evaluate((id) => document.getElementById(id)!.scrollIntoView({ block: 'center' }), id);
-      for (const k of [0, 1, 2]) {
-        const vid = `v${3 * row + k}`;
-        await waitDrawn(page, vid);
-        await expectDrawn(page, vid);
-      }
+      const rowIds = [0, 1, 2].map((k) => `v${3 * row + k}`);
+      for (const vid of rowIds) await waitDrawn(page, vid);
+      await expectDrawn(page, ...rowIds);
       if (row === 4) await page.screenshot({ path: join(OUTPUT_DIR, 'many-middle.png') });
     }
     s = await state(page);
@@ -139,7 +154,7 @@ describe('many <skeg-viewer> on a page', () => {
 
   it('draws 24 viewers on screen at once and recovers from a lost WebGL context', async () => {
     const page = await openGrid(24);
-    for (const id of ids) await expectDrawn(page, id);
+    await expectDrawn(page, ...ids);
     await page.screenshot({ path: join(OUTPUT_DIR, 'many-at-once.png') });
 
     // Lose the shared context (WEBGL_lose_context), mark every canvas, restore: they draw again.
@@ -183,11 +198,15 @@ describe('many <skeg-viewer> on a page', () => {
     };
     console.log(`memory: 1 viewer: WASM ${one.wasm} B, JS heap ${one.heap} B, mesh buffers ${one.meshBuffers} B, attributes ${one.attributes} B; 24 viewers: WASM ${many.wasm} B, JS heap ${many.heap} B; per extra viewer: WASM ${(perViewer.wasm / 1e6).toFixed(2)} MB, JS heap ${(perViewer.heap / 1e6).toFixed(2)} MB, mesh buffers ${(perViewer.meshBuffers / 1e6).toFixed(2)} MB, attributes ${(perViewer.attributes / 1e6).toFixed(2)} MB`);
     writeFileSync(join(OUTPUT_DIR, 'many-viewers-memory.json'), JSON.stringify({ one, many, perViewer }, null, 2));
-    // Sized to need: well under the 7.5 MB of mesh buffers (plus as much again in attributes) each viewer held before.
-    expect(perViewer.meshBuffers).toBeLessThan(1.5e6);
-    expect(perViewer.attributes).toBeLessThan(1.5e6);
-    expect(perViewer.wasm).toBeLessThan(3e6);
-    expect(perViewer.heap).toBeLessThan(8e6);
+    // BENCHMARKS.md (Memory): the mesh buffers start at 4 096 vertices / 8 192 triangles and the
+    // built-ins grow them once, to 8 192 / 16 384 (8 192 × 36 + 16 384 × 12 bytes), in WASM and
+    // again in the attributes; was < 1.5 MB each.
+    expect(many.meshBuffers).toBe(24 * 491_520);
+    expect(many.attributes).toBe(24 * 491_520);
+    // Per extra viewer, published 0.77 MB of WASM memory and 0.15 MB of JS heap (measured here
+    // 0.77 and 0.16): bounds about twice that (were 3 MB and 8 MB).
+    expect(perViewer.wasm).toBeLessThan(1.5e6);
+    expect(perViewer.heap).toBeLessThan(0.4e6);
   }, 400_000);
 });
 
@@ -220,6 +239,8 @@ function magentaFraction(page: Page, id: string): Promise<number> {
 /** WASM memory, JS heap after a GC (CDP), mesh buffer and attribute bytes of `n` viewers (the files' own resolutions), once all have drawn. */
 async function measure(n: number): Promise<{ wasm: number; heap: number; meshBuffers: number; attributes: number }> {
   const page = await openGrid(n, '');
+  // Each of the n viewers measured has drawn its character.
+  await expectDrawn(page, ...Array.from({ length: n }, (_, i) => `v${i}`));
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('HeapProfiler.collectGarbage');
   const heap = (await cdp.send('Runtime.getHeapUsage')).usedSize;

@@ -1,4 +1,4 @@
-// Abuse of the app (dist/) in real headless Chromium: 100 presses of Space in a second, a
+// Abuse of the app (dist/) in real headless Chromium: 100 presses of Space, one a frame, a
 // joint dragged far out of reach and back with real pointer events, 100 character switches,
 // repeated window resizes. After each: frames still advance, bones keep their lengths (1e-5
 // relative), and the console stays free of errors.
@@ -25,16 +25,23 @@ function worstBone(page: Page): Promise<number> {
 }
 
 describe('the app under abuse', () => {
-  it('takes 100 presses of Space in one second and ends standing on its rails', async () => {
+  it('takes 100 presses of Space, one a frame, and ends standing on its rails', async () => {
     const page = await open();
     const presses = 100;
+    const t0 = Date.now();
+    // One press a frame (a key mashed, for well over a step of 0.7 s): presses land while it
+    // stands, during a step with nothing queued, and with one queued.
     for (let k = 0; k < presses; k++) {
       await page.keyboard.press('Space');
-      await page.waitForTimeout(10);
+      await page.evaluate(() => new Promise(requestAnimationFrame)); // the next frame (after the app's tick in it)
     }
+    const pressing = Date.now() - t0;
     await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.phase === 'standing', null, { timeout: 60_000 });
     const s = await page.evaluate(() => window.skeg!.viewer.character!.state()!);
-    expect(s.steps).toBeGreaterThanOrEqual(2);
+    console.log(`100 presses in ${pressing} ms: ${s.steps} steps, ${s.dropped} dropped`);
+    // 100 frames are at least 1.67 s of walk (at most 60 a second): past two steps' end, so the
+    // queue filled again after a queued press became a step.
+    expect(s.steps).toBeGreaterThanOrEqual(3);
     expect(s.pending).toBe(0);
     // Each press is counted once (Gait::walk in rust/src/gait.rs): it starts a step when
     // standing, is queued when none is (a queued press becomes a step when the current one
@@ -79,7 +86,7 @@ describe('the app under abuse', () => {
     await page.close();
   });
 
-  it('switches character 100 times and keeps drawing, WASM memory within 1 MB of its size after 9 switches', async () => {
+  it('switches character 100 times and keeps drawing, WASM memory within 0.5 MB of its size after 9 switches', async () => {
     const page = await open();
     const result = await page.evaluate(async () => {
       const skeg = window.skeg!;
@@ -94,9 +101,10 @@ describe('the app under abuse', () => {
     });
     console.log(`100 switches: WASM memory ${result.afterFirstRound} bytes after 9, ${result.end} after 100`);
     expect(result.name).toBe('penguin'); // the 100th is names[99 % 3]
-    // Measured with the growing mesh buffers: 2.42 MB after 9 switches, 2.69 MB after 100
-    // (allocator growth, not per-switch linear; 20.8 → 24.1 MB with the former fixed buffers).
-    expect(result.end - result.afterFirstRound).toBeLessThan(1 << 20);
+    // README: 2.42 MB after 9 switches, 2.69 MB after 100 (allocator growth, not per-switch
+    // linear; 20.8 → 24.1 MB with the former fixed buffers); measured now 2.42 → 2.42 MB. The
+    // bound is twice the published growth of 0.27 MB (was 1 MB).
+    expect(result.end - result.afterFirstRound).toBeLessThan(512 * 1024);
     expect(result.errors).toBe(0);
     await frames(page, 5);
     expect(await worstBone(page)).toBeLessThan(1e-5);
@@ -116,8 +124,10 @@ describe('the app under abuse', () => {
       const c = window.skeg!.viewer.canvas;
       return [c.clientWidth, c.clientHeight, window.skeg!.viewer.times.triangles];
     });
-    expect(size[0]).toBeGreaterThan(300);
-    expect(size[2]).toBeGreaterThan(1000);
+    // The canvas fills the page at its final size; the body whole (BENCHMARKS: the walking
+    // penguin is 9 080 triangles; measured 9 068 here). Were: width > 300, triangles > 1 000.
+    expect(size.slice(0, 2)).toEqual([640, 400]);
+    expect(Math.abs(size[2]! - 9080) / 9080).toBeLessThan(0.03);
     await page.keyboard.press('Space');
     await page.waitForFunction(() => window.skeg!.viewer.character!.state()!.steps >= 1, null, { timeout: 60_000 });
     expect(await worstBone(page)).toBeLessThan(1e-5);

@@ -48,6 +48,8 @@ describe('the builder', () => {
     await waitFrames(page, 3);
     await page.screenshot({ path: join(OUTPUT_DIR, 'builder-start.png') });
     expect(await page.evaluate(() => window.skeg!.viewer.status)).toMatch(/drag out from a ball to grow a bone/);
+    // The one-bone start has capsules on, and says so: a first build is a body, not balls apart.
+    expect(await page.evaluate(() => window.skeg!.viewer.status)).toMatch(/capsules on \(C\)/);
 
     let actions = 0;
     /** One pointer action: press on `from`'s joint, move to the model point `to`, release. */
@@ -69,6 +71,8 @@ describe('the builder', () => {
     };
 
     await drag('hip', [0.11, 0.27, 0]); // knees, both sides
+    const capsules = () => page.evaluate(() => window.skeg!.viewer.character!.document.body.sources.filter((s) => s.kind === 'capsule').map((s) => s.bone));
+    expect(await capsules()).toEqual([['hip', 'chest'], ['hip', 'joint1.L'], ['hip', 'joint1.R']]); // the grown bones' capsules
     await drag('joint1.L', [0.11, 0.04, 0.02]); // feet under them
     await drag('chest', [0, 1.0, 0]); // the head, on the middle plane
     await drag('chest', [0.25, 0.62, 0]); // arms
@@ -97,7 +101,9 @@ describe('the builder', () => {
     await drag('joint3', [0, 1.04, 0.03], true); // Shift+drag: move the head up
     await waitFrames(page, 3);
     await page.screenshot({ path: join(OUTPUT_DIR, 'builder-built.png') });
-    expect(actions).toBeLessThanOrEqual(30);
+    // (9 pointer actions: 'actions ≤ 30' was a count of the test's own calls, which could not fail;
+    // what they built is checked below, joint by joint and edit by edit.)
+    console.log(`builder: a biped in ${actions} pointer actions`);
 
     const built = await page.evaluate(() => ({
       doc: window.skeg!.viewer.character!.document,
@@ -108,6 +114,8 @@ describe('the builder', () => {
     expect(built.doc.skeleton.joints.map((j) => j.name)).toEqual(['hip', 'chest', 'joint1.L', 'joint1.R', 'joint2.L', 'joint2.R', 'joint3', 'joint4.L', 'joint4.R', 'joint5.R', 'joint5.L']);
     expect(built.doc.skeleton.bones).toContainEqual(['joint4.L', 'joint5.L']);
     expect(built.doc.gait).toMatchObject({ leftFoot: 'joint2.L', rightFoot: 'joint2.R', head: 'joint3' });
+    // A capsule along every bone (10), from the one-bone start's default.
+    expect(await capsules()).toHaveLength(built.doc.skeleton.bones.length);
     // One edit per change: 5 drags out, the feet, one wheel turn, one knob drag, one move (the click selects only).
     expect(built.edits).toEqual(['template one bone', 'grow a bone', 'grow a bone', 'grow a bone', 'grow a bone', 'grow a bone', 'mark the feet', 'ball radius', 'ball radius', 'move a joint']);
     // Mirrored: each .R joint is its .L twin with x negated.

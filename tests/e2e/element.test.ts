@@ -7,7 +7,6 @@ import { OUTPUT_DIR } from '../support/browser.js';
 import { useRepoSite, type RepoSite } from '../support/app-page.js';
 import type { SkegEventDetail } from '../../web/src/element/events.js';
 import { validateGltf } from '../support/gltf-check.js';
-import { viewerDrawnFraction } from '../support/viewer-pixels.js';
 
 const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'";
 const plain = useRepoSite('/site/', { browser: true });
@@ -24,8 +23,39 @@ async function openExample(server: RepoSite): Promise<Page> {
   return page;
 }
 
-/** Pixels of a viewer's canvas that differ from its corner (background) colour. */
-const drawnFraction = (page: Page, id: string) => viewerDrawnFraction(page, `#${id}`);
+/** Waits until viewer `id` has drawn `n` more frames. */
+async function elementFrames(page: Page, id: string, n: number): Promise<void> {
+  const start = await page.evaluate((id) => (document.getElementById(id) as any).viewerInstance.frames as number, id);
+  await page.waitForFunction(([id, target]) => (document.getElementById(id as string) as any).viewerInstance.frames >= (target as number), [id, start + n] as const, { timeout: 60_000 });
+}
+
+/**
+ * The fraction of viewer `id`'s canvas that its character's body covers: the pixels that change
+ * when the body is hidden for a few frames (then shown again). viewerDrawnFraction, the pixels
+ * that differ from the canvas's corner, counts the floor and sky too: 0.82 with or without the body.
+ */
+async function bodyFraction(page: Page, id: string): Promise<number> {
+  const snap = (key: string) => page.evaluate(({ id, key }) => {
+    const canvas = document.getElementById(id)!.shadowRoot!.querySelector('canvas')!;
+    const off = new OffscreenCanvas(canvas.width, canvas.height);
+    const ctx = off.getContext('2d')!;
+    ctx.drawImage(canvas, 0, 0);
+    (window as unknown as Record<string, Uint8ClampedArray>)[key] = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
+  }, { id, key });
+  const showBody = (on: boolean) => page.evaluate(({ id, on }) => (document.getElementById(id) as any).viewerInstance.applySettings({ showBody: on }), { id, on });
+  await snap('shownPixels');
+  await showBody(false);
+  await elementFrames(page, id, 2);
+  await snap('hiddenPixels');
+  await showBody(true);
+  await elementFrames(page, id, 2);
+  return page.evaluate(() => {
+    const { shownPixels: a, hiddenPixels: b } = window as unknown as Record<string, Uint8ClampedArray>;
+    let n = 0;
+    for (let i = 0; i < a.length; i += 4) if (Math.abs(a[i]! - b[i]!) + Math.abs(a[i + 1]! - b[i + 1]!) + Math.abs(a[i + 2]! - b[i + 2]!) > 40) n++;
+    return n / (a.length / 4);
+  });
+}
 
 const positionsOf = (page: Page, id: string) => page.evaluate((id) => Array.from((document.getElementById(id) as any).character.rig.positions() as Float32Array), id);
 const stepsOf = (page: Page, id: string) => page.evaluate((id) => (document.getElementById(id) as any).character.state().steps as number, id);
@@ -45,8 +75,12 @@ const setAndHear = <E extends 'skeg-error' | 'skeg-ready'>(page: Page, id: strin
 describe('<skeg-viewer>', () => {
   it('renders two independent viewers on the example page; keys go only to the focused one', async () => {
     const page = await openExample(plain);
-    expect(await drawnFraction(page, 'left')).toBeGreaterThan(0.05);
-    expect(await drawnFraction(page, 'right')).toBeGreaterThan(0.05);
+    const [left, right] = [await bodyFraction(page, 'left'), await bodyFraction(page, 'right')];
+    console.log(`example page: the bodies cover ${(100 * left).toFixed(1)} % (left) and ${(100 * right).toFixed(1)} % (right) of their canvases`);
+    // Measured 11.1 % and 9.6 % (the check before, > 0.05 of pixels off the corner colour, was
+    // 0.82 with the bodies hidden too).
+    expect(left).toBeGreaterThan(0.05);
+    expect(right).toBeGreaterThan(0.05);
     await page.screenshot({ path: join(OUTPUT_DIR, 'element-example.png') });
 
     await page.evaluate(() => document.getElementById('right')!.setAttribute('mode', 'walk'));
@@ -132,10 +166,10 @@ describe('<skeg-viewer>', () => {
     await page.evaluate(() => (document.getElementById('left') as any).step());
     await page.waitForFunction(() => (document.getElementById('left') as any).character.state().steps === 1, null, { timeout: 60_000 });
     await page.screenshot({ path: join(OUTPUT_DIR, 'element-error.png') });
-    // The only errors are the expected 404 (the request and Chromium's console line for it).
-    const unexpected = plain.browser.errors.filter((e) => !e.includes('404'));
+    // Every error since the browser started is the expected 404: the response and Chromium's
+    // console line for it (once each; before, any number of lines naming a 404 passed).
+    expect(plain.browser.errors).toEqual([`http 404: ${plain.url}examples/no/such/character.json`, 'console: Failed to load resource: the server responded with a status of 404 (Not Found)']);
     plain.browser.errors.length = 0;
-    expect(unexpected).toEqual([]);
     await page.close();
   });
 
@@ -172,7 +206,9 @@ describe('<skeg-viewer>', () => {
 
   it('works under a strict Content-Security-Policy with no violations', async () => {
     const page = await openExample(strict);
-    expect(await drawnFraction(page, 'left')).toBeGreaterThan(0.05);
+    const left = await bodyFraction(page, 'left');
+    console.log(`under the CSP: the body covers ${(100 * left).toFixed(1)} % of the left canvas`);
+    expect(left).toBeGreaterThan(0.05);
     expect(await page.evaluate(() => (window as unknown as { violations: string[] }).violations)).toEqual([]);
     await page.click('#left');
     await page.keyboard.press('Space');

@@ -55,7 +55,7 @@ describe('browser soak', () => {
     const frames0 = await page.evaluate(() => window.skeg!.viewer.frames);
     for (let done = 0; done < FRAMES; done += 500) await drive(page, Math.min(500, FRAMES - done), done);
     const walked = await memory(page, cdp);
-    const steps = await page.evaluate(() => window.skeg!.viewer.character!.state()!.steps);
+    const [steps, stepSeconds] = await page.evaluate(() => [window.skeg!.viewer.character!.state()!.steps, window.skeg!.viewer.character!.document.gait!.stepSeconds!]);
     await page.evaluate(() => window.skeg!.viewer.applySettings({ mode: 'interactive', autoWalk: false }));
     await drive(page, 200, 0);
     const dragStart = await memory(page, cdp);
@@ -70,15 +70,21 @@ describe('browser soak', () => {
       for (let k = 0; k < b.length; k += 2) worst = Math.max(worst, Math.abs(len(p, b[k]!, b[k + 1]!) - len(r, b[k]!, b[k + 1]!)) / len(r, b[k]!, b[k + 1]!));
       return { frames: v.frames, worst, triangles: v.times.triangles, errors: window.skeg!.errors.length };
     });
-    console.log(`browser soak: ${result.frames - frames0} frames (${steps} walk steps), WASM ${start.wasm} → ${walked.wasm} → ${dragged.wasm} bytes, JS heap ${(start.heap / 1e6).toFixed(2)} → ${(walked.heap / 1e6).toFixed(2)} MB walking, ${(dragStart.heap / 1e6).toFixed(2)} → ${(dragged.heap / 1e6).toFixed(2)} MB dragging, worst bone ${result.worst.toExponential(2)}`);
-    expect(result.frames - frames0).toBeGreaterThanOrEqual(2 * FRAMES + 200);
-    expect(steps).toBeGreaterThan(FRAMES / 60 / 0.8);
+    console.log(`browser soak: ${result.frames - frames0} frames (${steps} walk steps), WASM ${start.wasm} → ${walked.wasm} → ${dragged.wasm} bytes, JS heap ${(start.heap / 1e6).toFixed(2)} → ${(walked.heap / 1e6).toFixed(2)} MB walking, ${(dragStart.heap / 1e6).toFixed(2)} → ${(dragged.heap / 1e6).toFixed(2)} MB dragging, worst bone ${result.worst.toExponential(2)}, ${result.triangles} triangles`);
+    // Frames of exactly 1/60 s with the rAF loop stopped: the counts are exact (were ≥ 2 200
+    // frames and > 20.8 steps). Walking from the first driven frame, 200 + FRAMES of them, a
+    // step ending every stepSeconds (0.7 s): 28 steps for 1 000 frames, as README says.
+    expect(result.frames - frames0).toBe(2 * FRAMES + 200);
+    expect(steps).toBe(Math.floor((200 + FRAMES) / 60 / stepSeconds));
     expect(walked.wasm).toBe(start.wasm);
     expect(dragged.wasm).toBe(dragStart.wasm);
-    expect(walked.heap - start.heap).toBeLessThan(2e6);
-    expect(dragged.heap - dragStart.heap).toBeLessThan(2e6);
+    // README: +0.30 MB walking and +0.07 MB dragging (measured +0.32 and +0.03 here): bounds
+    // 2.5× and 3× those (were 2 MB each).
+    expect(walked.heap - start.heap).toBeLessThan(0.75e6);
+    expect(dragged.heap - dragStart.heap).toBeLessThan(0.2e6);
     expect(result.worst).toBeLessThan(1e-5);
-    expect(result.triangles).toBeGreaterThan(1000);
+    // The whole body still meshed (BENCHMARKS: 9 120 triangles posing; was > 1 000).
+    expect(result.triangles).toBeGreaterThan(8000);
     expect(result.errors).toBe(0);
     await page.evaluate(() => window.skeg!.viewer.start()); // the app's own loop again
     expect(app.browser.errors).toEqual([]);
@@ -119,7 +125,8 @@ describe('browser soak', () => {
     const message = 'internal error in the Skeg WASM module (RuntimeError: memory access out of bounds) during RawRig.step';
     expect(after.errors).toEqual([message, `${message}; the viewer keeps the last good frame`]);
     expect(after.shown).toContain('internal error in the Skeg WASM module');
-    expect(after.triangles).toBeGreaterThan(1000); // meshing again after the traps
+    console.log(`after the traps: ${after.triangles} triangles`);
+    expect(after.triangles).toBeGreaterThan(8000); // meshing again after the traps, the whole body (was > 1 000)
     // The module stays usable: switching character builds new WASM objects that draw.
     await page.evaluate(() => window.skeg!.loadCharacter('barbapapa'));
     await page.waitForFunction(() => window.skeg!.viewer.character!.name === 'barbapapa' && window.skeg!.viewer.times.triangles > 1000, null, { timeout: 60_000 });

@@ -72,6 +72,28 @@ describe('record, export, import', () => {
     console.log(`recording: ${blob.elapsed.toFixed(2)} s, ${blob.size} bytes, ${blob.type}`);
     expect(blob.type).toMatch(/^video\/webm/);
     expect(blob.size).toBeGreaterThan(1000);
+    // The video plays back in the page at the canvas's size, and a second in its frame shows the
+    // penguin (its orange feet and beak; the first frame decoded had none).
+    const video = await page.evaluate(async () => {
+      const v = document.createElement('video');
+      v.muted = true;
+      v.src = URL.createObjectURL(window.skeg!.io.lastRecording!);
+      await new Promise((resolve, reject) => { v.onloadeddata = resolve; v.onerror = () => reject(new Error('the recording does not decode')); });
+      await v.play();
+      await new Promise<void>((resolve) => { const check = () => (v.currentTime >= 1 ? resolve() : requestAnimationFrame(check)); check(); });
+      v.pause();
+      const c = new OffscreenCanvas(v.videoWidth, v.videoHeight);
+      const ctx = c.getContext('2d')!;
+      ctx.drawImage(v, 0, 0);
+      const d = ctx.getImageData(0, 0, c.width, c.height).data;
+      let orange = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i]! > 170 && d[i + 1]! > 70 && d[i + 1]! < 170 && d[i + 2]! < 90) orange++;
+      const canvas = window.skeg!.viewer.canvas;
+      return { size: [v.videoWidth, v.videoHeight], canvas: [canvas.width, canvas.height], orange };
+    });
+    console.log(`recording played back: ${video.size.join('×')}, ${video.orange} orange pixels a second in`);
+    expect(video.size).toEqual(video.canvas);
+    expect(video.orange).toBeGreaterThan(300); // measured 614 (the live canvas at this size: ~550)
     expect(file.bytes.length).toBe(blob.size);
     // EBML magic: a Matroska/WebM file.
     expect([...file.bytes.subarray(0, 4)]).toEqual([0x1a, 0x45, 0xdf, 0xa3]);
@@ -97,7 +119,7 @@ describe('record, export, import', () => {
     expect(meshes.length).toBe(1);
     const geometry = meshes[0]!.geometry as BufferGeometry;
     console.log(`glb: ${file.bytes.length} bytes, ${geometry.index!.count / 3} triangles (drawn ${expected.triangles}), ${geometry.getAttribute('position').count} vertices`);
-    expect(expected.triangles).toBeGreaterThan(3000);
+    expect(expected.triangles).toBeGreaterThan(8000); // the whole posed penguin (measured 9 172; was > 3 000)
     expect(geometry.index!.count / 3).toBe(expected.triangles);
     expect(geometry.getAttribute('position').count).toBe(expected.vertices);
     expect(geometry.getAttribute('color').count).toBe(expected.vertices);

@@ -173,11 +173,17 @@ describe('rigged glTF import', () => {
     await frames(page, 3);
     const info = await page.evaluate(() => {
       const v = window.skeg!.viewer;
-      return { name: v.character!.name, joints: v.character!.rig.jointCount, root: v.character!.rig.root, status: v.status, scale: v.importedGltf!.displayScale, meshes: (() => { let n = 0; v.importedGltf!.object.traverse((o) => { if ((o as { isMesh?: boolean }).isMesh) n++; }); return n; })() };
+      const json = (v.importedGltf!.gltf.parser as unknown as { json: { meshes: { primitives: unknown[] }[] } }).json;
+      const drawn = (() => { let n = 0; v.importedGltf!.object.traverse((o) => { if ((o as { isMesh?: boolean }).isMesh) n++; }); return n; })();
+      return { name: v.character!.name, joints: v.character!.rig.jointCount, root: v.character!.rig.root, status: v.status, scale: v.importedGltf!.displayScale, meshes: json.meshes.length, primitives: json.meshes.reduce((n, m) => n + m.primitives.length, 0), drawn };
     });
     // With a walk, the support foot is the root (as for the penguin).
     expect(info).toMatchObject({ name: 'RobotExpressive', joints: 52, root: 'Foot.L' });
-    expect(info.meshes).toBeGreaterThanOrEqual(14);
+    // README: "2 skins over 14 meshes"; three.js makes each of their primitives a mesh of its
+    // own, in the scene shown (was: meshes in the scene ≥ 14).
+    console.log(`RobotExpressive: ${info.meshes} meshes, ${info.primitives} primitives, ${info.drawn} meshes drawn`);
+    expect(info.meshes).toBe(14);
+    expect(info.drawn).toBe(info.primitives);
     expect(info.status).toContain('walks on Space (feet Foot.L / Foot.R, head Head)');
     expect(await nodeError(page)).toBeLessThan(1e-4);
     await page.screenshot({ path: join(OUTPUT_DIR, 'gltf-robot.png') });

@@ -62,8 +62,17 @@ describe('the viewer', () => {
     const chained = await moved({ naturalPosing: true, plantFeet: true, chainLength: 2 });
     console.log(`flipper drag: hip ${(uniform.hip * 1000).toFixed(1)} / ${(natural.hip * 1000).toFixed(1)} / ${(chained.hip * 1000).toFixed(1)} mm, head ${(uniform.head * 1000).toFixed(1)} / ${(natural.head * 1000).toFixed(1)} / ${(chained.head * 1000).toFixed(1)} mm (uniform / natural / natural + chain 2)`);
     expect(natural.hip).toBeLessThan(0.7 * uniform.hip);
+    // README: the hip 13 mm instead of 45 mm, the head 56 mm instead of 98 mm (measured 13.1 /
+    // 45.0 and 55.5 / 97.5): each within 15 % of its figure.
+    const near = (got: number, mm: number) => expect(Math.abs(got * 1000 - mm) / mm).toBeLessThan(0.15);
+    near(natural.hip, 13);
+    near(uniform.hip, 45);
+    near(natural.head, 56);
+    near(uniform.head, 98);
     expect(chained.hip).toBeLessThan(1e-4);
     expect(chained.head).toBeLessThan(1e-4);
+    expect(app.browser.errors).toEqual([]);
+    await page.close();
   });
 
   it('pins a joint with Shift+click: it stays put while another joint is dragged', async () => {
@@ -83,9 +92,10 @@ describe('the viewer', () => {
     await dragJoint(page, 'flipperL', 60, -90);
     const pinned1 = await positions(page);
     const flipper = await jointIndex(page, 'flipperL');
-    console.log(`head moved ${(distance(free0, free1, head) * 1000).toFixed(2)} mm free, ${(distance(pinned0, pinned1, head) * 1000).toFixed(2)} mm pinned; flipper ${(distance(pinned0, pinned1, flipper) * 1000).toFixed(1)} mm`);
+    console.log(`head moved ${(distance(free0, free1, head) * 1000).toFixed(2)} mm free, ${(distance(pinned0, pinned1, head) * 1000).toFixed(4)} mm pinned; flipper ${(distance(pinned0, pinned1, flipper) * 1000).toFixed(1)} mm`);
     expect(distance(free0, free1, head)).toBeGreaterThan(0.01);
-    expect(distance(pinned0, pinned1, head)).toBeLessThan(0.002);
+    // Pinned: within the IK's 0.1 mm (measured < 0.005 mm; was 2 mm).
+    expect(distance(pinned0, pinned1, head)).toBeLessThan(1e-4);
     expect(distance(pinned0, pinned1, flipper)).toBeGreaterThan(0.05);
 
     // Shift+click again unpins: the goal goes.

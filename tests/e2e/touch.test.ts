@@ -145,19 +145,26 @@ describe('touch on a phone (the app at 390×844)', () => {
     await frames(page, 10);
     const near = await cameraDistance(page);
     console.log(`pinch: camera distance ${far.toFixed(3)} → ${near.toFixed(3)} m`);
-    expect(near).toBeLessThan(far * 0.7);
+    // The fingers 60 px apart, then 300: the distance divided by 5 (measured 0.1999; was < 0.7).
+    expect(near / far).toBeCloseTo(0.2, 2);
 
     const target = () => page.evaluate(() => window.skeg!.viewer.stage.controls.target.toArray());
     const t0 = await target();
     await slide(page, cdp, [[40, 760], [120, 760]], [[140, 700], [220, 700]]);
     await frames(page, 10);
-    expect(gap(t0, await target())).toBeGreaterThan(0.02);
+    const panned = gap(t0, await target());
+    console.log(`two-finger pan: target moved ${(panned * 1000).toFixed(1)} mm`);
+    expect(panned).toBeGreaterThan(0.02); // measured 49.9 mm
 
     const azimuth = () => page.evaluate(() => window.skeg!.viewer.stage.controls.getAzimuthalAngle());
     const a0 = await azimuth();
     await slide(page, cdp, [[60, 780]], [[260, 780]]);
     await frames(page, 10);
-    expect(Math.abs((await azimuth()) - a0)).toBeGreaterThan(0.3);
+    const turned = Math.abs((await azimuth()) - a0);
+    // OrbitControls turns 2π per canvas height dragged: 1.489 rad for 200 px (measured 1.470; was > 0.3).
+    const expected = (2 * Math.PI * 200) / 844;
+    console.log(`one-finger orbit: azimuth ${turned.toFixed(3)} rad for 200 px (2π·200/844 = ${expected.toFixed(3)})`);
+    expect(Math.abs(turned - expected) / expected).toBeLessThan(0.1);
     await page.close();
   });
 });

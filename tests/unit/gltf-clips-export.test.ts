@@ -105,12 +105,15 @@ describe.each([['RobotExpressive.glb', 'Palm2.L'], ['Fox.glb', 'b_LeftHand_011']
       console.log(`${file}: walk ${STEPS} steps, ${joints.length} frames, ${bytes.byteLength} bytes; joints within ${(worst * 1000).toPrecision(2)} mm; root travel ${travel.toFixed(3)} m (stride ${stride} m, off by ${(Math.abs(travel - (STEPS / 2) * stride) / stride).toFixed(4)} stride)`);
       expect(worst).toBeLessThan(JOINT_ERROR);
       expect(Math.abs(travel - (STEPS / 2) * stride)).toBeLessThan(0.04 * stride);
-      // Nodes the walk leaves at rest (chain end nodes riding rigidly on their bone) get no tracks.
+      // Only skin joints the walk moves get tracks (gltf-animated-nodes.test.ts names them).
       const animated = new Set(out.animations.at(-1)!.tracks.map((t) => t.name.replace(/\.(position|quaternion)$/, '')));
       const driven = look.poseClip('count').nodes.length;
       console.log(`${file}: ${animated.size} of ${driven} joint nodes animated by the walk`);
-      // Nodes the walk leaves at rest to float32 precision (rigged-gltf atRest) get no channels.
-      expect([animated.size, driven]).toEqual(file === 'RobotExpressive.glb' ? [53, 58] : [18, 24]);
+      // Of the nodes SkinPoser drives, none get channels that the walk leaves at rest to float32
+      // precision (rigged-gltf atRest), nor the robot's 15 bare `_end` nodes, which move no skin
+      // (rigged-gltf carrierNodes; they made Blender split the clip): the robot 38 of its 43
+      // joints (was 53 nodes, those 15 included), the Fox 18 of 24 (it has no such nodes).
+      expect([animated.size, driven]).toEqual(file === 'RobotExpressive.glb' ? [38, 58] : [18, 24]);
     } finally {
       look.dispose();
       c.dispose();

@@ -13,7 +13,7 @@ import { KHRMeshQuantization, quantiseRotations } from './compact-gltf.js';
 export interface NodeClip {
   name: string;
   fps: number;
-  /** The animated nodes, by index in the file's `nodes`. */
+  /** The posed nodes, by index in the file's `nodes` (only those that move the skin get channels: `addNodeClip`). */
   nodes: readonly number[];
   /** frames × nodes × (x, y, z). */
   translations: Float32Array;
@@ -49,8 +49,9 @@ export async function riggedGlb(source: Uint8Array, clips: readonly NodeClip[], 
   r.normalisedVertices = normaliseWeights(doc);
   const nodes = doc.getRoot().listNodes();
   const buffer = doc.getRoot().listBuffers()[0] ?? doc.createBuffer();
+  const carriers = carrierNodes(doc);
   for (const clip of clips) {
-    if (!addNodeClip(doc, buffer, clip, nodes, options.compact === true)) (r.omitted ??= []).push(clip.name);
+    if (!addNodeClip(doc, buffer, clip, nodes, carriers, options.compact === true)) (r.omitted ??= []).push(clip.name);
   }
   return io.writeBinary(doc);
 }
@@ -60,8 +61,29 @@ export function isGlb(bytes: Uint8Array): boolean {
   return bytes.byteLength >= 4 && new DataView(bytes.buffer, bytes.byteOffset, 4).getUint32(0, true) === 0x46546c67;
 }
 
-/** Adds `clip` to `doc`; false when it moves no node (then nothing is added). */
-function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, clip: NodeClip, nodes: Node[], compact: boolean): boolean {
+/**
+ * The nodes whose motion moves something drawn: every skin joint, every node with a mesh, and
+ * their ancestors. Any other node (a bare chain end, `LowerLeg.L_end`: no skin joint, nothing
+ * below it) carries nothing, however it turns.
+ */
+function carrierNodes(doc: Document): Set<Node> {
+  const carriers = new Set<Node>();
+  const mark = (node: Node | null) => {
+    for (let n = node; n && !carriers.has(n); n = n.getParentNode()) carriers.add(n);
+  };
+  for (const skin of doc.getRoot().listSkins()) for (const joint of skin.listJoints()) mark(joint);
+  for (const node of doc.getRoot().listNodes()) if (node.getMesh()) mark(node);
+  return carriers;
+}
+
+/**
+ * Adds `clip` to `doc`; false when it moves no node (then nothing is added). Only `carriers`
+ * get channels: the skin follows its joints alone, so a node that is no joint and carries none
+ * (a chain's `_end` node, which SkinPoser turns with the bone it rides on) is left at rest.
+ * Players then show the same skin, and Blender, which makes each animated node that is not a
+ * bone an empty with an action of its own, imports the clip as one action of the armature.
+ */
+function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>, clip: NodeClip, nodes: Node[], carriers: ReadonlySet<Node>, compact: boolean): boolean {
   const n = clip.nodes.length;
   const frames = clip.rotations.length / (4 * n);
   if (!(frames >= 1) || clip.translations.length !== frames * n * 3) throw new Error(`clip '${clip.name}': ${clip.translations.length} translations and ${clip.rotations.length} rotations for ${n} nodes`);
@@ -71,6 +93,7 @@ function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>
   clip.nodes.forEach((index, k) => {
     const node = nodes[index];
     if (!node) throw new Error(`clip '${clip.name}': the file has no node ${index}`);
+    if (!carriers.has(node)) return;
     const t = new Float32Array(3 * frames);
     const q = new Float32Array(4 * frames);
     for (let f = 0; f < frames; f++) {
@@ -81,8 +104,8 @@ function addNodeClip(doc: Document, buffer: ReturnType<Document['createBuffer']>
         for (let c = 0; c < 4; c++) q[4 * f + c] = -q[4 * f + c]!;
       }
     }
-    // A node the clip never moves from its rest transform (a chain's end node, say) gets no
-    // channels: players leave it at rest, and Blender makes no action for it.
+    // A node the clip never moves from its rest transform (a joint the walk leaves still, say)
+    // gets no channels either: players leave it at rest.
     if (atRest(node, t, q)) return;
     for (const [path, type, array] of [['translation', 'VEC3', t], ['rotation', 'VEC4', compact ? quantiseRotations(q) : q]] as const) {
       const output = doc.createAccessor().setType(type).setArray(array).setNormalized(array !== t && compact).setBuffer(buffer);

@@ -3,7 +3,9 @@
 // node, branch nodes where a joint has several bones out), so every joint lands where Skeg put
 // it. The root carries Xposition Yposition Zposition; every joint Zrotation Xrotation Yrotation
 // in degrees (R = Rz·Rx·Ry, the most common order); a leaf ends in an End Site a quarter of its
-// bone further on, so tools draw it with a length.
+// bone further on, so tools draw it with a length. Joint names are written in [A-Za-z0-9_]
+// (`bvhJointNames`): readers split on whitespace, and three.js binds a track `name.quaternion`
+// by parsing the name, which refuses `:` and `.` (Mixamo's `mixamorig:Hips`, Blender's `Foot.L`).
 
 import { Euler, Quaternion } from 'three';
 import { localRotation, planNodes, type ExportClip, type ExportSkeleton } from './node-plan.js';
@@ -17,6 +19,24 @@ export interface BvhOptions {
 const _q = new Quaternion();
 const _e = new Euler();
 const _local = new Float32Array(4);
+
+/**
+ * The names a BVH file gives nodes named `names` (the node plan's joints and branch nodes
+ * `joint>child`): each character outside [A-Za-z0-9_] becomes `_` (`mixamorig:Hips` →
+ * `mixamorig_Hips`, `Spine>UpperLeg.L` → `Spine_UpperLeg_L`), an empty name `joint`. Names
+ * stay unique: one already written that way keeps it, the others take `_2`, `_3`… in order.
+ */
+export function bvhJointNames(names: readonly string[]): string[] {
+  const safe = names.map((n) => n.replace(/[^A-Za-z0-9_]/g, '_') || 'joint');
+  const used = new Set(safe.filter((s, k) => s === names[k]));
+  return safe.map((s, k) => {
+    if (s === names[k]) return s;
+    let out = s;
+    for (let i = 2; used.has(out); i++) out = `${s}_${i}`;
+    used.add(out);
+    return out;
+  });
+}
 
 /**
  * The BVH text of `clip` on `skeleton`.
@@ -33,7 +53,7 @@ export function bvhText(skeleton: ExportSkeleton, clip: ExportClip, options: Bvh
   if (!(clip.fps > 0)) throw new Error(`clip '${clip.name}': fps must be positive, got ${clip.fps}`);
   const rest = (j: number) => [0, 1, 2].map((c) => skeleton.rest[3 * j + c]!);
   const num = (v: number) => (Math.abs(v) < 5e-7 ? '0' : v.toFixed(6).replace(/\.?0+$/, ''));
-  const name = (s: string) => s.replace(/\s+/g, '_');
+  const names = bvhJointNames(plan.nodes.map((n) => n.name));
   const children = plan.nodes.map(() => [] as number[]);
   plan.nodes.forEach((n, k) => { if (n.parent >= 0) children[n.parent]!.push(k); });
 
@@ -42,7 +62,7 @@ export function bvhText(skeleton: ExportSkeleton, clip: ExportClip, options: Bvh
     const n = plan.nodes[k]!;
     const at = rest(n.joint);
     const from = n.parent >= 0 ? rest(plan.nodes[n.parent]!.joint) : at;
-    lines.push(`${indent}${n.parent < 0 ? 'ROOT' : 'JOINT'} ${name(n.name)}`, `${indent}{`);
+    lines.push(`${indent}${n.parent < 0 ? 'ROOT' : 'JOINT'} ${names[k]}`, `${indent}{`);
     lines.push(`${indent}\tOFFSET ${[0, 1, 2].map((c) => num((at[c]! - from[c]!) * scale)).join(' ')}`);
     lines.push(`${indent}\tCHANNELS ${n.parent < 0 ? '6 Xposition Yposition Zposition' : '3'} Zrotation Xrotation Yrotation`);
     for (const c of children[k]!) write(c, `${indent}\t`);

@@ -1,5 +1,5 @@
 // BVH joint names that readers accept. three.js' BVHLoader names each track `joint.quaternion`
-// and binds it by parsing that name, which refuses `:` and `.`: the BVH of a Mixamo rig
+// and binds it by parsing that name, where `:` separates a path: the BVH of a Mixamo rig
 // (`mixamorig:Hips`) bound none of its tracks ("No target node found"). A Mixamo-style rig is
 // made here from RobotExpressive.glb, its joint and chain-end nodes renamed `mixamorig:<name>`
 // with glTF-Transform (so `mixamorig:Foot.L` has both), read as the app reads it, walked and

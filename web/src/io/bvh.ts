@@ -5,7 +5,8 @@
 // in degrees (R = Rz·Rx·Ry, the most common order); a leaf ends in an End Site a quarter of its
 // bone further on, so tools draw it with a length. Joint names are written in [A-Za-z0-9_]
 // (`bvhJointNames`): readers split on whitespace, and three.js binds a track `name.quaternion`
-// by parsing the name, which refuses `:` and `.` (Mixamo's `mixamorig:Hips`, Blender's `Foot.L`).
+// by parsing the name, which takes `:` `/` `[` `]` for its own syntax (Mixamo's `mixamorig:Hips`
+// bound no track); other characters (Blender's `Foot.L`) go too, for readers that want one word.
 
 import { Euler, Quaternion } from 'three';
 import { localRotation, planNodes, type ExportClip, type ExportSkeleton } from './node-plan.js';

@@ -85,7 +85,8 @@ describe('the builder', () => {
     actions++;
     await page.waitForFunction(() => window.skeg!.viewer.build.selected === 'joint3');
     const wheeled = await page.evaluate(() => window.skeg!.viewer.build.radius);
-    expect(wheeled).toBeGreaterThan(0.224 * 1.5); // 80 % of the chest's 0.28, then × e^0.6
+    // 80 % of the chest's 0.28, then × e^0.6 (measured 0.4082; was > 0.224 × 1.5).
+    expect(wheeled).toBeCloseTo(0.224 * Math.exp(0.6), 3);
     // The selected ball's knob: drag it out to 12 cm from the centre (the ball's surface radius).
     const knob = (await page.evaluate(() => window.skeg!.viewer.build.knobScreenPosition()))!;
     const box = (await page.locator('canvas').boundingBox())!;

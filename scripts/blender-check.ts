@@ -3,7 +3,9 @@
 // Blender imports it headless (scripts/blender-check.py), plays the clip and compares every
 // joint's bone head with Skeg's joint at each frame, and its skinned body at the last frame
 // with three.js' skinned vertices; then RobotExpressive.glb with a walk added, against three.js'
-// playback of the same file. Fails beyond the bounds below (about 2.5× what was measured).
+// playback of the same file, which must import as one action; then the BVH of the robot with
+// Mixamo names through Blender's BVH importer. Fails beyond the bounds below (about 2.5× what
+// was measured).
 //   npx tsx scripts/blender-check.ts [BLENDER]   (default: blender on PATH; Debian: apt install blender python3-numpy)
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -21,6 +23,9 @@ import { gltfLoader, loadRiggedGltf } from '../web/src/gltf/load.js';
 import { importedCharacter } from '../web/src/gltf/imported-character.js';
 import { SkinnedLook } from '../web/src/viewer/skinned-look.js';
 import { animationGlb } from '../web/src/viewer/animation-export.js';
+import { WebIO } from '@gltf-transform/core';
+import { KHRMeshQuantization } from '../web/src/io/compact-gltf.js';
+import { exportImported, readImported } from '../web/src/gltf/imported-export.js';
 
 const blender = process.argv[2] ?? 'blender';
 // The bounds, about 2.5× what was measured (Blender 3.4.1, 2026-12-22): joints 0.0008 mm
@@ -114,6 +119,40 @@ for (const name of ['penguin', 'barbapapa', 'noseguy']) {
   c.dispose();
 }
 
-console.log(failed ? 'FAILED (see above)' : `every joint within ${JOINT_MM} mm (compact ${COMPACT_JOINT_MM} mm), the skinned body within ${SKIN_MM} mm of three.js', one action per file`);
+// The BVH of a Mixamo-named rig (the robot's joints renamed `mixamorig:<name>`) through
+// Blender's BVH importer: one armature whose bones are the file's joints, by the names written
+// (`mixamorig_Hips`…: bvh.ts writes [A-Za-z0-9_]), with the clip as one action.
+{
+  const io = new WebIO().registerExtensions([KHRMeshQuantization]);
+  const doc = await io.readBinary(readFileSync(new URL('../tests/assets/RobotExpressive.glb', import.meta.url)));
+  const joints = new Set(doc.getRoot().listSkins().flatMap((s) => s.listJoints()));
+  for (const node of doc.getRoot().listNodes()) {
+    const parent = node.getParentNode();
+    if (joints.has(node) || (parent && joints.has(parent) && !node.getMesh() && node.listChildren().length === 0)) node.setName(`mixamorig:${node.getName()}`);
+  }
+  const bytes = await io.writeBinary(doc);
+  const source = await readImported(bytes.slice().buffer, 'MixamoRobot.glb');
+  const text = (await exportImported(source, { kind: 'walk', steps: 2 }, { format: 'bvh', fps: FPS })).data as string;
+  const written = [...text.matchAll(/^\s*(?:ROOT|JOINT) (\S+)$/gm)].map((m) => m[1]!);
+  const file = join(dir, 'mixamo-robot.bvh');
+  writeFileSync(file, text);
+  // Debian's Blender 3.4.1 runs Python 3.11, which dropped the 'U' open() mode its BVH importer
+  // asks for: the importer's own open() without it.
+  const expr = [
+    'import bpy, builtins, io_anim_bvh.import_bvh as ib',
+    "ib.open = lambda f, mode='r', *a, **k: builtins.open(f, mode.replace('U', ''), *a, **k)",
+    `bpy.ops.import_anim.bvh(filepath=${JSON.stringify(file)})`,
+    "arms = [o for o in bpy.data.objects if o.type == 'ARMATURE']",
+    "print('BVH armatures', len(arms), 'actions', len(bpy.data.actions), 'bones', ' '.join(b.name for a in arms for b in a.data.bones))",
+  ].join('\n');
+  const report = execFileSync(blender, ['-b', '--python-expr', expr], { encoding: 'utf8', timeout: 300_000 });
+  const line = report.split('\n').find((l) => l.startsWith('BVH armatures')) ?? '';
+  const bones = line.split(' bones ')[1]?.split(' ').filter((b) => b.length > 0) ?? [];
+  console.log(`MixamoRobot BVH (walk 2 steps, ${written.length} joints written):\n  ${line.split(' bones ')[0]} bones ${bones.length}: ${bones.slice(0, 4).join(' ')} …`);
+  if (!/^BVH armatures 1 actions 1$/.test(line.split(' bones ')[0] ?? '')) { console.log('  FAILED: one armature and one action expected'); failed = true; }
+  if (bones.length !== written.length || [...bones].sort().join() !== [...written].sort().join()) { console.log(`  FAILED: Blender's bones are not the ${written.length} joints written`); failed = true; }
+}
+
+console.log(failed ? 'FAILED (see above)' : `every joint within ${JOINT_MM} mm (compact ${COMPACT_JOINT_MM} mm), the skinned body within ${SKIN_MM} mm of three.js', one action per file; the Mixamo-named BVH as its joints' bones`);
 rmSync(dir, { recursive: true, force: true });
 process.exit(failed ? 1 : 0);

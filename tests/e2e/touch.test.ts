@@ -150,7 +150,8 @@ describe('touch on a phone (the app at 390×844)', () => {
 
     const target = () => page.evaluate(() => window.skeg!.viewer.stage.controls.target.toArray());
     const t0 = await target();
-    await slide(page, cdp, [[40, 760], [120, 760]], [[140, 700], [220, 700]]);
+    // Above the toolbar (two rows of 44 px buttons, from y = 733) and the folded panel (y ≈ 700).
+    await slide(page, cdp, [[40, 640], [120, 640]], [[140, 580], [220, 580]]);
     await frames(page, 10);
     const panned = gap(t0, await target());
     console.log(`two-finger pan: target moved ${(panned * 1000).toFixed(1)} mm`);
@@ -158,7 +159,7 @@ describe('touch on a phone (the app at 390×844)', () => {
 
     const azimuth = () => page.evaluate(() => window.skeg!.viewer.stage.controls.getAzimuthalAngle());
     const a0 = await azimuth();
-    await slide(page, cdp, [[60, 780]], [[260, 780]]);
+    await slide(page, cdp, [[60, 640]], [[260, 640]]);
     await frames(page, 10);
     const turned = Math.abs((await azimuth()) - a0);
     // OrbitControls turns 2π per canvas height dragged: 1.489 rad for 200 px (measured 1.470; was > 0.3).

@@ -97,9 +97,27 @@ export function skinnedWorld(root: Object3D): Vector3[] {
  * Plays `out`'s clip `clip` once and returns the farthest any joint of `rig` (the rig the file
  * was imported as: its first node places each joint) lands from `joints[f]` (x, y, z per joint,
  * Skeg's positions at frame f) at each frame f / fps; world positions are multiplied by `scale`
- * (the import's display scale) first.
+ * (the import's display scale) first. With `only`, the joints placed by those nodes alone.
  */
-export function worstJointError(out: GLTF, clip: string, rig: SkinRig, joints: readonly Float32Array[], fps: number, scale = 1): number {
+/**
+ * The nodes of `out` whose motion moves what is drawn: skin joints, nodes with a mesh and their
+ * ancestors (what the rigged export animates; a bare chain end such as LowerLeg.R_end is none).
+ */
+export function carrierNodes(out: GLTF): Set<number> {
+  const json = out.parser.json as { nodes?: { children?: number[]; mesh?: number }[]; skins?: { joints: number[] }[] };
+  const nodes = json.nodes ?? [];
+  const parent = new Map<number, number>();
+  nodes.forEach((n, i) => n.children?.forEach((c) => parent.set(c, i)));
+  const carriers = new Set<number>();
+  const mark = (i: number | undefined) => {
+    for (; i !== undefined && !carriers.has(i); i = parent.get(i)) carriers.add(i);
+  };
+  for (const skin of json.skins ?? []) skin.joints.forEach(mark);
+  nodes.forEach((n, i) => n.mesh !== undefined && mark(i));
+  return carriers;
+}
+
+export function worstJointError(out: GLTF, clip: string, rig: SkinRig, joints: readonly Float32Array[], fps: number, scale = 1, only?: ReadonlySet<number>): number {
   const byIndex = new Map<number, Object3D>();
   out.scene.traverse((o) => { const i = out.parser.associations.get(o)?.nodes; if (i !== undefined && !byIndex.has(i)) byIndex.set(i, o); });
   const mixer = new AnimationMixer(out.scene);
@@ -112,6 +130,7 @@ export function worstJointError(out: GLTF, clip: string, rig: SkinRig, joints: r
     mixer.setTime(f / fps);
     out.scene.updateMatrixWorld(true);
     for (const [j, joint] of rig.joints.entries()) {
+      if (only && !only.has(joint.identities[0]!.index)) continue;
       byIndex.get(joint.identities[0]!.index)!.getWorldPosition(w).multiplyScalar(scale);
       worst = Math.max(worst, Math.hypot(w.x - p[3 * j]!, w.y - p[3 * j + 1]!, w.z - p[3 * j + 2]!));
     }

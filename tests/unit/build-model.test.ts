@@ -100,7 +100,7 @@ describe('build edits', () => {
     doc = addJoint(doc, 'joint1.L', [0.12, 0.05, 0]).doc;
     const cut = deleteJoint(doc, 'joint1.R');
     expect(cut.skeleton.joints.map((j) => j.name)).toEqual(['hip', 'chest']);
-    expect(cut.body.sources).toHaveLength(2);
+    expect(cut.body.sources.map((s) => s.kind)).toEqual(['ball', 'ball', 'capsule']); // one bone's balls and capsule
     expect(valid(cut)).toBeGreaterThan(0);
     // The root's ball was bound to its first child's bone: deleting that child rebinds it.
     const rootBall = addJoint(template('one bone'), 'hip', [0, 0.3, 0.2]).doc;
@@ -183,6 +183,19 @@ describe('marks for the walk', () => {
 });
 
 describe('templates', () => {
+  it('one bone starts with capsules on: its bone has one, and every bone grown from it gets its own', () => {
+    const start = draft(template('one bone'));
+    expect(hasCapsules(start)).toBe(true);
+    expect(start.body.sources.filter((s) => s.kind === 'capsule')).toHaveLength(1);
+    expect(capsuleOf(start, 'hip', 'chest')).toBeGreaterThanOrEqual(0);
+    const { doc } = addJoint(template('one bone'), 'hip', [0.12, 0.25, 0]);
+    const grown = draft(doc);
+    expect(capsuleOf(grown, 'hip', 'joint1.L')).toBeGreaterThanOrEqual(0);
+    expect(capsuleOf(grown, 'hip', 'joint1.R')).toBeGreaterThanOrEqual(0);
+    expect(grown.body.sources.filter((s) => s.kind === 'capsule')).toHaveLength(3);
+    expect(TEMPLATE_NAMES.filter((n) => ['one bone', 'biped', 'quadruped'].includes(n)).every((n) => hasCapsules(draft(template(n))))).toBe(true);
+  });
+
   it.each(TEMPLATE_NAMES)('%s is a valid character file', (name) => {
     const doc = template(name);
     expect(valid(doc)).toBeGreaterThan(500);

@@ -20,6 +20,8 @@ export interface Access {
   say(text: string): void;
   /** For the viewer's `onJointMenu`. */
   showJointMenu(joint: string, x: number, y: number, pinned: boolean): void;
+  /** For the viewer's `onJointMenuCancel`. */
+  hideJointMenu(): void;
 }
 
 /** Puts the settings panel (lil-gui, placed on the body) in a landmark of its own. */
@@ -46,5 +48,6 @@ export function setupAccess(viewer: Viewer, options: AccessOptions): Access {
     toolbar,
     say: (text) => announcer.say(text),
     showJointMenu: (joint, x, y, pinned) => menu.show(joint, x, y, pinned),
+    hideJointMenu: () => menu.hide(),
   };
 }

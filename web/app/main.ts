@@ -3,7 +3,7 @@
 // Settings and mode live in the URL. Imports only the public library entry.
 
 import {
-  BUILT_IN_CHARACTERS, CHARACTER_NAMES, Viewer, createHelp, createPanel, formatUrlState, init, parseUrlState, version,
+  BUILT_IN_CHARACTERS, CHARACTER_NAMES, Viewer, createHelp, createPanel, formatUrlState, init, parseUrlState, typesText, version,
   type ViewerSettings,
 } from '../src/index.js';
 import { createIoActions, type IoActions } from './io-actions.js';
@@ -49,7 +49,7 @@ async function main(): Promise<void> {
   let characterName = initial.character;
   const errors: string[] = [];
   let access: Access | null = null;
-  const help = createHelp();
+  const help = createHelp({ mode: () => viewer?.settings.mode });
   document.body.appendChild(help.element);
 
   const syncUrl = (settings: ViewerSettings) => {
@@ -65,6 +65,8 @@ async function main(): Promise<void> {
     onStatus: (text) => (statusEl.textContent = text),
     onAnnounce: (text) => access?.say(text),
     onJointMenu: (joint, x, y, pinned) => access?.showJointMenu(joint, x, y, pinned),
+    onJointMenuCancel: () => access?.hideJointMenu(),
+    onSelect: () => access?.toolbar.refresh(),
     onSettings: (settings) => {
       syncUrl(settings);
       panel?.refresh();
@@ -80,6 +82,7 @@ async function main(): Promise<void> {
     onHistory: () => {
       session?.changed();
       panel?.refresh();
+      access?.toolbar.refresh(); // an undone pin or root
     },
   });
 
@@ -132,10 +135,23 @@ async function main(): Promise<void> {
   }
   if (initial.ignored.length > 0) showError(`Ignored URL settings: ${initial.ignored.join(', ')}`);
 
+  // The keys are read on their way down (capture, on the window), before any control sees them:
+  // lil-gui stops keydown and keyup from bubbling out of each of its controllers, so a listener
+  // waiting for them to bubble heard nothing while a panel button or checkbox a click had left
+  // focused kept the focus. Only a text field keeps its keys (typesText).
+  // Tab (and Shift+Tab) to a button: Enter and Space press it. A pointer's click leaves the focus
+  // on what it clicked: then they are the viewer's keys too, never a second press of that button.
+  let focusByPointer = false;
+  window.addEventListener('pointerdown', () => (focusByPointer = true), true);
+  const PRESSES = new Set(['Enter', 'NumpadEnter', 'Space']);
   const onKey = (e: KeyboardEvent, down: boolean) => {
-    if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
-    // Enter and Space on a focused button press the button (toolbar, panel), nothing else.
-    if (e.target instanceof HTMLButtonElement && (e.code === 'Enter' || e.code === 'NumpadEnter' || e.code === 'Space')) return;
+    const target = e.composedPath()[0] ?? e.target;
+    if (typesText(target)) return;
+    if (e.code === 'Tab') focusByPointer = false;
+    if (PRESSES.has(e.code) && target instanceof Element && target.closest('button, input, [role="button"]')) {
+      if (!focusByPointer) return; // the keyboard's focus: the key presses the button
+      e.preventDefault();
+    }
     if (down && !e.repeat && (e.code === 'Slash' || e.code === 'KeyH') && !e.ctrlKey && !e.metaKey && !e.altKey) {
       help.toggle();
       e.preventDefault();
@@ -153,8 +169,8 @@ async function main(): Promise<void> {
     if (io.handleKey(e, down)) return;
     viewer.handleKey(e, down);
   };
-  window.addEventListener('keydown', (e) => onKey(e, true));
-  window.addEventListener('keyup', (e) => onKey(e, false));
+  window.addEventListener('keydown', (e) => onKey(e, true), true);
+  window.addEventListener('keyup', (e) => onKey(e, false), true);
   window.addEventListener('blur', () => viewer.character?.gait?.setWalking(false));
 
   window.skeg = {

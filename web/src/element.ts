@@ -26,7 +26,7 @@ const STYLE = `
 :host(:focus-visible) { outline: 2px solid ${themed('--skeg-focus-ring')}; outline-offset: 2px; } /* an outline: a page's box-shadow on the element would hide a shadow ring */
 .stage { position: absolute; inset: 0; }
 .stage canvas { outline: none; }
-.status { position: absolute; left: 8px; bottom: 6px; font: ${themed('--skeg-status-font')}; color: ${themed('--skeg-status-color')}; text-shadow: 0 1px 2px #000b; pointer-events: none; opacity: 0.85; }
+.status { position: absolute; left: 8px; bottom: 6px; max-width: calc(100% - 16px); box-sizing: border-box; padding: 2px 6px; border-radius: 4px; font: ${themed('--skeg-status-font')}; color: ${themed('--skeg-status-color')}; background: ${themed('--skeg-status-background')}; pointer-events: none; }
 .error { position: absolute; left: 8px; right: 8px; top: 8px; padding: 6px 9px; border-radius: 6px; background: ${themed('--skeg-error-background')}; color: ${themed('--skeg-error-color')}; font: 12px/1.35 system-ui, sans-serif; }
 .error[hidden], .status[hidden] { display: none; }
 ${PLACEHOLDER_STYLE}`;
@@ -151,6 +151,9 @@ export class SkegViewerElement extends ElementBase {
           onStatus: (text) => (this.statusEl.textContent = text),
           onAnnounce: (text) => this.a11y?.announcer.say(text),
           onJointMenu: (joint, x, y, pinned) => this.touchUi?.showMenu(joint, x, y, pinned),
+          onJointMenuCancel: () => this.touchUi?.menu.hide(),
+          onSelect: () => this.touchUi?.toolbar.refresh(),
+          onHistory: () => this.touchUi?.toolbar.refresh(),
           onSettings: () => this.touchUi?.toolbar.refresh(),
         }, backgroundOf(this), { shared: true });
         this.attachFeatures(this.viewer);

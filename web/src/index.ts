@@ -11,8 +11,8 @@ export { SkeletonView, JOINT_COLORS, type JointState } from './render/skeleton-v
 export { JointDrag, type JointDragHandlers } from './controls/joint-drag.js';
 export { Viewer, DEFAULT_SETTINGS, CHARACTER_NAMES, characterUrl, fetchCharacter, type ViewerMode, type ViewerSettings, type FrameTimes, type ViewerCallbacks } from './viewer/viewer.js';
 export { Stage, type StageOptions } from './viewer/stage.js';
-export { KEY_BINDINGS, POINTER_HELP, type KeyAction, type KeyBinding } from './controls/keys.js';
-export { createHelp } from './ui/help.js';
+export { KEY_BINDINGS, POINTER_HELP, HELP_TASKS, typesText, type KeyAction, type KeyBinding, type HelpTask, type PointerHelp } from './controls/keys.js';
+export { createHelp, type Help, type HelpOptions } from './ui/help.js';
 export { createPanel, type PanelOptions } from './ui/panel.js';
 export { parseUrlState, formatUrlState, type UrlState } from './ui/url-state.js';
 export { SkegViewerElement, defineSkegViewer, type SkegReadyDetail, type SkegStepDetail, type SkegDragDetail, type SkegDragEdgeDetail, type SkegErrorDetail, type SkegViewerEventMap, type ReflectedProperties } from './element.js';

@@ -1,6 +1,8 @@
 // Starting points of the builder: one bone (the smallest character a file can hold: a skeleton
 // needs two joints and a bone), a biped, a quadruped, and the three built-in characters. The
 // biped and quadruped are made by the builder's own edits, so they follow its conventions.
+// Every template made here has capsules along its bones: bones grown from it get theirs (C or
+// the panel turns them off), so a first build is a body, not balls floating apart.
 
 import type { CharacterDocument } from '../character.js';
 import { BUILT_IN_CHARACTERS } from '../characters.js';
@@ -11,7 +13,7 @@ import { setBlend } from './parts.js';
 export const TEMPLATE_NAMES = ['one bone', 'biped', 'quadruped', 'penguin', 'barbapapa', 'noseguy'] as const;
 export type TemplateName = (typeof TEMPLATE_NAMES)[number];
 
-/** Two balls on one bone: the root `hip` on the ground's side, `chest` above it. */
+/** Two balls on one bone (no capsule): the root `hip` on the ground's side, `chest` above it. */
 function oneBone(name: string): CharacterDocument {
   return {
     name,
@@ -92,7 +94,7 @@ function quadruped(): CharacterDocument {
 export function template(name: TemplateName): CharacterDocument {
   switch (name) {
     case 'one bone':
-      return oneBone('built');
+      return setCapsules(oneBone('built'), true);
     case 'biped':
       return biped();
     case 'quadruped':

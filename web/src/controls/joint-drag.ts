@@ -3,6 +3,10 @@
 // The owner turns targets into IK goals; orbiting is switched off while a joint is held.
 // Fingers get a larger pick radius, and a finger held still on a joint is a long press (the
 // owner's joint menu) instead of a drag; a finger on a joint also keeps the page from scrolling.
+// A finger (or pen) lifted before then without moving is a tap (the owner selects the joint; a
+// tap on empty space, -1). Tap, drag and long press are decided by the pointer events' own
+// times and positions, never by frames: a long press that a busy page's late events prove
+// wrong (the finger had moved or lifted in time) is taken back.
 
 import { Camera, Plane, Raycaster, Vector2, Vector3 } from 'three';
 
@@ -24,11 +28,31 @@ export interface JointDragHandlers {
   onEnd(joint: number): void;
   /** A finger held still on `joint` (canvas pixels x, y); the drag has ended first. */
   onLongPress?(joint: number, x: number, y: number): void;
+  /**
+   * The last long press is taken back: events that came late show its finger had moved (a drag,
+   * which goes on: `onStart` is called again) or lifted (a tap) within LONG_PRESS_MS.
+   */
+  onLongPressCancel?(joint: number): void;
+  /** A finger or pen lifted where it landed, before a long press: on `joint`, or -1 on empty space. */
+  onTap?(joint: number): void;
 }
 
 /** How long a finger stays still on a joint to make a long press (ms), and how still (CSS px). */
 export const LONG_PRESS_MS = 550;
-const LONG_PRESS_SLOP = 8;
+export const LONG_PRESS_SLOP = 8;
+
+/** A finger's press: where and when (event time, ms) it landed, on which joint (-1: none). */
+interface Press {
+  pointer: number;
+  joint: number;
+  x: number;
+  y: number;
+  time: number;
+  /** It moved beyond LONG_PRESS_SLOP: a drag (or an orbit), neither a tap nor a long press. */
+  moved: boolean;
+  /** The long press has been made (the owner's menu is open). */
+  long: boolean;
+}
 
 /** Projects joint `i` to canvas pixels; returns the depth-free distance to (x, y). */
 function screenDistance(camera: Camera, canvas: HTMLElement, p: Float32Array, i: number, x: number, y: number): number {
@@ -49,10 +73,8 @@ export class JointDrag {
   enabled = true;
   private readonly target = new Vector3();
   private pressTimer = 0;
-  private pressFrame = 0;
-  /** When the finger of a possible long press landed (event time, ms). */
-  private pressStart = 0;
-  private readonly pressAt: [number, number] = [0, 0];
+  /** The primary finger or pen down now, or null (a mouse never makes one). */
+  private press: Press | null = null;
 
   constructor(private readonly canvas: HTMLElement, private camera: Camera, private readonly handlers: JointDragHandlers) {
     canvas.addEventListener('pointerdown', this.down, { capture: true });
@@ -88,53 +110,67 @@ export class JointDrag {
   }
 
   private readonly down = (e: PointerEvent): void => {
-    // A second finger is the camera's (pinch, pan), never a second drag.
-    if (!this.enabled || e.button !== 0 || !e.isPrimary) return;
+    // A second finger is the camera's (pinch, pan), never a second drag, nor a tap of the first.
+    if (!e.isPrimary) {
+      if (this.press && !this.press.long) this.press.moved = true;
+      this.cancelTimer();
+      return;
+    }
+    if (!this.enabled || e.button !== 0) return;
     const [x, y] = this.local(e);
     const touch = e.pointerType === 'touch' || e.pointerType === 'pen';
+    this.cancelTimer();
+    this.press = null;
     const joint = this.pick(x, y, touch);
-    if (joint < 0) return;
+    // A finger on empty space orbits (OrbitControls); lifted where it landed, it is a tap.
+    if (joint < 0) {
+      if (touch && this.handlers.onTap) this.press = { pointer: e.pointerId, joint: -1, x, y, time: e.timeStamp, moved: false, long: false };
+      return;
+    }
     if (this.handlers.onStart(joint, e) === false) return;
     // Keep OrbitControls (listening on the same canvas) from starting an orbit.
     e.stopImmediatePropagation();
     e.preventDefault();
     this.canvas.setPointerCapture?.(e.pointerId);
+    this.grabPlane(joint);
+    if (!touch) return;
+    this.press = { pointer: e.pointerId, joint, x, y, time: e.timeStamp, moved: false, long: false };
+    // The timer only says when to look: `longPress` checks the events seen by then.
+    if (this.handlers.onLongPress) this.pressTimer = window.setTimeout(() => this.longPress(), LONG_PRESS_MS);
+  };
+
+  /** Starts dragging `joint` on the camera-facing plane through it. */
+  private grabPlane(joint: number): void {
     this.dragging = joint;
     const p = this.handlers.positions();
     _p.set(p[3 * joint], p[3 * joint + 1], p[3 * joint + 2]);
     this.camera.getWorldDirection(_n);
     _plane.setFromNormalAndCoplanarPoint(_n, _p);
-    if (touch && this.handlers.onLongPress) {
-      this.pressAt[0] = x;
-      this.pressAt[1] = y;
-      this.pressStart = e.timeStamp;
-      const id = e.pointerId;
-      // Decided at the next frame: moves held back by a busy frame are dispatched before its
-      // callbacks, so a finger that moved in time is a drag, not a long press.
-      this.pressTimer = window.setTimeout(() => {
-        this.pressFrame = requestAnimationFrame(() => {
-          this.pressFrame = 0;
-          if (this.pressTimer) this.longPress(joint, id);
-        });
-      }, LONG_PRESS_MS);
-    }
-  };
-
-  /** A finger still on its joint: the drag ends (nothing moved) and the owner opens its menu. */
-  private longPress(joint: number, pointerId: number): void {
-    this.cancelPress();
-    if (this.dragging !== joint) return;
-    this.dragging = -1;
-    this.canvas.releasePointerCapture?.(pointerId);
-    this.handlers.onEnd(joint);
-    this.handlers.onLongPress?.(joint, this.pressAt[0], this.pressAt[1]);
   }
 
-  private cancelPress(): void {
+  /**
+   * A finger still on its joint since it landed: the drag ends (nothing moved) and the owner
+   * opens its menu. Provisional: a move or lift that happened in time but comes later takes it back.
+   */
+  private longPress(): void {
+    this.cancelTimer();
+    const press = this.press;
+    if (!press || press.moved || press.long || press.joint < 0 || this.dragging !== press.joint) return;
+    press.long = true;
+    this.dragging = -1;
+    this.handlers.onEnd(press.joint);
+    this.handlers.onLongPress?.(press.joint, press.x, press.y);
+  }
+
+  /** Takes the long press back: the menu closes. */
+  private unLongPress(press: Press): void {
+    press.long = false;
+    this.handlers.onLongPressCancel?.(press.joint);
+  }
+
+  private cancelTimer(): void {
     if (this.pressTimer) clearTimeout(this.pressTimer);
-    if (this.pressFrame) cancelAnimationFrame(this.pressFrame);
     this.pressTimer = 0;
-    this.pressFrame = 0;
   }
 
   /** A finger that landed on a joint drags it: the page must not scroll under it. */
@@ -145,6 +181,22 @@ export class JointDrag {
   private readonly move = (e: PointerEvent): void => {
     if (!this.enabled) return;
     const [x, y] = this.local(e);
+    const press = this.press;
+    if (press && press.pointer === e.pointerId && !press.moved) {
+      // When did it first leave the slop? The moves a slow frame coalesced into this one say.
+      const moved = this.movedAt(press, e);
+      if (moved !== null) {
+        // Moved before it was a long press (by the event's own time, however late it came): a drag.
+        if (press.long && moved - press.time < LONG_PRESS_MS) {
+          this.unLongPress(press);
+          if (this.handlers.onStart(press.joint, e) !== false) this.grabPlane(press.joint);
+        }
+        if (!press.long) {
+          press.moved = true;
+          this.cancelTimer();
+        }
+      }
+    }
     if (this.dragging < 0) {
       const joint = this.pick(x, y);
       if (joint !== this.hovered) {
@@ -154,7 +206,6 @@ export class JointDrag {
       }
       return;
     }
-    if (this.pressTimer && Math.hypot(x - this.pressAt[0], y - this.pressAt[1]) > LONG_PRESS_SLOP) this.cancelPress();
     _ndc.set((x / this.canvas.clientWidth) * 2 - 1, 1 - (y / this.canvas.clientHeight) * 2);
     _ray.setFromCamera(_ndc, this.camera);
     if (_ray.ray.intersectPlane(_plane, this.target)) {
@@ -163,20 +214,39 @@ export class JointDrag {
     }
   };
 
-  private readonly up = (e: PointerEvent): void => {
-    // A busy frame can delay the timer past the finger's lift: the events' own times decide.
-    const long = this.pressTimer !== 0 && e.type === 'pointerup' && e.timeStamp - this.pressStart >= LONG_PRESS_MS;
-    this.cancelPress();
-    if (long && this.dragging >= 0) {
-      this.longPress(this.dragging, e.pointerId);
-      return;
+  /** The time of the first of `e`'s (coalesced) moves beyond LONG_PRESS_SLOP from where `press` landed, or null. */
+  private movedAt(press: Press, e: PointerEvent): number | null {
+    const r = this.canvas.getBoundingClientRect();
+    const moves = e.getCoalescedEvents?.() ?? [];
+    for (const m of moves.length > 0 ? moves : [e]) {
+      if (Math.hypot(m.clientX - r.left - press.x, m.clientY - r.top - press.y) > LONG_PRESS_SLOP) return m.timeStamp;
     }
-    if (this.dragging < 0) return;
-    const joint = this.dragging;
-    this.dragging = -1;
-    this.canvas.releasePointerCapture?.(e.pointerId);
-    this.canvas.style.cursor = this.hovered >= 0 ? 'grab' : '';
-    this.handlers.onEnd(joint);
+    return null;
+  }
+
+  private readonly up = (e: PointerEvent): void => {
+    const press = this.press && this.press.pointer === e.pointerId ? this.press : null;
+    const ours = this.dragging >= 0 || (press !== null && press.joint >= 0);
+    if (press) {
+      this.press = null;
+      this.cancelTimer();
+    }
+    // Still where it landed: held for LONG_PRESS_MS (by the events' times) a long press, else a tap.
+    const still = press !== null && !press.moved && e.type === 'pointerup';
+    const held = still && e.timeStamp - press.time >= LONG_PRESS_MS;
+    if (still && held && !press.long && press.joint >= 0 && this.handlers.onLongPress) {
+      this.press = press; // the timer came late: the lift's time decides
+      this.longPress();
+      this.press = null;
+    } else if (still && !held && press.long) this.unLongPress(press); // lifted in time: a tap
+    if (this.dragging >= 0) {
+      const joint = this.dragging;
+      this.dragging = -1;
+      this.canvas.style.cursor = this.hovered >= 0 ? 'grab' : '';
+      this.handlers.onEnd(joint);
+    }
+    if (ours) this.canvas.releasePointerCapture?.(e.pointerId);
+    if (still && !held && this.enabled) this.handlers.onTap?.(press.joint);
   };
 
   private readonly leave = (): void => {
@@ -188,7 +258,7 @@ export class JointDrag {
   };
 
   dispose(): void {
-    this.cancelPress();
+    this.cancelTimer();
     this.canvas.removeEventListener('touchstart', this.touchStart);
     this.canvas.removeEventListener('pointerdown', this.down, { capture: true });
     this.canvas.removeEventListener('pointermove', this.move);

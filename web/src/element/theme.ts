@@ -7,6 +7,7 @@
 export const THEME_PROPERTIES = {
   '--skeg-background': '#1d2330',
   '--skeg-status-color': '#e8ecf3',
+  '--skeg-status-background': '#1d2330cc',
   '--skeg-status-font': '12px/1.3 system-ui, sans-serif',
   '--skeg-error-background': '#5a1d24e6',
   '--skeg-error-color': '#ffe3e3',

@@ -22,7 +22,7 @@ export const JOINT_MENU_CSS = `
 .skeg-joint-menu { position: absolute; z-index: 5; display: flex; flex-direction: column; gap: 4px; min-width: 128px; padding: 6px; border-radius: 10px; background: #141922f0; color: #f2f5fa; box-shadow: 0 4px 16px #0008; font: 13px/1.3 system-ui, sans-serif; }
 .skeg-joint-menu[hidden] { display: none; }
 .skeg-joint-menu .skeg-joint-name { padding: 2px 4px 4px; font-weight: 600; overflow: hidden; text-overflow: ellipsis; white-space: nowrap; }
-.skeg-joint-menu button { min-height: 40px; padding: 0 10px; border: 1px solid #ffffff2e; border-radius: 8px; background: #262d3b; color: #f2f5fa; font: 600 14px/1 system-ui, sans-serif; text-align: left; touch-action: manipulation; }
+.skeg-joint-menu button { min-height: 44px; padding: 0 10px; border: 1px solid #ffffff2e; border-radius: 8px; background: #262d3b; color: #f2f5fa; font: 600 14px/1 system-ui, sans-serif; text-align: left; touch-action: manipulation; }
 .skeg-joint-menu button:active { background: #3a4558; }
 `;
 

@@ -290,7 +290,7 @@ export class BuildMode {
     const head = done ? `${done} · ` : '';
     const walk = c.gait ? 'M: walk it' : 'select a foot and press T to mark the feet, then M to walk';
     if (this.selected === null) {
-      this.status.set(`${head}Build (${n} joints, mirror ${this.mirror ? 'on' : 'off'}): drag out from a ball to grow a bone · click a ball to select it · Shift+drag moves it · wheel sizes it · ${walk}`);
+      this.status.set(`${head}Build (${n} joints, mirror ${this.mirror ? 'on' : 'off'} (L), capsules ${this.capsules ? 'on' : 'off'} (C)): drag out from a ball to grow a bone · click a ball to select it · Shift+drag moves it · wheel sizes it · ${walk}`);
     } else {
       const mark = markOf(c.document, this.selected);
       this.status.set(`${head}selected ${this.selected}${mark ? ` (${mark})` : ''}: drag from it to grow · Shift+drag moves · its knob, the wheel or [ ] size it · Del deletes · T feet, Y head, U front · ${walk}`);

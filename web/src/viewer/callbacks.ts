@@ -30,6 +30,16 @@ export interface ViewerCallbacks {
   onAnnounce?(text: string): void;
   /** A long press on `joint` (touch): show its menu at canvas pixels (x, y). */
   onJointMenu?(joint: string, x: number, y: number, pinned: boolean): void;
+  /**
+   * The last long press is taken back: its finger had moved or lifted within the press's time,
+   * as events that came late (a busy page) show. Close the menu `onJointMenu` opened.
+   */
+  onJointMenuCancel?(): void;
+  /**
+   * The selected joint changed (a tap on a joint, [ ] or Esc, a tap on empty space; null: none),
+   * or it was pinned, unpinned or made the root: a toolbar shows its Pin and Root buttons.
+   */
+  onSelect?(joint: string | null): void;
   /** Settings changed from inside (keys). */
   onSettings?(settings: ViewerSettings): void;
   /** The character changed. */

@@ -1,10 +1,12 @@
 // The camera: orbiting (OrbitControls on the stage), framing a character, the fixed views and
 // zoom of the keys, and the walk mode's follow, which drifts the orbit target after the head.
 
-import { Vector3 } from 'three';
+import { Vector3, type Box3 } from 'three';
 import type { Stage } from './stage.js';
 
 const _v = new Vector3();
+const _c = new Vector3();
+const _s = new Vector3();
 /** Share of the way to the head the orbit target moves per frame while following. */
 const FOLLOW_RATE = 0.08;
 
@@ -34,6 +36,29 @@ export class CameraRig {
     if (head) controls.target.set(head.x, Math.max(0.35, head.y * 0.55), head.z);
     else controls.target.set(0, 0.35, 0);
     camera.position.copy(controls.target).add(_v.set(1.5, 0.75, 2.1).multiplyScalar(Math.max(1, size)));
+    controls.update();
+  }
+
+  /**
+   * Frames a character as `frame` does, backed off and re-aimed so that `box` (what it draws,
+   * world metres) fits in the view with a margin: a head mesh above the top joint, a tail
+   * beyond the last joint, stay in view.
+   */
+  frameBox(head: Vector3 | null, size: number, box: Box3): void {
+    this.frame(head, size);
+    if (box.isEmpty() || !Number.isFinite(box.min.x + box.min.y + box.min.z + box.max.x + box.max.y + box.max.z)) return;
+    const { camera, controls } = this.stage;
+    const centre = box.getCenter(_c);
+    const radius = 0.5 * box.getSize(_s).length();
+    // The sphere round the box fits the narrower of the two fields of view, 10 % to spare.
+    const vertical = (camera.fov * Math.PI) / 360;
+    const horizontal = Math.atan(Math.tan(vertical) * camera.aspect);
+    const fit = (1.1 * radius) / Math.sin(Math.min(vertical, horizontal));
+    const offset = _v.copy(camera.position).sub(controls.target);
+    const distance = Math.max(offset.length(), fit);
+    // Aimed at the box's middle height (the framing's own target is below a tall head).
+    controls.target.set(controls.target.x, Math.max(controls.target.y, centre.y), controls.target.z);
+    camera.position.copy(controls.target).add(offset.setLength(distance));
     controls.update();
   }
 

@@ -2,7 +2,7 @@
 // the IK step, whatever draws the character. The metaball body (metaball-look.ts) is the one
 // look today; a skinned glTF mesh would be another implementation of the same interface.
 
-import type { Object3D } from 'three';
+import type { Box3, Object3D } from 'three';
 import type { Character } from '../character.js';
 import type { ViewerSettings } from './settings.js';
 
@@ -21,6 +21,11 @@ export interface CharacterLook {
    * returns true when it did. Absent: the pose is the IK's.
    */
   advance?(character: Character, dt: number): boolean;
+  /**
+   * The world box of what it draws in `character`'s current pose, into `out` (the camera frames
+   * it: a head mesh above the top joint stays in view); empty when nothing is drawn.
+   */
+  bounds(character: Character, out: Box3): Box3;
   /** Releases its GPU resources. */
   dispose(): void;
 }

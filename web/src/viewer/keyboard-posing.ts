@@ -50,8 +50,7 @@ export class KeyboardPosing {
     this.release();
     const n = c.rig.jointCount;
     const from = this.posing.selected;
-    this.posing.selected = from < 0 ? (direction > 0 ? 0 : n - 1) : (from + direction + n) % n;
-    this.posing.refresh();
+    this.posing.select(from < 0 ? (direction > 0 ? 0 : n - 1) : (from + direction + n) % n);
     const j = this.posing.selected;
     const pinned = this.posing.pins.has(j) ? ', pinned' : '';
     const root = c.rig.root === c.rig.jointNames[j] ? ', root' : '';
@@ -99,8 +98,7 @@ export class KeyboardPosing {
   deselect(): boolean {
     if (this.posing.selected < 0) return false;
     this.release();
-    this.posing.selected = -1;
-    this.posing.refresh();
+    this.posing.select(-1);
     this.status.set('no joint selected');
     return true;
   }

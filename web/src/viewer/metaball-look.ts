@@ -3,13 +3,15 @@
 // them, up to the body's limits. A failed frame keeps the last good mesh and is reported once
 // per new message.
 
-import { Group, Mesh, MeshStandardMaterial } from 'three';
+import { Group, Mesh, MeshStandardMaterial, Vector3, type Box3 } from 'three';
 import type { Character } from '../character.js';
 import type { PolygonizeOptions, PolygonizeResult } from '../body.js';
 import { DynamicMesh } from '../render/dynamic-buffers.js';
 import { errorMessage, FrameErrors, type ViewerCallbacks } from './callbacks.js';
 import type { CharacterLook } from './character-look.js';
 import type { ViewerSettings } from './settings.js';
+
+const _v = new Vector3();
 
 export class MetaballLook implements CharacterLook {
   readonly object = new Group();
@@ -59,6 +61,20 @@ export class MetaballLook implements CharacterLook {
       this.errors.fail(`${errorMessage(e)}; the viewer keeps the last good frame`);
       return 0;
     }
+  }
+
+  bounds(character: Character, out: Box3): Box3 {
+    out.makeEmpty();
+    // The mesh of this pose now (a millisecond or so; the last frame's may be another
+    // character's: a new one is framed before its first frame).
+    try {
+      character.polygonize(this.options, this.result);
+    } catch {
+      return out; // a body that cannot be meshed (the frame says why): framed by its joints
+    }
+    const p = character.body.positions();
+    for (let i = 0; i < 3 * this.result.vertices; i += 3) out.expandByPoint(_v.set(p[i]!, p[i + 1]!, p[i + 2]!));
+    return out;
   }
 
   /** The mesh's attributes (null before a character): their capacity and bytes. */

@@ -1,8 +1,9 @@
 // Posing with the pointer (interactive mode): dragging a joint moves an IK goal (or, for the
 // root, the whole skeleton), Shift+click pins a joint where it is, Alt/Ctrl+click makes it the
 // root. Owns the pins and the drag goal, and colours the skeleton's joints by their state.
-// A long press (touch) asks the owner for the joint's menu; keyboard posing
-// (keyboard-posing.ts) grabs and moves joints through the same goals (`grab`, `moveTo`).
+// A long press (touch) asks the owner for the joint's menu; a tap (touch, pen) selects the
+// joint (a tap on empty space lets go of it), the selection keyboard posing (keyboard-posing.ts)
+// also makes with [ ], which grabs and moves joints through the same goals (`grab`, `moveTo`).
 
 import { Vector3, type Camera } from 'three';
 import type { Character } from '../character.js';
@@ -10,6 +11,7 @@ import { defaultChain } from '../gltf/imported-character.js';
 import { JointDrag } from '../controls/joint-drag.js';
 import type { SkeletonView } from '../render/skeleton-view.js';
 import { report, type ViewerCallbacks } from './callbacks.js';
+import { chainFor } from './chain-reach.js';
 import { jointPosition } from './joints.js';
 import type { ViewerSettings } from './settings.js';
 import type { StatusLine } from './status-line.js';
@@ -29,6 +31,9 @@ export class PointerPosing {
   private readonly drag: JointDrag;
   /** The goal of the joint being dragged (-1: none, or the root, which moves by translation). */
   private dragGoal = -1;
+  /** Its chain length (bones; 0: to the root), and whether it is the character's default (which grows to reach). */
+  private dragChain = 0;
+  private growChain = false;
   /** The joint being dragged (its name), or null. */
   private dragged: string | null = null;
   /** The joint selected for keyboard posing (-1: none). */
@@ -54,7 +59,37 @@ export class PointerPosing {
         const c = this.posable();
         if (c) this.callbacks.onJointMenu?.(c.rig.jointNames[j]!, x, y, this.pins.has(j));
       },
+      onLongPressCancel: () => this.callbacks.onJointMenuCancel?.(),
+      onTap: (j) => this.tap(j),
     });
+  }
+
+  /** Selects joint `j` (-1: none), coloured as selected; the owner hears of it (`onSelect`). */
+  select(j: number): void {
+    const c = this.host.character;
+    this.selected = c && j >= 0 && j < c.rig.jointCount ? j : -1;
+    this.refresh();
+    this.notifySelection();
+  }
+
+  /** A tap (finger, pen) on joint `j` selects it; on empty space (-1) lets go of the selection. */
+  private tap(j: number): void {
+    const c = this.posable();
+    if (!c || (j < 0 && this.selected < 0)) return;
+    this.select(j);
+    if (j < 0) {
+      this.status.set('no joint selected');
+      return;
+    }
+    const name = c.rig.jointNames[j]!;
+    const state = this.pins.has(j) ? ' (pinned)' : c.rig.root === name ? ' (root)' : '';
+    this.status.set(`selected ${name}${state}: the toolbar's Pin and Root act on it; tap empty space to let go`);
+  }
+
+  /** Tells the owner the selection (or its pin or root) changed. */
+  private notifySelection(): void {
+    const c = this.host.character;
+    this.callbacks.onSelect?.(c && this.selected >= 0 && this.selected < c.rig.jointCount ? c.rig.jointNames[this.selected]! : null);
   }
 
   /** Pointer posing on or off (keys and orbiting are switched elsewhere). */
@@ -64,6 +99,7 @@ export class PointerPosing {
 
   /** A new character: no pins, no drag, every joint in its plain state. */
   attach(): void {
+    const had = this.selected >= 0;
     this.pins.clear();
     this.dragGoal = -1;
     this.dragged = null;
@@ -72,6 +108,7 @@ export class PointerPosing {
     this.skeleton.clearStates();
     this.applyMobility();
     this.refresh(-1);
+    if (had) this.notifySelection();
   }
 
   /**
@@ -105,6 +142,7 @@ export class PointerPosing {
     }
     this.refresh();
     this.status.set(on ? `pinned ${name}` : `unpinned ${name}`);
+    if (j === this.selected) this.notifySelection();
   }
 
   togglePin(name: string): void {
@@ -119,6 +157,7 @@ export class PointerPosing {
     this.refresh();
     this.status.set(`root: ${name}`);
     this.callbacks.onRoot?.(name);
+    if (this.selected >= 0) this.notifySelection();
   }
 
   /** Lets go of a dragged joint (its goal goes; the pose stays). */
@@ -192,8 +231,11 @@ export class PointerPosing {
     if (c.rig.root !== name) {
       this.plantFeet(c, name); // before reading the joint: it reuses the same scratch vector
       const p = jointPosition(c, j, _p);
-      // Chain length 0 = the character's default (an imported limb's bones, else all).
-      this.dragGoal = c.rig.setGoal(name, [p.x, p.y, p.z], { chain: this.host.settings.chainLength || defaultChain(c.document, name) });
+      // Chain length 0 = the character's default (an imported limb's bones, else all), which
+      // grows when a target lies beyond its reach (moveTo).
+      this.growChain = this.host.settings.chainLength === 0;
+      this.dragChain = this.host.settings.chainLength || defaultChain(c.document, name);
+      this.dragGoal = c.rig.setGoal(name, [p.x, p.y, p.z], { chain: this.dragChain });
     }
     this.dragged = name;
     this.refresh(j);
@@ -245,7 +287,14 @@ export class PointerPosing {
         const p = jointPosition(c, j, _p);
         c.rig.translate([target.x - p.x, target.y - p.y, target.z - p.z]);
       } else if (this.dragGoal >= 0) {
-        c.rig.setGoalTarget(this.dragGoal, target);
+        const chain = this.growChain ? chainFor(c, j, this.dragChain, target) : this.dragChain;
+        if (chain !== this.dragChain) {
+          c.rig.removeGoal(this.dragGoal);
+          this.dragGoal = c.rig.setGoal(name, [target.x, target.y, target.z], { chain });
+          this.dragChain = chain;
+        } else {
+          c.rig.setGoalTarget(this.dragGoal, target);
+        }
       }
       this.callbacks.onDrag?.(name, [target.x, target.y, target.z]);
     } catch (e) {

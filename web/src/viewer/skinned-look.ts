@@ -5,7 +5,7 @@
 // read back from them, so pausing leaves the rig on that frame, ready to be posed from there.
 // With "feet locked while playing" (FootLock), the feet that are down hold where they landed.
 
-import { AnimationMixer } from 'three';
+import { AnimationMixer, type Box3 } from 'three';
 import type { Character } from '../character.js';
 import type { RiggedGltf } from '../gltf/load.js';
 import { SkinPoser } from '../gltf/skin-pose.js';
@@ -184,6 +184,12 @@ export class SkinnedLook implements CharacterLook {
     if (this.locked) this.lock!.apply(character.rig, dt);
     else this.lock?.observe(character.rig, dt);
     return true;
+  }
+
+  bounds(_character: Character, out: Box3): Box3 {
+    // Precise: the skinned vertices where the pose puts them, not the bind-pose boxes.
+    this.object.updateMatrixWorld(true);
+    return out.setFromObject(this.object, true);
   }
 
   /** A character built on this file's rig: back to the file's rest pose. */

@@ -55,10 +55,14 @@ export class StatusLine {
     this.dip = dip;
   }
 
-  /** The last interactive solve (each solve is a new result; an idle rig repeats the last). */
-  solve(s: SolveResult): void {
+  /**
+   * The last interactive solve (each solve is a new result; an idle rig repeats the last);
+   * `settled`: it has stopped short of its goals (IkStep.settled), shown as out of reach.
+   */
+  solve(s: SolveResult, settled = false): void {
     if (s === this.lastSolve) return;
-    this.set(`solver: ${s.status === 'maxSteps' ? 'moving' : s.status} · error ${(s.error * 1000).toFixed(1)} mm · ${s.steps} steps`, false);
+    if (settled) this.set(`out of reach: stopped ${(s.error * 1000).toFixed(1)} mm short of the target (the chain and its limits hold it)`, false);
+    else this.set(`solver: ${s.status === 'maxSteps' ? 'moving' : s.status} · error ${(s.error * 1000).toFixed(1)} mm · ${s.steps} steps`, false);
     this.lastSolve = s;
   }
 }

@@ -6,7 +6,7 @@
 // the frame. Per frame: one IK call (gait tick or solve), one mesh call (place + polygonise),
 // copies into attributes (grown only when a mesh needs more), one render; nothing allocated.
 
-import { Vector3 } from 'three';
+import { Box3, Vector3 } from 'three';
 import type { Character, CharacterDocument } from '../character.js';
 import type { SolveResult } from '../rig.js';
 import type { KeyAction } from '../controls/keys.js';
@@ -45,6 +45,7 @@ export { characterUrl, fetchCharacter } from './character-loader.js';
 const MAX_JOINTS = 512;
 
 const _v = new Vector3();
+const _box = new Box3();
 
 export class Viewer {
   readonly stage: Stage;
@@ -125,6 +126,18 @@ export class Viewer {
   /** Joints pinned by the user (indices), each held by a goal. */
   get pins(): Map<number, number> {
     return this.posing.pins;
+  }
+
+  /**
+   * The selected joint (a tap on it, or [ ] in interactive mode) and whether it is pinned or the
+   * root, or null: what the toolbar's Pin and Root act on; `onSelect` tells of each change.
+   */
+  get selection(): { joint: string; pinned: boolean; root: boolean } | null {
+    const c = this.character;
+    const j = this.posing.selected;
+    if (!c || this.settings.mode !== 'interactive' || j < 0 || j >= c.rig.jointCount) return null;
+    const joint = c.rig.jointNames[j]!;
+    return { joint, pinned: this.posing.pins.has(j), root: c.rig.root === joint };
   }
 
   // ---- characters ----
@@ -351,7 +364,8 @@ export class Viewer {
   /** Frames the character (or the empty stage). */
   resetCamera(): void {
     const c = this.character;
-    this.cameraRig.frame(c ? this.walkView.head(c, _v) : null, c ? jointExtent(c.rig.positions()) : 1);
+    if (!c) return this.cameraRig.frame(null);
+    this.cameraRig.frameBox(this.walkView.head(c, _v), jointExtent(c.rig.positions()), this.look.bounds(c, _box));
   }
 
   private requireCharacter(): Character {
@@ -379,7 +393,7 @@ export class Viewer {
     const skeleton = this.settings.showSkeleton || this.settings.mode !== 'walk';
     this.skeleton.group.visible = skeleton;
     if (skeleton) this.skeleton.update(c.rig.positions(), c.rig.bones());
-    this.walkView.update(c, this.settings, this.look, this.lastSolve);
+    this.walkView.update(c, this.settings, this.look, this.lastSolve, this.ik.settled);
     this.stage.render();
     this.timer.record(this.frames === 0, t0, t1, t2, performance.now(), triangles);
     this.frames++;

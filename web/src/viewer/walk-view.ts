@@ -49,7 +49,7 @@ export class WalkView {
   }
 
   /** Shadow, rails, step events, follow camera and status for this frame. */
-  update(c: Character, settings: Readonly<ViewerSettings>, look: CharacterLook, lastSolve: SolveResult | null): void {
+  update(c: Character, settings: Readonly<ViewerSettings>, look: CharacterLook, lastSolve: SolveResult | null, settled = false): void {
     const head = this.head(c, _head);
     this.stage.followShadow(head.x, head.z);
     const gait = settings.mode === 'walk' ? c.gait : null;
@@ -57,7 +57,7 @@ export class WalkView {
     if (!gait) {
       // A clip played with its feet locked travels: followed as a walk is.
       if (settings.follow && look instanceof SkinnedLook && look.travelling) this.cameraRig.follow(head);
-      if (lastSolve) this.statusLine.solve(lastSolve);
+      if (lastSolve) this.statusLine.solve(lastSolve, settled);
       return;
     }
     const s = gait.readState(this.state);

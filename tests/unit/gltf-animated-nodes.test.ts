@@ -34,19 +34,21 @@ function targets(doc: Document, clip: string): { animated: Set<string>; joints: 
 
 // Skin joints without channels (measured): the walk leaves their local transforms at rest to
 // float32 precision (rigged-gltf atRest), so they only turn with their parents: the robot's knee
-// pole targets (IK control bones under its root `Bone`, which the walk never moves) and its left
-// palms; the Fox's hands and toe tips (leaves, riding on the bone that arrives at them), its
-// right upper arm and its left forearm.
+// pole targets (IK control bones under its root `Bone`, which the walk never moves), its left
+// palms and thumb; the Fox's hands, its right toe tip (a leaf, riding on the bone that arrives
+// at it) and its forearms. Since the joints below the feet keep the foot's rest shape (gait
+// toes), the Fox's left toe tip turns and the arms the IK leaves still differ (were: both toe
+// tips, the right upper arm and the left forearm; the robot's thumb moved).
 const STILL: Record<string, string[]> = {
-  'RobotExpressive.glb': ['Palm1.L', 'Palm2.L', 'Palm3.L', 'PoleTarget.L', 'PoleTarget.R'],
-  'Fox.glb': ['b_LeftFoot02_018', 'b_LeftForeArm_010', 'b_LeftHand_011', 'b_RightFoot02_022', 'b_RightHand_08', 'b_RightUpperArm_06'],
+  'RobotExpressive.glb': ['Palm1.L', 'Palm2.L', 'Palm3.L', 'PoleTarget.L', 'PoleTarget.R', 'Thumb.L'],
+  'Fox.glb': ['b_LeftForeArm_010', 'b_LeftHand_011', 'b_RightFoot02_022', 'b_RightForeArm_07', 'b_RightHand_08'],
 };
-// Before, the robot's walk animated 53 nodes: these 38 joints and all 15 of its bare `_end`
+// Before, the robot's walk animated 53 nodes: these joints (38 then) and all 15 of its bare `_end`
 // nodes (LowerLeg.L_end, Head_end, Middle2.R_end…), which SkinPoser turns as Skeg joints; the
 // Fox has none, its 18 are unchanged.
 const COUNTS: Record<string, { animated: number; joints: number }> = {
-  'RobotExpressive.glb': { animated: 38, joints: 43 },
-  'Fox.glb': { animated: 18, joints: 24 },
+  'RobotExpressive.glb': { animated: 37, joints: 43 },
+  'Fox.glb': { animated: 19, joints: 24 },
 };
 
 describe.each(['RobotExpressive.glb', 'Fox.glb'])('%s: the nodes an exported walk animates', (file) => {

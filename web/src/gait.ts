@@ -20,6 +20,11 @@ export interface GaitDocument {
   lift?: number;
   /** Seconds per step (default 0.7). */
   stepSeconds?: number;
+  /**
+   * Where the character faces in its rest pose: radians from +z towards +x (default 0, +z; π
+   * for a character modelled facing −z). The walk starts that way.
+   */
+  heading?: number;
 }
 
 export type GaitPhase = 'standing' | 'swing' | 'shift';
@@ -67,7 +72,7 @@ export class Gait {
    */
   constructor(readonly rig: Rig, doc: GaitDocument) {
     wasmExports();
-    for (const key of ['stride', 'lift', 'stepSeconds'] as const) {
+    for (const key of ['stride', 'lift', 'stepSeconds', 'heading'] as const) {
       const v = doc[key];
       // JSON has no NaN: it would arrive as null and silently mean "default".
       if (v !== undefined && !(typeof v === 'number' && Number.isFinite(v))) throw new Error(`gait: ${key} must be a finite number, got ${String(v)}`);

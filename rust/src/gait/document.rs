@@ -26,6 +26,10 @@ pub struct GaitDoc {
     /// Duration of one step in seconds (default 0.7).
     #[serde(default)]
     pub step_seconds: Option<f64>,
+    /// Where the character faces in its rest pose, as a heading in radians from +z towards +x
+    /// (default 0: facing +z; π: a character modelled facing −z). The walk starts that way.
+    #[serde(default)]
+    pub heading: Option<f64>,
 }
 
 impl GaitDoc {

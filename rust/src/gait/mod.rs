@@ -54,6 +54,8 @@ pub const MAX_TICK: f64 = 0.5;
 const TICK_STEPS: u32 = 6;
 /// Largest joint rotation per iteration during the walk (smooth motion).
 const TICK_STEP_ANGLE: f64 = 0.1;
+/// The most joints below one foot that get goals (a foot of several toes and their ends).
+const MAX_TOES: usize = 8;
 
 /// The walk of a biped character over a rig. See the module documentation.
 #[derive(Debug, Clone)]
@@ -73,6 +75,11 @@ pub struct Gait {
     front_offset: (f64, f64),
     /// Ground height of each foot (its rest y).
     ground: [f64; 2],
+    /// The joints below each foot (toes, a toe's end) with their rest offsets from it along d,
+    /// up and along l: the moving foot's get goals that keep the whole foot in its rest shape,
+    /// flat on the ground when it lands (an ankle's goal alone lets the toe bones turn with the
+    /// leg and sink). At most [`MAX_TOES`] a foot; none for a foot that ends the leg.
+    toes: [Vec<(usize, DVec3)>; 2],
 
     phase: Phase,
     elapsed: f64,
@@ -97,7 +104,8 @@ pub struct Gait {
 
 impl Gait {
     /// Builds the walk of `rig` from a gait document; the rig must be standing in its rest
-    /// pose (feet on the ground, facing +z). Sets the left foot as the rig's root.
+    /// pose (feet on the ground, facing the document's `heading`: +z by default). Sets the left
+    /// foot as the rig's root.
     ///
     /// # Errors
     /// [`GaitError`] for unknown or repeated joints, or numbers out of range.
@@ -122,16 +130,30 @@ impl Gait {
         let stride = check("stride", doc.stride.unwrap_or(0.2), 0.0, 100.0)?;
         let lift = check("lift", doc.lift.unwrap_or(0.05), 0.0, 100.0)?;
         let step_seconds = check("stepSeconds", doc.step_seconds.unwrap_or(0.7), 0.05, 60.0)?;
+        let facing = wrap_angle(check("heading", doc.heading.unwrap_or(0.0), -4.0 * PI, 4.0 * PI)?);
 
         let p = rig.joint_positions();
         let (pl, pr, ph) = (p[left], p[right], p[head]);
         let mid = (pl + pr) * 0.5;
         let origin = DVec3::new(mid.x, 0.0, mid.z);
-        let (d, l) = (direction(0.0), lateral(0.0));
+        let (d, l) = (direction(facing), lateral(facing));
         let head_rel = ph - origin;
         let front_offset = front.map_or((0.0, 0.0), |f| {
             let r = p[f] - ph;
             (r.dot(d), r.dot(l))
+        });
+        // What hangs below each foot when the skeleton hangs from the head.
+        let mut from_head = skeleton.clone();
+        from_head.set_root(head).map_err(crate::ik::IkError::from)?;
+        let toes = [left, right].map(|foot| {
+            let below = &from_head.subtree(foot)[1..];
+            if below.len() > MAX_TOES {
+                return Vec::new();
+            }
+            below.iter().map(|&j| {
+                let r = p[j as usize] - p[foot];
+                (j as usize, DVec3::new(r.dot(d), r.y, r.dot(l)))
+            }).collect()
         });
         let mut gait = Gait {
             feet: [left, right],
@@ -145,10 +167,11 @@ impl Gait {
             head_offset: (head_rel.dot(d), head_rel.dot(l)),
             front_offset,
             ground: [pl.y, pr.y],
+            toes,
             phase: Phase::Standing,
             elapsed: 0.0,
             support: LEFT,
-            heading: 0.0,
+            heading: facing,
             origin,
             steps: 0,
             pending: 0,
@@ -390,8 +413,10 @@ impl Gait {
 
     /// Sets the goals of the current phase for progress `s` (0 to 1, eased).
     fn aim(&mut self, rig: &mut Rig, s: f64) -> Result<(), GaitError> {
-        let movers = Movers { foot: self.feet[1 - self.support], head: self.head, front: self.front };
-        Ok(self.plan.aim(rig, self.phase, s, movers, self.lift)?)
+        let moving = 1 - self.support;
+        let movers = Movers { foot: self.feet[moving], head: self.head, front: self.front };
+        let toes = plan::Toes { joints: &self.toes[moving], heading: self.heading };
+        Ok(self.plan.aim(rig, self.phase, s, movers, toes, self.lift)?)
     }
 
     fn finish_step(&mut self, rig: &mut Rig) -> Result<(), GaitError> {

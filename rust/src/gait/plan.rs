@@ -1,6 +1,7 @@
 //! The plan of one step: where the moving foot, the head and the front go, and the goals
 //! that lead them there at each moment of the swing and the shift.
 
+use super::heading::{direction, lateral};
 use super::state::Phase;
 use crate::ik::{Axes, Goal, IkError, Rig};
 use glam::DVec3;
@@ -20,6 +21,25 @@ pub struct Movers {
     pub head: usize,
     /// The joint ahead of the head, if any.
     pub front: Option<usize>,
+}
+
+/// The joints below the moving foot and where they sit from it in its rest shape: (joint, offset
+/// along d, up, along l), turned to `heading` (radians from +z towards +x).
+#[derive(Debug, Clone, Copy)]
+pub struct Toes<'a> {
+    pub joints: &'a [(usize, DVec3)],
+    pub heading: f64,
+}
+
+impl Toes<'_> {
+    /// Goals that hold each toe where the foot's rest shape puts it when the foot is at `foot`.
+    fn aim(&self, rig: &mut Rig, foot: DVec3) -> Result<(), IkError> {
+        let (d, l) = (direction(self.heading), lateral(self.heading));
+        for &(j, o) in self.joints {
+            rig.set_goal(Goal::reach(j, foot + o.x * d + DVec3::Y * o.y + o.z * l))?;
+        }
+        Ok(())
+    }
 }
 
 /// Start and end of each moving part in one step (model space, metres).
@@ -48,12 +68,14 @@ impl StepPlan {
     ///
     /// # Errors
     /// The rig's [`IkError`] (it cannot refuse goals on its own joints within range).
-    pub fn aim(&mut self, rig: &mut Rig, phase: Phase, s: f64, movers: Movers, lift: f64) -> Result<(), IkError> {
+    /// The moving foot's `toes` keep the foot's rest shape all the while.
+    pub fn aim(&mut self, rig: &mut Rig, phase: Phase, s: f64, movers: Movers, toes: Toes<'_>, lift: f64) -> Result<(), IkError> {
         let horizontal = Axes::X.union(Axes::Z);
         match phase {
             Phase::Swing => {
                 let arc = self.foot_start.lerp(self.foot_end, s) + DVec3::Y * (lift * (PI * s).sin());
                 rig.set_goal(Goal::reach(movers.foot, arc))?;
+                toes.aim(rig, arc)?;
             }
             Phase::Shift => {
                 if s == 0.0 {
@@ -63,6 +85,7 @@ impl StepPlan {
                     self.front_start = movers.front.map_or(self.head_start, |f| p[f]);
                 }
                 rig.set_goal(Goal::reach(movers.foot, self.foot_end))?;
+                toes.aim(rig, self.foot_end)?;
                 rig.set_goal(Goal::reach(movers.head, self.head_start.lerp(self.head_end, s)).with_axes(horizontal))?;
                 if let Some(f) = movers.front {
                     let front = self.front_start.lerp(self.front_end, s);

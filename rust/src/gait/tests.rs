@@ -85,3 +85,45 @@ fn a_tick_longer_than_the_bound_advances_the_bound() {
     let progress = g.state(&rig).phase_progress;
     assert!((progress - MAX_TICK / 30.0).abs() < 1e-9, "progress {progress}");
 }
+
+/// A biped whose feet have toes: each foot joint carries a toe bone 12 cm forward, 5 cm lower.
+const TOED: &str = r#"{"name": "toed", "root": "pelvis",
+  "joints": [
+    {"name": "pelvis", "position": [0, 0.9, 0]}, {"name": "chest", "position": [0, 1.3, 0]}, {"name": "head", "position": [0, 1.6, 0]},
+    {"name": "hipL", "position": [0.1, 0.9, 0]}, {"name": "kneeL", "position": [0.1, 0.5, 0.02]}, {"name": "footL", "position": [0.1, 0.1, 0]}, {"name": "toeL", "position": [0.1, 0.05, 0.12]},
+    {"name": "hipR", "position": [-0.1, 0.9, 0]}, {"name": "kneeR", "position": [-0.1, 0.5, 0.02]}, {"name": "footR", "position": [-0.1, 0.1, 0]}, {"name": "toeR", "position": [-0.1, 0.05, 0.12]}],
+  "bones": [["pelvis", "chest"], ["chest", "head"], ["pelvis", "hipL"], ["hipL", "kneeL"], ["kneeL", "footL"], ["footL", "toeL"],
+            ["pelvis", "hipR"], ["hipR", "kneeR"], ["kneeR", "footR"], ["footR", "toeR"]]}"#;
+
+#[test]
+fn the_whole_foot_keeps_to_the_ground_toes_included() {
+    // Before, only the ankles had goals: the toe bones turned with the legs and sank.
+    let mut rig = Rig::from_json(TOED).unwrap();
+    let doc = GaitDoc::from_json(r#"{"leftFoot": "footL", "rightFoot": "footR", "head": "head", "stride": 0.25}"#).unwrap();
+    let mut g = Gait::new(&mut rig, &doc).unwrap();
+    let idx = |n: &str| rig.skeleton().joint_index(n).unwrap();
+    let (feet, toes) = ([idx("footL"), idx("footR")], [idx("toeL"), idx("toeR")]);
+    let rest: Vec<glam::DVec3> = (0..2).map(|k| rig.joint_positions()[toes[k]] - rig.joint_positions()[feet[k]]).collect();
+    let rest_y = rig.joint_positions()[toes[0]].y;
+    let (mut sink, mut shape) = (0.0f64, 0.0f64);
+    for n in 1..=4u64 {
+        g.walk(&mut rig).unwrap();
+        while g.state(&rig).steps < n {
+            g.tick(&mut rig, 1.0 / 60.0).unwrap();
+            for &t in &toes {
+                sink = sink.max(rest_y - rig.joint_positions()[t].y);
+            }
+        }
+        for k in 0..2 {
+            let p = rig.joint_positions();
+            shape = shape.max((p[toes[k]] - p[feet[k]] - rest[k]).length());
+        }
+    }
+    let s = g.state(&rig);
+    eprintln!("toed biped, 4 steps: toes sank {sink:e} m, rest shape within {shape:e} m, rails {:e} m", s.max_rail_error);
+    // Measured: 2.0e-6 m (1.76e-3 before), 4.7e-8 m, rails 5.1e-8 m.
+    assert!(sink < 5e-6, "a toe sank {sink} m below its rest height");
+    assert!(shape < 1.5e-7, "after a step a foot was {shape} m off its rest shape");
+    assert!(s.max_rail_error < 1.5e-7, "rails {}", s.max_rail_error);
+    assert!((s.head.z - 4.0 * 0.25 / 2.0 - 0.0).abs() < 1e-3, "the head advanced to z {}", s.head.z);
+}

@@ -5,6 +5,7 @@
 // get default limits (they do not bend backwards). A skeleton that cannot be mapped gets a
 // message that says what is missing, and can still be posed.
 
+import { skeletonTree } from '../skeleton-tree.js';
 import type { GaitDocument } from '../gait.js';
 import type { SkeletonDocument } from '../rig.js';
 
@@ -15,7 +16,7 @@ export type Side = 'left' | 'right' | 'center';
 export type Role = 'foot' | 'toe' | 'knee' | 'elbow' | 'head' | 'hips';
 
 /** The joints the walk uses, as saved with an imported character (`gltf.mapping`) and edited in the panel. */
-export type HumanoidRoles = Pick<HumanoidMap, 'leftFoot' | 'rightFoot' | 'head' | 'hips'>;
+export type HumanoidRoles = Pick<HumanoidMap, 'leftFoot' | 'rightFoot' | 'head' | 'hips' | 'facing'>;
 
 /** A joint name split into what it is and which side it is on. */
 export interface NameParts {
@@ -30,6 +31,11 @@ export interface HumanoidMap {
   rightFoot?: string;
   head?: string;
   hips?: string;
+  /**
+   * Where the character faces in its rest pose: radians from +z towards +x (0: +z, π: −z), from
+   * where its toes point (the joints below the feet); absent: +z, the glTF convention.
+   */
+  facing?: number;
   /** Joints that bend one way (knees, elbows), each with its side. */
   hinges: { joint: string; role: 'knee' | 'elbow'; side: Side }[];
   /** Why the walk cannot be mapped, or null when it can. */
@@ -104,6 +110,8 @@ export function mapHumanoid(skeleton: SkeletonDocument): HumanoidMap {
     hinges: [],
     problem: null,
   };
+  const facing = map.leftFoot && map.rightFoot && map.head ? facingOf(skeleton, [map.leftFoot, map.rightFoot], map.head) : null;
+  if (facing !== null && facing !== 0) map.facing = facing;
   for (const j of skeleton.joints) {
     const role = roleOf(j.name);
     if (role === 'knee' || role === 'elbow') map.hinges.push({ joint: j.name, role, side: nameParts(j.name).side });
@@ -136,7 +144,45 @@ export function humanoidGait(skeleton: SkeletonDocument, map: HumanoidMap): Gait
   const foot = at.get(map.leftFoot)!;
   const hip = at.get(map.hips ?? map.head)!;
   const leg = Math.max(1e-3, hip[1] - foot[1]);
-  return { leftFoot: map.leftFoot, rightFoot: map.rightFoot, head: map.head, stride: round(0.4 * leg), lift: round(0.1 * leg), stepSeconds: 0.7 };
+  const facing = map.facing ?? 0;
+  return {
+    leftFoot: map.leftFoot, rightFoot: map.rightFoot, head: map.head, stride: round(0.4 * leg), lift: round(0.1 * leg), stepSeconds: 0.7,
+    ...(facing !== 0 ? { heading: facing } : {}),
+  };
+}
+
+/** Headings within this of a quarter turn are taken as it (toes splay; models face an axis). */
+const SNAP = 0.35;
+
+/**
+ * Where a skeleton faces, from where its toes point: the horizontal sum of the offsets of the
+ * joints below each foot (the skeleton hung from the head) from that foot, as a heading in
+ * radians from +z towards +x, snapped to the nearest quarter turn within 20°; null when the
+ * feet have nothing below them (no toes: the +z convention stands).
+ */
+export function facingOf(skeleton: SkeletonDocument, feet: readonly string[], head: string): number | null {
+  const at = new Map(skeleton.joints.map((j) => [j.name, j.position]));
+  const tree = skeletonTree(skeleton.bones, head);
+  let x = 0;
+  let z = 0;
+  for (const foot of feet) {
+    const f = at.get(foot);
+    if (!f) continue;
+    for (const j of tree.order) {
+      let below = false;
+      for (let p = tree.parent.get(j); p !== undefined && !below; p = tree.parent.get(p)) below = p === foot;
+      if (!below) continue;
+      const t = at.get(j)!;
+      x += t[0] - f[0];
+      z += t[2] - f[2];
+    }
+  }
+  if (Math.hypot(x, z) < 1e-6) return null;
+  const heading = Math.atan2(x, z);
+  const quarter = Math.round(heading / (Math.PI / 2)) * (Math.PI / 2);
+  const snapped = Math.abs(heading - quarter) <= SNAP ? quarter : heading;
+  // −π and π are one heading: say π; and no −0.
+  return Math.abs(snapped + Math.PI) < 1e-12 ? Math.PI : snapped === 0 ? 0 : snapped;
 }
 
 /**

@@ -5,6 +5,7 @@
 
 import type { CharacterDocument } from '../character.js';
 import { withDefaultHinges, type DefaultHinge } from './hinge-limits.js';
+import type { GaitDocument } from '../gait.js';
 import { humanoidGait, mapHumanoid, mappingProblem, poseRoot, type HumanoidMap, type HumanoidRoles } from './humanoid.js';
 import { limbChains } from './limb-chains.js';
 import type { RiggedGltf } from './load.js';
@@ -52,11 +53,11 @@ export function importedCharacter(imported: RiggedGltf): ImportedCharacter {
       file: imported.fileName,
       displayScale: imported.displayScale,
       joints: Object.fromEntries(rig.joints.map((j) => [j.name, j.identities.map((i) => i.name || `node ${i.index}`)])),
-      mapping: { leftFoot: map.leftFoot, rightFoot: map.rightFoot, head: map.head, hips: map.hips },
+      mapping: { leftFoot: map.leftFoot, rightFoot: map.rightFoot, head: map.head, hips: map.hips, ...(map.facing !== undefined ? { facing: map.facing } : {}) },
       chains: limbChains(skeleton, skeleton.root),
     },
   };
-  const walk = gait ? `walks on Space (feet ${gait.leftFoot} / ${gait.rightFoot}, head ${gait.head})` : map.problem!;
+  const walk = gait ? walksOn(gait) : map.problem!;
   const summary = `${name}: ${rig.joints.length} joints, ${rig.skeleton.bones.length} bones, ${clips} clip${clips === 1 ? '' : 's'}; ${walk}`;
   return { document, map, hinges, summary };
 }
@@ -71,16 +72,26 @@ export function importedCharacter(imported: RiggedGltf): ImportedCharacter {
 export function remapCharacter(document: ImportedDocument, roles: HumanoidRoles): { document: ImportedDocument; summary: string } {
   if (!document.gltf?.mapping) throw new Error(`${document.name} has no humanoid mapping: only an imported glTF has one`);
   const names = new Set(document.skeleton.joints.map((j) => j.name));
-  for (const [role, joint] of Object.entries(roles)) {
+  for (const role of ['leftFoot', 'rightFoot', 'head', 'hips'] as const) {
+    const joint = roles[role];
     if (joint !== undefined && !names.has(joint)) throw new Error(`${document.name} has no joint '${joint}' to be its ${role}`);
   }
-  const mapping: HumanoidRoles = { leftFoot: roles.leftFoot, rightFoot: roles.rightFoot, head: roles.head, hips: roles.hips };
+  if (roles.facing !== undefined && !(Number.isFinite(roles.facing) && Math.abs(roles.facing) <= 2 * Math.PI)) throw new Error(`${document.name}: facing must be a heading in radians within ±2π, got ${roles.facing}`);
+  const mapping: HumanoidRoles = { leftFoot: roles.leftFoot, rightFoot: roles.rightFoot, head: roles.head, hips: roles.hips, ...(roles.facing ? { facing: roles.facing } : {}) };
   const problem = mappingProblem(mapping);
   const { gait: _, ...rest } = document;
   const gait = problem ? undefined : humanoidGait(document.skeleton, { ...mapping, hinges: [], problem });
   const next: ImportedDocument = { ...rest, ...(gait ? { gait } : {}), gltf: { ...document.gltf, mapping } };
-  const walk = gait ? `walks on Space (feet ${gait.leftFoot} / ${gait.rightFoot}, head ${gait.head})` : problem!;
+  const walk = gait ? walksOn(gait) : problem!;
   return { document: next, summary: `${document.name}: mapping edited; ${walk}` };
+}
+
+/** What the status says of a mapped walk: the feet, the head and, when not +z, where it faces. */
+function walksOn(gait: GaitDocument): string {
+  const h = gait.heading ?? 0;
+  const names: [number, string][] = [[Math.PI, '−z'], [Math.PI / 2, '+x'], [-Math.PI / 2, '−x']];
+  const facing = h === 0 ? '' : `, facing ${names.find(([a]) => Math.abs(a - h) < 1e-9)?.[1] ?? `${Math.round((h * 180) / Math.PI)}°`}`;
+  return `walks on Space (feet ${gait.leftFoot} / ${gait.rightFoot}, head ${gait.head}${facing})`;
 }
 
 /** The default IK chain length of a drag of `joint` of an imported character (0 for every other character: all bones). */

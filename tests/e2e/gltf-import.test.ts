@@ -324,4 +324,30 @@ describe('the humanoid mapping in the panel', () => {
     expect(headless.status).toContain('it cannot walk: no joint is named like a head');
     expect(app.browser.errors).toEqual([]);
   });
+
+  it('RobotExpressive.glb: "faces" flips where the walk goes (+z as detected from its toes; −z walks the other way)', async () => {
+    const page = await openImported('RobotExpressive.glb');
+    await page.evaluate(() => {
+      const title = [...document.querySelectorAll('.lil-title')].find((t) => t.textContent === 'Mapping') as HTMLElement | undefined;
+      title?.click();
+    });
+    const faces = page.locator('.lil-controller', { has: page.locator('.lil-name', { hasText: /^faces$/ }) }).locator('select');
+    expect(await faces.evaluate((s: HTMLSelectElement) => s.selectedOptions[0]!.textContent)).toBe('+z (front of glTF)');
+    await faces.selectOption({ label: '−z' });
+    await frames(page, 2);
+    const flipped = await page.evaluate(() => ({ facing: window.skeg!.viewer.mapping!.facing, heading: window.skeg!.viewer.character!.document.gait!.heading, status: window.skeg!.viewer.status }));
+    expect(flipped.facing).toBeCloseTo(Math.PI, 12);
+    expect(flipped.heading).toBeCloseTo(Math.PI, 12);
+    expect(flipped.status).toContain('facing −z');
+    await page.evaluate(() => window.skeg!.viewer.applySettings({ mode: 'walk' }));
+    const z0 = await page.evaluate(() => window.skeg!.viewer.character!.state()!.head[2]);
+    await page.keyboard.press('Space');
+    await page.waitForFunction(() => (window.skeg!.viewer.character!.state()?.steps ?? 0) >= 1 && window.skeg!.viewer.character!.state()!.phase === 'standing', null, { timeout: 60_000 });
+    const s = await page.evaluate(() => ({ z: window.skeg!.viewer.character!.state()!.head[2], heading: window.skeg!.viewer.character!.state()!.heading, stride: window.skeg!.viewer.character!.document.gait!.stride! }));
+    console.log(`robot facing −z: one step moved the head ${((s.z - z0) * 1000).toFixed(1)} mm along z (stride ${s.stride} m), heading ${s.heading.toFixed(4)}`);
+    expect(s.heading).toBeCloseTo(Math.PI, 9);
+    expect(s.z - z0).toBeCloseTo(-s.stride / 2, 4); // half a stride towards −z
+    await page.screenshot({ path: join(OUTPUT_DIR, 'gltf-robot-facing-minus-z.png') });
+    expect(app.browser.errors).toEqual([]);
+  });
 });

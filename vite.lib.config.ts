@@ -67,7 +67,14 @@ export default defineConfig({
       // The module build imports its dependencies (three, glTF-Transform, lil-gui for createPanel)
       // so that the app bundling it holds one copy of each; the element itself needs no lil-gui.
       external: target === 'module' ? isDependency : undefined,
-      output: { chunkFileNames: '[name]-[hash].js' },
+      // The standalone and inline files are final (no bundler after them): minified whitespace
+      // and all (Vite keeps a library's whitespace for a later bundler's tree-shaking). The
+      // inline build stays one file: the export code it loads on demand is inlined.
+      output: {
+        chunkFileNames: '[name]-[hash].js',
+        ...(target === 'module' ? {} : { minify: true }),
+        ...(target === 'inline' ? { inlineDynamicImports: true } : {}),
+      },
     },
   },
 });

@@ -6,8 +6,8 @@
 // the peer range, pinned as the dev dependencies `three-oldest` and `three-newest` (npm
 // aliases, in the lockfile, so the root install has put them in npm's cache and the same
 // commit tests the same versions offline; `bash scripts/bump-three.sh` moves the newest).
-import { execFileSync } from 'node:child_process';
-import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
+import { execFileSync, spawnSync } from 'node:child_process';
+import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -31,6 +31,36 @@ function run(command: string, args: string[], cwd: string): string {
     const err = e as { stdout?: string; stderr?: string; message: string };
     throw new Error(`${command} ${args.join(' ')} failed in ${cwd}:\n${err.stdout ?? ''}\n${err.stderr ?? err.message}`);
   }
+}
+
+/** Runs `command` and returns everything it printed, stdout then stderr (warnings go there). */
+function runAll(command: string, args: string[], cwd: string): string {
+  const r = spawnSync(command, args, { cwd, encoding: 'utf8', timeout: 180_000, env: { ...process.env, npm_config_update_notifier: 'false' } });
+  if (r.status !== 0) throw new Error(`${command} ${args.join(' ')} failed in ${cwd} (status ${r.status}):\n${r.stdout}\n${r.stderr}`);
+  return `${r.stdout}\n${r.stderr}`;
+}
+
+/**
+ * The JS and WASM a page of the app's build downloads before any export or glTF import: the
+ * entry script of dist/index.html and every chunk it imports statically (not `import()`).
+ */
+function initialDownload(dir: string): { js: number; wasm: number; files: string[] } {
+  const dist = join(dir, 'dist');
+  const html = readFileSync(join(dist, 'index.html'), 'utf8');
+  const entry = /<script type="module"[^>]*src="\/?([^"]+)"/.exec(html)?.[1];
+  if (!entry) throw new Error('no module script in dist/index.html');
+  const seen = new Set<string>();
+  const visit = (file: string) => {
+    if (seen.has(file)) return;
+    seen.add(file);
+    const code = readFileSync(join(dist, file), 'utf8');
+    for (const m of code.matchAll(/(?:^|[;}\s])import\s*(?:[^'"()]*?from\s*)?["']\.\/([^"']+\.js)["']/g)) visit(join(file, '..', m[1]!).replace(/^\.\//, ''));
+  };
+  visit(entry);
+  const files = [...seen];
+  const js = files.reduce((n, f) => n + statSync(join(dist, f)).size, 0);
+  const wasm = readdirSync(join(dist, 'assets')).filter((f) => f.endsWith('.wasm')).reduce((n, f) => n + statSync(join(dist, 'assets', f)).size, 0);
+  return { js, wasm, files };
 }
 
 /** The three.js version pinned by dev dependency `alias` (`npm:three@x.y.z`). */
@@ -167,6 +197,13 @@ describe('the npm package in a fresh Vite + TypeScript app', () => {
     }
     expect(files).toEqual(expect.arrayContaining(['package/LICENSE', 'package/CHANGELOG.md', 'package/README.md', 'package/dist-lib/skeg_bg.wasm', 'package/public/characters/penguin.json']));
     expect(files.filter((f) => f.startsWith('package/tests/') || f.startsWith('package/rust/src/'))).toEqual([]);
+    // No source maps (they were 1.3 MB of the 5.6 MB unpacked); sizes as BENCHMARKS.md "Package" says.
+    expect(files.filter((f) => f.endsWith('.map'))).toEqual([]);
+    const unpacked = run('tar', ['-tvzf', tarball], WORK).split('\n').filter(Boolean).reduce((n, l) => n + Number(l.trim().split(/\s+/)[2]), 0);
+    const packed = statSync(tarball).size;
+    console.log(`npm pack: ${packed} B packed, ${unpacked} B unpacked, ${files.filter(Boolean).length} files`);
+    expect(packed).toBeLessThan(1.45e6);
+    expect(unpacked).toBeLessThan(4.4e6);
   });
 
   it('tests the ends of the peer range: the oldest pinned is its lowest, the newest the dev build', () => {
@@ -180,9 +217,22 @@ describe('the npm package in a fresh Vite + TypeScript app', () => {
     const newest = pinnedThree('three-newest');
     const dir = createApp('newest', newest, true);
     run(process.execPath, [join(dir, 'node_modules/typescript/bin/tsc'), '--noEmit', '-p', dir], dir);
-    run(process.execPath, [join(dir, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'error'], dir);
+    const log = runAll(process.execPath, [join(dir, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'warn'], dir);
+    // What a page with one viewer downloads first; glTF-Transform and the export code come with
+    // the first export (measured: see BENCHMARKS.md, "Package").
+    const first = initialDownload(dir);
+    const lazy = readdirSync(join(dir, 'dist/assets')).filter((f) => f.endsWith('.js') && !first.files.includes(`assets/${f}`));
+    console.log(`consumer app (three ${newest}): the page downloads ${first.js} B of JS in ${first.files.length} file(s) and ${first.wasm} B of WASM; on demand: ${lazy.join(', ')}`);
+    // A consumer's build says nothing: no warning (before, glTF-Transform's node:fs and node:path,
+    // imported by the element's export code, were "externalized for browser compatibility").
+    // Vite's own size note on the app's chunk (three.js alone is most of 500 kB) is the app's to
+    // tune (build.chunkSizeWarningLimit), not the package's: it is the one line let through.
+    const size = /chunks are larger than 500 kB|builtin:vite-reporter|chunkSizeWarningLimit/;
+    expect(log.split('\n').filter((l) => /warn|externalized|\(!\)|\[plugin/i.test(l) && !size.test(l))).toEqual([]);
     // The WASM file is found and emitted by the app's bundler (new URL('skeg_bg.wasm', import.meta.url)).
     expect(readdirSync(join(dir, 'dist/assets')).filter((f) => f.endsWith('.wasm'))).toHaveLength(1);
+    expect(first.files.some((f) => readFileSync(join(dir, 'dist', f), 'utf8').includes('glTF-Transform'))).toBe(false); // its asset generator string: glTF-Transform is not in the first download
+    expect(lazy.length).toBeGreaterThanOrEqual(1);
     expectShown(await showInChromium(dir, 'package-consumer-newest-three.png'), newest);
   });
 

@@ -4,6 +4,7 @@
 // package.json "exports", and a package that can be published (not private, MIT LICENSE,
 // CHANGELOG).
 import { existsSync, readFileSync, readdirSync } from 'node:fs';
+import { gzipSync } from 'node:zlib';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -42,12 +43,52 @@ describe('the library bundles', () => {
     const element = text('dist-lib/skeg-viewer.js');
     const chunks = [...element.matchAll(/from "\.\/([^"]+)"/g)].map((m) => m[1]!);
     for (const file of ['skeg-viewer.js', ...chunks]) expect(text(`dist-lib/${file}`), file).not.toMatch(/from "lil-gui"/);
-    for (const file of ['dist-lib/standalone/skeg-viewer.js', 'dist-lib/inline/skeg-viewer.js']) {
-      const code = text(file);
-      expect(count(code, SIGNATURE.lilGui), file).toBe(0);
-      expect(count(code, SIGNATURE.three), file).toBe(1);
-      expect(code, file).not.toMatch(/from "(three|lil-gui|@gltf-transform\/core)"/);
+    // The standalone build is its entry and the chunks beside it (the export code and
+    // glTF-Transform load on the first export); the inline build is one file.
+    expect(readdirSync(join(LIB, 'inline')).filter((f) => f.endsWith('.js'))).toEqual(['skeg-viewer.js']);
+    for (const dir of ['standalone', 'inline']) {
+      const files = readdirSync(join(LIB, dir)).filter((f) => f.endsWith('.js'));
+      const code = files.map((f) => text(`dist-lib/${dir}/${f}`)).join('\n');
+      expect(count(code, SIGNATURE.lilGui), dir).toBe(0);
+      expect(count(code, SIGNATURE.three), dir).toBe(1);
+      expect(code, dir).not.toMatch(/from ?"(three|lil-gui|@gltf-transform\/core)"/);
     }
+  });
+
+  it('the element\'s first download holds no export code: glTF-Transform and the exporters load on the first export', () => {
+    // The module build: what the element entry imports statically, chunk by chunk.
+    const seen = new Set<string>();
+    const visit = (file: string) => {
+      if (seen.has(file)) return;
+      seen.add(file);
+      for (const m of text(`dist-lib/${file}`).matchAll(/from ?"\.\/([^"]+)"/g)) visit(m[1]!);
+    };
+    visit('skeg-viewer.js');
+    const first = [...seen].map((f) => text(`dist-lib/${f}`)).join('\n');
+    expect(first).not.toMatch(/from ?"@gltf-transform\/core"/);
+    expect(first).toMatch(/import\("\.\/animation-export-[\w-]+\.js"\)/);
+    // The standalone entry and what it imports statically hold no glTF-Transform ("glTF-Transform ${VERSION}", its generator).
+    const standalone = new Set<string>();
+    const visitStandalone = (file: string) => {
+      if (standalone.has(file)) return;
+      standalone.add(file);
+      for (const m of text(`dist-lib/standalone/${file}`).matchAll(/from ?"\.\/([^"]+)"/g)) visitStandalone(m[1]!);
+    };
+    visitStandalone('skeg-viewer.js');
+    const all = readdirSync(join(LIB, 'standalone')).filter((f) => f.endsWith('.js'));
+    const lazy = all.filter((f) => !standalone.has(f));
+    expect(lazy.length).toBeGreaterThanOrEqual(1);
+    expect([...standalone].some((f) => text(`dist-lib/standalone/${f}`).includes('glTF-Transform'))).toBe(false);
+    expect(lazy.some((f) => text(`dist-lib/standalone/${f}`).includes('glTF-Transform'))).toBe(true);
+    const size = (files: Iterable<string>) => [...files].reduce((n, f) => n + readFileSync(join(LIB, 'standalone', f)).byteLength, 0);
+    const gzip = (files: Iterable<string>) => [...files].reduce((n, f) => n + gzipSync(readFileSync(join(LIB, 'standalone', f)), { level: 9 }).byteLength, 0);
+    console.log(`standalone: a page with one viewer downloads ${size(standalone)} B of JS (${gzip(standalone)} B gzipped) in ${standalone.size} files; on the first export ${size(lazy)} B more (${lazy.join(', ')})`);
+    // Measured 828 301 B (215 705 gzipped); before the export code was split off and the
+    // standalone build minified, 1 093 950 B in one file (gzip -9: 255 710).
+    expect(size(standalone)).toBeLessThan(0.9e6);
+    const inline = readFileSync(join(LIB, 'inline', 'skeg-viewer.js')).byteLength;
+    console.log(`inline: one file of ${inline} B (the WASM and the export code in it)`);
+    expect(inline).toBeLessThan(1.6e6); // measured 1 500 380 B (1 668 027 before the minifying)
   });
 });
 

@@ -23,7 +23,8 @@ import { jointExtent, jointPosition } from './joints.js';
 import { KeyActions } from './key-actions.js';
 import { KeyboardPosing } from './keyboard-posing.js';
 import { MetaballLook } from './metaball-look.js';
-import { animationGlb, type AnimationExportOptions } from './animation-export.js';
+// The export code (glTF-Transform, BVH, the skinned body) loads on the first export only.
+import type { AnimationExportOptions } from './animation-export.js';
 import type { RiggedGltf } from '../gltf/load.js';
 import { ImportedFile } from './imported-file.js';
 import type { HumanoidRoles } from '../gltf/humanoid.js';
@@ -170,8 +171,11 @@ export class Viewer {
    * The character as an animated, skinned .glb (see animation-export.ts): the keyframes given,
    * else the walk, else the current pose (an imported file: itself with that clip added).
    */
-  exportAnimation(options?: AnimationExportOptions): Promise<{ bytes: Uint8Array; note: string }> {
-    return animationGlb(this.requireCharacter(), this.look, options);
+  async exportAnimation(options?: AnimationExportOptions): Promise<{ bytes: Uint8Array; note: string }> {
+    const character = this.requireCharacter();
+    const look = this.look;
+    const { animationGlb } = await import('./animation-export.js');
+    return animationGlb(character, look, options);
   }
 
   /** The clips of an imported glTF ([] for other characters), and the one playing or paused (or null). */

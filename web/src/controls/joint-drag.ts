@@ -73,6 +73,7 @@ export class JointDrag {
   enabled = true;
   private readonly target = new Vector3();
   private pressTimer = 0;
+  private pressFrame = 0;
   /** The primary finger or pen down now, or null (a mouse never makes one). */
   private press: Press | null = null;
 
@@ -135,8 +136,18 @@ export class JointDrag {
     this.grabPlane(joint);
     if (!touch) return;
     this.press = { pointer: e.pointerId, joint, x, y, time: e.timeStamp, moved: false, long: false };
-    // The timer only says when to look: `longPress` checks the events seen by then.
-    if (this.handlers.onLongPress) this.pressTimer = window.setTimeout(() => this.longPress(), LONG_PRESS_MS);
+    // The timer only says when to look, and the look waits for the next frame: moves held back
+    // by a busy page are dispatched before its callbacks, so `longPress` checks the events seen
+    // by then (a late move that still proves it wrong takes it back).
+    if (this.handlers.onLongPress) {
+      this.pressTimer = window.setTimeout(() => {
+        this.pressTimer = 0;
+        this.pressFrame = requestAnimationFrame(() => {
+          this.pressFrame = 0;
+          this.longPress();
+        });
+      }, LONG_PRESS_MS);
+    }
   };
 
   /** Starts dragging `joint` on the camera-facing plane through it. */
@@ -170,7 +181,9 @@ export class JointDrag {
 
   private cancelTimer(): void {
     if (this.pressTimer) clearTimeout(this.pressTimer);
+    if (this.pressFrame) cancelAnimationFrame(this.pressFrame);
     this.pressTimer = 0;
+    this.pressFrame = 0;
   }
 
   /** A finger that landed on a joint drags it: the page must not scroll under it. */

@@ -274,8 +274,29 @@ describe('the session', () => {
     await page.addStyleTag({ content: '.lil-gui, #toolbar { display: none !important; }' });
     const start = await historyFigures(page);
     expect(start.undo).toBe(0);
-    for (let i = 0; i < 300; i++) await dragJoint(page, i % 2 === 0 ? 'flipperL' : 'flipperR', i % 4 < 2 ? 25 : -25, i % 4 < 2 ? -20 : 20, 1);
-    // (one move, a frame of IK, let go: each drag changes the pose, so each is a step)
+    // The first 4 with the real mouse, the rest as the same pointer events dispatched in the
+    // page (one move, a frame of IK, let go: each drag changes the pose, so each is a step):
+    // the mouse's protocol round trips made this test 77 s of the suite.
+    for (let i = 0; i < 4; i++) await dragJoint(page, i % 2 === 0 ? 'flipperL' : 'flipperR', i % 4 < 2 ? 25 : -25, i % 4 < 2 ? -20 : 20, 1);
+    await page.evaluate(async (n) => {
+      const viewer = window.skeg!.viewer;
+      const canvas = viewer.canvas;
+      const frame = () => new Promise<void>((r) => requestAnimationFrame(() => r()));
+      const send = (type: string, x: number, y: number) => {
+        const r = canvas.getBoundingClientRect();
+        canvas.dispatchEvent(new PointerEvent(type, { bubbles: true, cancelable: true, pointerId: 1, pointerType: 'mouse', isPrimary: true, button: 0, buttons: type === 'pointerup' ? 0 : 1, clientX: r.left + x, clientY: r.top + y }));
+      };
+      for (let i = 4; i < n; i++) {
+        const [x, y] = viewer.jointScreenPosition(i % 2 === 0 ? 'flipperL' : 'flipperR');
+        const [dx, dy] = i % 4 < 2 ? [25, -20] : [-25, 20];
+        send('pointerdown', x, y);
+        send('pointermove', x + dx, y + dy);
+        await frame();
+        await frame();
+        send('pointerup', x + dx, y + dy);
+        await frame();
+      }
+    }, 300);
     const f = await historyFigures(page);
     console.log(`after 300 drags: ${f.undo} undo steps kept, ${f.dropped} dropped, ${f.bytes} bytes (${f.documents} document) of a ${f.budget}-byte budget`);
     expect(f.undo).toBe(200);

@@ -180,6 +180,59 @@ describe('the builder', () => {
     await page.close();
   }, 300_000);
 
+  it('drags land where they are aimed: on the axis plane the view faces, and on the middle within 10 px', async () => {
+    const page = await app.open('?mode=build', 960, 640);
+    await page.evaluate(() => window.skeg!.viewer.build.useTemplate('one bone'));
+    const names = () => page.evaluate(() => window.skeg!.viewer.character!.document.skeleton.joints.map((j) => j.name));
+    /** Presses on `from`'s joint and moves by (dx, dy) CSS px in 6 moves; returns where the mouse let go. */
+    const pull = async (from: string, dx: number, dy: number): Promise<[number, number]> => {
+      const [sx, sy] = await jointOnPage(page, from);
+      await page.mouse.move(sx, sy);
+      await page.mouse.down();
+      for (let k = 1; k <= 6; k++) await page.mouse.move(sx + (dx * k) / 6, sy + (dy * k) / 6);
+      await waitFrames(page, 2);
+      await page.mouse.up();
+      await waitFrames(page, 2);
+      return [sx + dx, sy + dy];
+    };
+
+    // The side view (2), which looks 11° down: the head grown straight up from the chest stays on
+    // the middle plane, one joint (before: the camera-facing plane tilted it off the middle, a
+    // mirrored pair at x = ±3.9–5.9 cm), and lands under the mouse.
+    await page.keyboard.press('Digit2');
+    await waitFrames(page, 3);
+    const up = await pull('chest', 0, -120);
+    expect(await names()).toEqual(['hip', 'chest', 'joint1']);
+    const head = await joint(page, 'joint1');
+    const [hx, hy] = await screenOf(page, head);
+    console.log(`side view, straight up 120 px: joint1 at (${head.map((v) => v.toFixed(4)).join(', ')}) m, ${Math.hypot(hx - up[0], hy - up[1]).toFixed(2)} px from the mouse`);
+    expect(head[0]).toBe(0);
+    expect(Math.hypot(hx - up[0], hy - up[1])).toBeLessThan(1.5);
+    // A foot aimed low and forward from the hip in the side view: on the hip's x = 0 plane, under the mouse.
+    const low = await pull('hip', 60, 80);
+    const foot = await joint(page, 'joint2');
+    const [fx, fy] = await screenOf(page, foot);
+    expect(foot[0]).toBe(0);
+    expect(Math.hypot(fx - low[0], fy - low[1])).toBeLessThan(1.5);
+    await page.screenshot({ path: join(OUTPUT_DIR, 'builder-side-view.png') });
+
+    // The front view (1): 6 px off the middle lands on it (one joint); 40 px off makes a mirrored pair.
+    await page.keyboard.press('Digit1');
+    await waitFrames(page, 3);
+    await pull('chest', 6, -70);
+    expect(await names()).toEqual(['hip', 'chest', 'joint1', 'joint2', 'joint3']);
+    expect((await joint(page, 'joint3'))[0]).toBe(0);
+    const aim = await pull('chest', 40, -40);
+    expect(await names()).toEqual(['hip', 'chest', 'joint1', 'joint2', 'joint3', 'joint4.L', 'joint4.R']);
+    const arm = await joint(page, 'joint4.L');
+    const [ax, ay] = await screenOf(page, arm);
+    // On the chest's z plane, under the mouse; its twin mirrored.
+    expect(arm[2]).toBeCloseTo((await joint(page, 'chest'))[2], 9);
+    expect(Math.hypot(ax - aim[0], ay - aim[1])).toBeLessThan(1.5);
+    expect((await joint(page, 'joint4.R'))[0]).toBeCloseTo(-arm[0], 9);
+    expect(app.browser.errors).toEqual([]);
+  });
+
   it('refuses an edit with a message and leaves the character as it was', async () => {
     const page = await app.open('?mode=build', 960, 640);
     const result = await page.evaluate(() => {

@@ -1,7 +1,10 @@
 // The default camera frames what is drawn, not only the joints: every vertex of the character's
 // mesh (the metaball body, or an imported file's skinned meshes) projects inside the view after
 // a character is loaded, at the app's default size and on a phone. Before, the framing was
-// made from the joints alone, and a mesh reaching past them could leave the view.
+// made from the joints alone, and a mesh reaching past them could leave the view. The fixed
+// views (keys 1, 2, 3) keep the framing's distance: before, they stood 2.6 m off whatever the
+// character, and RobotExpressive on a phone reached 1.12 of the view's half-width in the front
+// view (now 0.48).
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
@@ -94,6 +97,29 @@ describe('the default camera frames the mesh', () => {
     // edges (measured 0.15–0.63; before, the big head reached 1.36 and the robot on a phone 0.97).
     expect(seen.x).toBeLessThan(0.92);
     expect(seen.y).toBeLessThan(0.92);
+    expect(app.browser.errors).toEqual([]);
+  });
+
+  it.each([
+    ['RobotExpressive.glb', 390, 844],
+    ['a big head', 720, 480],
+  ])('%s at %d×%d: the fixed views (1 front, 2 side, 3 above) keep every vertex in view', async (name, w, h) => {
+    const page = await app.open('?mode=interactive', w, h);
+    if (name.endsWith('.glb')) await importFile(page, name);
+    else {
+      await page.evaluate((doc) => window.skeg!.viewer.setCharacter(doc), JSON.stringify(BIG_HEAD));
+      await frames(page, 3);
+    }
+    const widest: string[] = [];
+    for (const key of ['Digit1', 'Digit2', 'Digit3']) {
+      await page.keyboard.press(key);
+      await frames(page, 3);
+      const seen = await extentInView(page);
+      widest.push(`${key.slice(-1)}: ${Math.max(seen.x, seen.y).toFixed(3)}`);
+      await page.screenshot({ path: join(OUTPUT_DIR, `framing-view${key.slice(-1)}-${name.replace('.glb', '')}-${w}x${h}.png`) });
+      expect(Math.max(seen.x, seen.y), key).toBeLessThan(0.98);
+    }
+    console.log(`${name} at ${w}×${h}, widest |NDC| in the fixed views: ${widest.join(', ')}`);
     expect(app.browser.errors).toEqual([]);
   });
 });

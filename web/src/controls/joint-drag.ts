@@ -25,6 +25,11 @@ export interface JointDragHandlers {
   onStart(joint: number, event: PointerEvent): boolean | void;
   /** The dragged joint's target moved (model space, metres). */
   onMove(joint: number, target: Vector3): void;
+  /**
+   * The plane a drag of `joint` moves on, into `out`; false (or absent): the camera-facing plane
+   * through the joint. The builder drags on the axis plane the camera faces.
+   */
+  dragPlane?(joint: number, camera: Camera, out: Plane): boolean;
   onEnd(joint: number): void;
   /** A finger held still on `joint` (canvas pixels x, y); the drag has ended first. */
   onLongPress?(joint: number, x: number, y: number): void;
@@ -153,6 +158,7 @@ export class JointDrag {
   /** Starts dragging `joint` on the camera-facing plane through it. */
   private grabPlane(joint: number): void {
     this.dragging = joint;
+    if (this.handlers.dragPlane?.(joint, this.camera, _plane)) return;
     const p = this.handlers.positions();
     _p.set(p[3 * joint], p[3 * joint + 1], p[3 * joint + 2]);
     this.camera.getWorldDirection(_n);

@@ -6,7 +6,7 @@
 // from the new document (WASM validates it; the same mesher draws it), so the document always
 // describes what is shown. `onEdit(label)` is called once per completed edit (one drag = one edit).
 
-import type { Camera } from 'three';
+import { Vector3, type Camera, type Plane } from 'three';
 import type { Character, CharacterDocument } from '../character.js';
 import { JointDrag } from '../controls/joint-drag.js';
 import type { SkeletonView } from '../render/skeleton-view.js';
@@ -22,6 +22,17 @@ import type { ViewerSettings } from './settings.js';
 import type { StatusLine } from './status-line.js';
 
 const EMPTY = new Float32Array(0);
+/**
+ * A drag moves on the axis plane through the joint that the camera faces, when the view is
+ * within 35° of that axis (the fixed views 1, 2, 3 look 11° down): what the user sees is where
+ * it lands, at the joint's depth. Else on the camera-facing plane.
+ */
+const AXIS_COS = Math.cos((35 * Math.PI) / 180);
+/** With mirror on, a target this close on screen (CSS pixels) to the middle plane x = 0 lands on it. */
+export const MIDDLE_SNAP_PX = 10;
+const _d = new Vector3();
+const _a = new Vector3();
+const _b = new Vector3();
 
 /** The wheel's radius factor per pixel of `deltaY` (a notch of 100: × 0.86). */
 const WHEEL = 0.0015;
@@ -74,7 +85,7 @@ export class BuildMode {
 
   constructor(
     private readonly canvas: HTMLElement,
-    camera: Camera,
+    private readonly camera: Camera,
     private readonly host: BuildHost,
     private readonly skeleton: SkeletonView,
     private readonly status: StatusLine,
@@ -103,8 +114,9 @@ export class BuildMode {
         this.refresh();
       },
       onStart: (j, e) => this.start(j, e),
-      onMove: (_j, target) => this.queueMove([target.x, target.y, target.z]),
+      onMove: (_j, target) => this.queueMove(this.snapToMiddle([target.x, target.y, target.z])),
       onEnd: () => this.end(),
+      dragPlane: (j, cam, out) => this.dragPlane(j, cam, out),
     });
     this.drag.pickRadius = 22;
     canvas.addEventListener('wheel', this.wheel, { capture: true, passive: false });
@@ -298,6 +310,32 @@ export class BuildMode {
   }
 
   // ---- pointer gestures ----
+
+  /** The axis plane through joint `j` that `camera` faces within 35° (see AXIS_COS), into `out`. */
+  private dragPlane(j: number, camera: Camera, out: Plane): boolean {
+    const c = this.host.character;
+    if (!this.active || !c) return false;
+    camera.getWorldDirection(_d);
+    const ax = [Math.abs(_d.x), Math.abs(_d.y), Math.abs(_d.z)];
+    const axis = ax.indexOf(Math.max(...ax));
+    if (ax[axis]! < AXIS_COS) return false;
+    const p = c.rig.positions();
+    _a.set(p[3 * j]!, p[3 * j + 1]!, p[3 * j + 2]!);
+    _b.set(axis === 0 ? 1 : 0, axis === 1 ? 1 : 0, axis === 2 ? 1 : 0);
+    out.setFromNormalAndCoplanarPoint(_b, _a);
+    return true;
+  }
+
+  /** With mirror on, a target within MIDDLE_SNAP_PX on screen of its point on x = 0 is put there. */
+  private snapToMiddle(t: [number, number, number]): [number, number, number] {
+    if (!this.mirror || t[0] === 0) return t;
+    const w = this.canvas.clientWidth;
+    const h = this.canvas.clientHeight;
+    _a.set(t[0], t[1], t[2]).project(this.camera);
+    _b.set(0, t[1], t[2]).project(this.camera);
+    const px = Math.hypot(((_a.x - _b.x) * w) / 2, ((_a.y - _b.y) * h) / 2);
+    return px <= MIDDLE_SNAP_PX ? [0, t[1], t[2]] : t;
+  }
 
   private start(j: number, e: PointerEvent): boolean {
     if (!this.active || !this.enabledFlag) return false;

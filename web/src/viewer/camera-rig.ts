@@ -12,6 +12,8 @@ const FOLLOW_RATE = 0.08;
 
 export class CameraRig {
   private followRate = FOLLOW_RATE;
+  /** The camera's distance from the orbit target when the character was last framed (0: never). */
+  private framedDistance = 0;
 
   constructor(private readonly stage: Stage) {}
 
@@ -37,6 +39,7 @@ export class CameraRig {
     else controls.target.set(0, 0.35, 0);
     camera.position.copy(controls.target).add(_v.set(1.5, 0.75, 2.1).multiplyScalar(Math.max(1, size)));
     controls.update();
+    this.framedDistance = camera.position.distanceTo(controls.target);
   }
 
   /**
@@ -60,11 +63,17 @@ export class CameraRig {
     controls.target.set(controls.target.x, Math.max(controls.target.y, centre.y), controls.target.z);
     camera.position.copy(controls.target).add(offset.setLength(distance));
     controls.update();
+    this.framedDistance = distance;
   }
 
-  /** Puts the camera at (x, y, z) metres from the orbit target. */
+  /**
+   * Puts the camera at (x, y, z) metres from the orbit target, or farther along that direction
+   * when the character's framing stood farther back (a tall character stays whole in the fixed views).
+   */
   view(x: number, y: number, z: number): void {
-    this.stage.camera.position.copy(this.stage.controls.target).add(_v.set(x, y, z));
+    _v.set(x, y, z);
+    _v.setLength(Math.max(_v.length(), this.framedDistance));
+    this.stage.camera.position.copy(this.stage.controls.target).add(_v);
   }
 
   /** Moves the camera towards the orbit target (`factor` < 1) or away from it. */

@@ -127,10 +127,15 @@ describe('the viewer', () => {
 
   it('acts on keys: camera views, zoom with auto-repeat, toggles, and only walk keys in walk mode', async () => {
     const page = await app.open('?mode=interactive', 480, 320);
-    const offsetClose = async (expected: number[]) => {
+    // The fixed views look along their direction from the framing's distance (or the view's
+    // own, when farther): the penguin framed by its mesh at 480×320 stands farther than 2.65 m.
+    const framed = Math.hypot(...(await cameraOffset(page)) as [number, number, number]);
+    const offsetClose = async (view: number[]) => {
       await frames(page, 2);
       const o = await cameraOffset(page);
-      for (let i = 0; i < 3; i++) expect(o[i]).toBeCloseTo(expected[i]!, 3);
+      const length = Math.hypot(view[0]!, view[1]!, view[2]!);
+      const scale = Math.max(length, framed) / length;
+      for (let i = 0; i < 3; i++) expect(o[i]).toBeCloseTo(view[i]! * scale, 3);
     };
     await page.keyboard.press('Digit1');
     await offsetClose([0, 0.5, 2.6]);
@@ -139,14 +144,21 @@ describe('the viewer', () => {
     await page.keyboard.press('Digit3');
     await offsetClose([0.01, 3, 0.01]);
     await page.keyboard.press('Digit1');
+    await frames(page, 2);
+    const front = await cameraOffset(page);
+    const zoomed = async (factor: number) => {
+      await frames(page, 2);
+      const o = await cameraOffset(page);
+      for (let i = 0; i < 3; i++) expect(o[i]).toBeCloseTo(front[i]! * factor, 3);
+    };
     // '+' acts on every auto-repeat while held: three zoom steps of 0.9.
     await page.keyboard.down('Equal');
     await page.keyboard.down('Equal');
     await page.keyboard.down('Equal');
     await page.keyboard.up('Equal');
-    await offsetClose([0, 0.5 * 0.729, 2.6 * 0.729]);
+    await zoomed(0.729);
     await page.keyboard.press('Minus');
-    await offsetClose([0, 0.5 * 0.81, 2.6 * 0.81]);
+    await zoomed(0.81);
 
     // Toggles act once per press: a held B (auto-repeating) hides the body once.
     await page.keyboard.down('KeyB');

@@ -80,6 +80,8 @@ describe('the help', () => {
     const found = groups.flatMap((g) => g.rows);
     console.log(`help search "pin": ${found.length} rows in ${groups.map((g) => g.group).join(', ')}: ${found.join(' | ')}`);
     expect(groups.map((g) => g.group)).toEqual(['pose', 'touch']);
+    // Each group's count says how many of its rows match.
+    expect(await page.locator('.skeg-help-group:not([hidden]) .skeg-help-count').allTextContents()).toEqual(['2', '3']);
     expect(found.every((r) => r.toLowerCase().includes('pin'))).toBe(true);
     expect(found.length).toBe(5); // Shift+click, Enter, tap, long press, and the pinch
     await page.screenshot({ path: join(OUTPUT_DIR, 'help-search.png') });

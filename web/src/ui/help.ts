@@ -78,6 +78,9 @@ export function createHelp(options: HelpOptions = {}): Help {
         if (match) rows++;
       }
       g.hidden = rows === 0;
+      // The count says how many rows it shows: all of them, or those that match.
+      const count = g.querySelector('.skeg-help-count');
+      if (count) count.textContent = String(rows);
       shown += rows;
     }
     none.hidden = shown > 0;

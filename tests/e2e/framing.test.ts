@@ -23,6 +23,7 @@ function extentInView(page: Page) {
     const v = new V();
     let x = 0;
     let y = 0;
+    let right = -Infinity;
     let vertices = 0;
     viewer.look.object.updateMatrixWorld(true);
     viewer.look.object.traverse((o: any) => {
@@ -39,11 +40,12 @@ function extentInView(page: Page) {
         else v.fromBufferAttribute(position, i);
         v.applyMatrix4(o.matrixWorld).project(camera);
         x = Math.max(x, Math.abs(v.x));
+        right = Math.max(right, v.x);
         y = Math.max(y, Math.abs(v.y));
         vertices++;
       }
     });
-    return { x, y, vertices };
+    return { x, y, right, vertices };
   });
 }
 
@@ -97,6 +99,25 @@ describe('the default camera frames the mesh', () => {
     // edges (measured 0.15–0.63; before, the big head reached 1.36 and the robot on a phone 0.97).
     expect(seen.x).toBeLessThan(0.92);
     expect(seen.y).toBeLessThan(0.92);
+    expect(app.browser.errors).toEqual([]);
+  });
+
+  it.each([['Fox.glb'], ['penguin']])('%s at 720×480, side on (2) and in the default view: drawn clear of the open panel', async (name) => {
+    const page = await app.open('?mode=interactive', 720, 480);
+    if (name.endsWith('.glb')) await importFile(page, name);
+    const panel = (await page.locator('.lil-gui.lil-root').boundingBox())!;
+    const right = async () => {
+      await frames(page, 3);
+      const seen = await extentInView(page);
+      return ((seen.right + 1) / 2) * 720; // the rightmost vertex, canvas pixels
+    };
+    const front = await right();
+    await page.keyboard.press('Digit2');
+    const side = await right();
+    await page.screenshot({ path: join(OUTPUT_DIR, `framing-side-${name.replace('.glb', '')}-panel.png`) });
+    console.log(`${name} at 720×480: rightmost vertex at ${front.toFixed(0)} px (default view), ${side.toFixed(0)} px (side on); the panel starts at ${panel.x.toFixed(0)} px`);
+    expect(front).toBeLessThan(panel.x);
+    expect(side).toBeLessThan(panel.x);
     expect(app.browser.errors).toEqual([]);
   });
 

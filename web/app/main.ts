@@ -124,6 +124,18 @@ async function main(): Promise<void> {
     onHelp: () => help.toggle(),
   });
   panelLandmark(panel.gui.domElement);
+  // The open panel covers the canvas's right on a desktop: the view centres on what it leaves
+  // (Stage.insetRight), so a character, side on or wide, is not drawn under it. On a phone the
+  // panel sits folded above the toolbar: the whole width is the view's.
+  const panelEl = panel.gui.domElement;
+  const coverPanel = () => {
+    const r = panelEl.getBoundingClientRect();
+    const open = !panelEl.classList.contains('lil-closed') && r.height > 0.3 * window.innerHeight;
+    viewer.stage.insetRight = window.innerWidth > 640 && open && r.width > 0 ? window.innerWidth - r.left + 8 : 0;
+  };
+  new ResizeObserver(coverPanel).observe(panelEl);
+  window.addEventListener('resize', coverPanel);
+  coverPanel();
 
   if (await session.restore(initial)) {
     // A share link or the autosave is shown (session-actions.ts).

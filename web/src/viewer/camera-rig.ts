@@ -55,12 +55,13 @@ export class CameraRig {
     const radius = 0.5 * box.getSize(_s).length();
     // The sphere round the box fits the narrower of the two fields of view, 10 % to spare.
     const vertical = (camera.fov * Math.PI) / 360;
-    const horizontal = Math.atan(Math.tan(vertical) * camera.aspect);
+    const horizontal = Math.atan(Math.tan(vertical) * this.stage.freeAspect);
     const fit = (1.1 * radius) / Math.sin(Math.min(vertical, horizontal));
     const offset = _v.copy(camera.position).sub(controls.target);
     const distance = Math.max(offset.length(), fit);
-    // Aimed at the box's middle height (the framing's own target is below a tall head).
-    controls.target.set(controls.target.x, Math.max(controls.target.y, centre.y), controls.target.z);
+    // Aimed at the box's middle (the framing's own target is below a tall head, and at the head
+    // of a long body: a fox seen side on reached past the view's edge).
+    controls.target.set(centre.x, Math.max(controls.target.y, centre.y), centre.z);
     camera.position.copy(controls.target).add(offset.setLength(distance));
     controls.update();
     this.framedDistance = distance;

@@ -95,12 +95,45 @@ export class Stage {
     this.scene.fog = new Fog(color, 8, 30);
   }
 
-  /** Matches the drawing buffer and camera to the container's size. */
+  /** CSS pixels on the right that something covers (the app's settings panel): see `insetRight`. */
+  private inset = 0;
+
+  /**
+   * Keeps the view's centre in the part of the canvas that `px` CSS pixels on the right do not
+   * cover (the app's open settings panel): the camera's image is shifted left by half of them
+   * (a view offset), so the orbit target, and the character framed on it, sit in the middle of
+   * what can be seen. 0 (the default, and for the element): the whole canvas.
+   */
+  set insetRight(px: number) {
+    const w = Math.max(1, this.container.clientWidth);
+    const inset = Number.isFinite(px) ? Math.min(Math.max(0, Math.round(px)), Math.floor(0.6 * w)) : 0;
+    if (inset === this.inset) return;
+    this.inset = inset;
+    this.resize();
+  }
+
+  get insetRight(): number {
+    return this.inset;
+  }
+
+  /** The aspect ratio of the part of the canvas left uncovered (width − insetRight) / height. */
+  get freeAspect(): number {
+    const w = Math.max(1, this.container.clientWidth);
+    const h = Math.max(1, this.container.clientHeight);
+    return Math.max(1, w - this.inset) / h;
+  }
+
+  /** Matches the drawing buffer and camera to the container's size (and the inset). */
   resize(): void {
     const w = Math.max(1, this.container.clientWidth);
     const h = Math.max(1, this.container.clientHeight);
     this.surface.setSize(w, h);
-    this.camera.aspect = w / h;
+    const inset = Math.min(this.inset, Math.floor(0.6 * w));
+    this.camera.aspect = (w + inset) / h;
+    // A virtual image inset px wider, of which the canvas shows the right w: its centre, where
+    // the orbit target projects, lands at (w − inset) / 2.
+    if (inset > 0) this.camera.setViewOffset(w + inset, h, inset, 0, w, h);
+    else this.camera.clearViewOffset();
     this.camera.updateProjectionMatrix();
   }
 

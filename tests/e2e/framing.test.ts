@@ -96,7 +96,7 @@ describe('the default camera frames the mesh', () => {
     console.log(`${name} at ${w}×${h}: ${seen.vertices} vertices, widest |x| ${seen.x.toFixed(3)}, |y| ${seen.y.toFixed(3)} (NDC)`);
     expect(seen.vertices).toBeGreaterThan(1000);
     // The sphere round the mesh's box fits the view with 10 % to spare: within 1 / 1.1 of the
-    // edges (measured 0.15–0.63; before, the big head reached 1.36 and the robot on a phone 0.97).
+    // edges (measured 0.15–0.74; before, the big head reached 1.36 and the robot on a phone 0.97).
     expect(seen.x).toBeLessThan(0.92);
     expect(seen.y).toBeLessThan(0.92);
     expect(app.browser.errors).toEqual([]);

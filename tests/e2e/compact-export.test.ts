@@ -108,8 +108,10 @@ describe('compact animated export from the File menu', () => {
       return n / (a.length / 4);
     });
     console.log(`reimported: the body covers ${(100 * body).toFixed(1)} % of the canvas; its bones moved up to ${(moved * 1000).toFixed(1)} mm in 3 frames`);
-    // Measured: 17.5 % of the canvas; 41–201 mm in 3 frames (the clip runs on the frames' clock).
-    expect(body).toBeGreaterThan(0.08);
+    // Measured: 6.1–7.0 % of the canvas (framed in the 447 of its 720 px the open panel leaves;
+    // 14.7–19.4 % when the whole width was the view's); 41–240 mm in 3 frames (the clip runs on
+    // the frames' clock).
+    expect(body).toBeGreaterThan(0.03);
     expect(moved).toBeGreaterThan(0.005);
     expect(app.browser.errors).toEqual([]);
   });

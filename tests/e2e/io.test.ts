@@ -80,7 +80,17 @@ describe('record, export, import', () => {
       v.src = URL.createObjectURL(window.skeg!.io.lastRecording!);
       await new Promise((resolve, reject) => { v.onloadeddata = resolve; v.onerror = () => reject(new Error('the recording does not decode')); });
       await v.play();
-      await new Promise<void>((resolve) => { const check = () => (v.currentTime >= 1 ? resolve() : requestAnimationFrame(check)); check(); });
+      // A second in, or its last frame if it ends sooner (a slow machine records fewer frames);
+      // a playback that stalls fails with a message after 30 s instead of the test's timeout.
+      const start = performance.now();
+      await new Promise<void>((resolve, reject) => {
+        const check = () => {
+          if (v.currentTime >= 1 || v.ended) resolve();
+          else if (performance.now() - start > 30_000) reject(new Error(`the recording stalled at ${v.currentTime} s of playback`));
+          else requestAnimationFrame(check);
+        };
+        check();
+      });
       v.pause();
       const c = new OffscreenCanvas(v.videoWidth, v.videoHeight);
       const ctx = c.getContext('2d')!;

@@ -23,3 +23,12 @@ pub enum GaitError {
     #[error("gait: {0}")]
     Ik(#[from] IkError),
 }
+
+/// `value` if it is a finite number in [lo, hi], else [`GaitError::Setting`] naming it.
+pub(super) fn check(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<f64, GaitError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(GaitError::Setting { name, value, range: (lo, hi) })
+    }
+}

@@ -33,6 +33,7 @@ pub use state::{GaitState, Phase};
 
 use crate::ik::{GoalKind, Rig, SolveOptions, SolveStatus};
 use glam::DVec3;
+use error::check;
 use heading::{direction, lateral, smoothstep, wrap_angle};
 use plan::{Movers, StepPlan};
 use std::f64::consts::PI;
@@ -142,19 +143,7 @@ impl Gait {
             let r = p[f] - ph;
             (r.dot(d), r.dot(l))
         });
-        // What hangs below each foot when the skeleton hangs from the head.
-        let mut from_head = skeleton.clone();
-        from_head.set_root(head).map_err(crate::ik::IkError::from)?;
-        let toes = [left, right].map(|foot| {
-            let below = &from_head.subtree(foot)[1..];
-            if below.len() > MAX_TOES {
-                return Vec::new();
-            }
-            below.iter().map(|&j| {
-                let r = p[j as usize] - p[foot];
-                (j as usize, DVec3::new(r.dot(d), r.y, r.dot(l)))
-            }).collect()
-        });
+        let toes = plan::toes_below(skeleton, head, [left, right], p, facing, MAX_TOES)?;
         let mut gait = Gait {
             feet: [left, right],
             head,
@@ -444,15 +433,6 @@ impl Gait {
         } else {
             Ok(())
         }
-    }
-}
-
-/// `value` if it is a finite number in [lo, hi], else [`GaitError::Setting`] naming it.
-fn check(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<f64, GaitError> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(value)
-    } else {
-        Err(GaitError::Setting { name, value, range: (lo, hi) })
     }
 }
 

@@ -4,6 +4,7 @@
 use super::heading::{direction, lateral};
 use super::state::Phase;
 use crate::ik::{Axes, Goal, IkError, Rig};
+use crate::skeleton::Skeleton;
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -40,6 +41,28 @@ impl Toes<'_> {
         }
         Ok(())
     }
+}
+
+/// The joints below each of `feet` when the skeleton hangs from `head`, with their offsets from
+/// their foot in `p` (the rest pose) along the direction and lateral of heading `facing` and up;
+/// none for a foot with more than `max` below it.
+///
+/// # Errors
+/// The skeleton's error when `head` cannot be its root (it always can: a joint of it).
+pub fn toes_below(skeleton: &Skeleton, head: usize, feet: [usize; 2], p: &[DVec3], facing: f64, max: usize) -> Result<[Vec<(usize, DVec3)>; 2], IkError> {
+    let mut from_head = skeleton.clone();
+    from_head.set_root(head)?;
+    let (d, l) = (direction(facing), lateral(facing));
+    Ok(feet.map(|foot| {
+        let below = &from_head.subtree(foot)[1..];
+        if below.len() > max {
+            return Vec::new();
+        }
+        below.iter().map(|&j| {
+            let r = p[j as usize] - p[foot];
+            (j as usize, DVec3::new(r.dot(d), r.y, r.dot(l)))
+        }).collect()
+    }))
 }
 
 /// Start and end of each moving part in one step (model space, metres).
